@@ -1,0 +1,16 @@
+//! # Sightline core
+//!
+//! The pure core of Sightline, an obstacle-warning app for blind and visually impaired walkers.
+//! It is given camera frames, orientation samples and time, and returns reports: obstacles with
+//! distances and uncertainties, and at most one warning to speak. It never reads a clock, never
+//! performs I/O and has no web dependency, so it builds and tests natively.
+//!
+//! Units: metres, pixels, milliseconds; degrees at the boundary and radians inside, as names say.
+#![deny(missing_docs)]
+
+pub mod camera;
+pub mod error;
+pub mod methods;
+pub mod pose;
+
+pub use error::SightlineError;

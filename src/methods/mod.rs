@@ -1,0 +1,90 @@
+//! The distance methods. Each returns an [`Estimate`] with its uncertainty, or says why it does
+//! not apply ([`NotApplicable`]) instead of guessing.
+
+use serde::Serialize;
+
+pub mod pinhole;
+pub mod rule57;
+pub mod tilt;
+
+/// Which method produced an estimate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    /// Tilt angle / ground plane: `d = h·tan a` (seed 002 §3.2).
+    Tilt,
+    /// Rule of 57: `D = S / (2·tan(θ/2))` (seed 002 §3.4).
+    Rule57,
+    /// Pinhole known width or height: `D = W·f/w` (seed 001).
+    Pinhole,
+}
+
+impl Method {
+    /// The method's name as used in reports and the command-line tool's JSON.
+    #[must_use]
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Tilt => "tilt",
+            Self::Rule57 => "rule57",
+            Self::Pinhole => "pinhole",
+        }
+    }
+}
+
+/// One distance estimate.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Estimate {
+    /// Horizontal distance from the camera (metres), finite and positive.
+    pub distance_m: f64,
+    /// One standard deviation of `distance_m` from the method's error model (metres).
+    pub sigma_m: f64,
+    /// The method that produced it.
+    pub method: Method,
+}
+
+/// Why a method gives no estimate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NotApplicable {
+    /// No fresh orientation sample: the pitch is unknown.
+    NoPose,
+    /// The point is at or above the horizon: a floor distance does not exist.
+    AtOrAboveHorizon,
+    /// The distance would exceed what the method can resolve.
+    BeyondRange,
+    /// The real size of the object is not known.
+    NoKnownSize,
+    /// A zero, negative or non-finite size, extent or angle was given.
+    InvalidInput,
+}
+
+/// A method's answer: an estimate, or the reason there is none.
+pub type MethodResult = Result<Estimate, NotApplicable>;
+
+/// Farthest distance any method reports (metres); beyond it a walker needs no warning and every
+/// method's error dominates.
+pub const MAX_RANGE_M: f64 = 50.0;
+
+/// Checks that `value` is finite and strictly positive.
+pub(crate) fn positive(value: f64) -> Result<f64, NotApplicable> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(NotApplicable::InvalidInput)
+    }
+}
+
+/// Builds an estimate after checking it is finite, positive and in range.
+pub(crate) fn estimate(distance_m: f64, sigma_m: f64, method: Method) -> MethodResult {
+    if !distance_m.is_finite() || distance_m <= 0.0 || !sigma_m.is_finite() || sigma_m < 0.0 {
+        return Err(NotApplicable::InvalidInput);
+    }
+    if distance_m > MAX_RANGE_M {
+        return Err(NotApplicable::BeyondRange);
+    }
+    Ok(Estimate {
+        distance_m,
+        sigma_m,
+        method,
+    })
+}
