@@ -14,3 +14,7 @@ pub mod methods;
 pub mod pose;
 
 pub use error::SightlineError;
+pub mod detect;
+pub mod engine;
+pub mod vision;
+pub mod warn;

@@ -133,6 +133,20 @@ impl Pose {
         (-right.z).atan2(-down.z)
     }
 
+    /// Horizontal bearing of a camera-frame direction relative to where the camera faces
+    /// (radians, positive to the right). When the camera looks straight down, "where it faces"
+    /// is the image's up direction.
+    #[must_use]
+    pub fn bearing_rad(&self, camera_dir: DVec3) -> f64 {
+        let mut facing = self.to_world(DVec3::Z).truncate();
+        if facing.length_squared() < 1e-12 {
+            facing = self.to_world(DVec3::NEG_Y).truncate();
+        }
+        let dir = self.to_world(camera_dir).truncate();
+        // Clockwise seen from above (east of north) is to the right.
+        (-facing.perp_dot(dir)).atan2(facing.dot(dir))
+    }
+
     /// The image row where the horizon crosses column `u_px`, or `None` when the horizon is
     /// (nearly) vertical in the image there.
     #[must_use]
@@ -437,6 +451,20 @@ mod tests {
             rolled.horizon_row(&cam, 640.0).unwrap(),
         );
         assert!(close(left - right, 640.0 * 0.1f64.tan()), "{left} {right}");
+    }
+
+    #[test]
+    fn bearing_is_positive_to_the_right() {
+        let level = Pose::from_pitch_roll(0.0, 0.0);
+        let right = DVec3::new(1.0, 0.0, 1.0);
+        assert!((level.bearing_rad(right).to_degrees() - 45.0).abs() < 1e-9);
+        assert!((level.bearing_rad(DVec3::new(-1.0, 0.0, 1.0)).to_degrees() + 45.0).abs() < 1e-9);
+        // Pitched down, the same image column leans further out: atan(1 / cos pitch).
+        let p = Pose::from_pitch_roll(0.3, 0.0);
+        assert!((p.bearing_rad(right) - (1.0 / 0.3f64.cos()).atan()).abs() < 1e-9);
+        // Straight down: image up is "ahead", image right is still right.
+        let down = Pose::from_pitch_roll(std::f64::consts::FRAC_PI_2, 0.0);
+        assert!((down.bearing_rad(DVec3::new(1.0, 0.0, 1e-3)).to_degrees() - 90.0).abs() < 1e-6);
     }
 
     #[test]

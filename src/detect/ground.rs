@@ -1,0 +1,412 @@
+//! Ground-plane boundary detector (Sightline's own, after Ulrich & Nourbakhsh's appearance-based
+//! obstacle detection, AAAI 2000): what does not look like the floor, standing on the floor, is
+//! an obstacle, and the row where it meets the floor gives its distance by the tilt method.
+//!
+//! 1. Luma and chroma planes of the frame, blurred 5×5 to calm floor texture and sensor noise.
+//! 2. A floor model: histograms of luma and chroma over a reference band at the bottom of the
+//!    frame (where a walker's next steps are), blended over frames and never fed pixels that lie
+//!    above an obstacle's foot in the previous frame.
+//! 3. Per column, from the bottom up to the horizon: the first run of at least `min_run_rows`
+//!    non-floor pixels; its lowest row is the foot point, moved to the strongest vertical luma
+//!    step within ±2 rows (the edge the run starts at).
+//! 4. The foot point's floor distance (tilt method through the camera model and pose).
+//! 5. Neighbouring columns with similar distances form one obstacle; its distance is the 20th
+//!    percentile of its columns' (its nearest part, robust to a stray column).
+//!
+//! Obstacles of any class are found — doors, poles, walls, bins — which a class-based detector
+//! misses. It assumes the band at the bottom of the frame is floor: an obstacle filling it from
+//! the first frame is not seen until the model has learnt the floor elsewhere.
+
+use crate::camera::CameraModel;
+use crate::detect::{Obstacle, MAX_OBSTACLES};
+use crate::error::SightlineError;
+use crate::methods::tilt::{estimate_at_pixel, TiltNoise};
+use crate::pose::Pose;
+use crate::vision::{blur::gaussian_blur5, color::ycbcr_from_rgba, Plane};
+
+/// Luma histogram bins (8 levels each).
+const LUMA_BINS: usize = 32;
+/// Chroma histogram bins per axis (16 levels each), over (Cb, Cr).
+const CHROMA_BINS: usize = 16;
+
+/// Tuning of the ground-plane detector, as fractions of the frame so that it holds at any size.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GroundParams {
+    /// Height of the floor reference band at the bottom of the frame (fraction of the height).
+    pub reference_band: f64,
+    /// Shortest run of non-floor pixels that counts as an obstacle (fraction of the height).
+    pub min_run: f64,
+    /// Narrowest obstacle (fraction of the width).
+    pub min_width: f64,
+    /// A histogram bin (with half its neighbours) holding less than this share of the reference
+    /// pixels is "not floor".
+    pub floor_share: f64,
+    /// Weight of the current frame in the floor model (0–1).
+    pub model_update: f64,
+    /// Relative distance step between neighbouring columns that splits two obstacles.
+    pub split_ratio: f64,
+    /// Farthest foot point considered (metres).
+    pub max_distance_m: f64,
+}
+
+impl Default for GroundParams {
+    fn default() -> Self {
+        Self {
+            reference_band: 0.12,
+            min_run: 1.0 / 30.0,
+            min_width: 0.03,
+            floor_share: 0.01,
+            model_update: 0.3,
+            split_ratio: 0.15,
+            max_distance_m: 15.0,
+        }
+    }
+}
+
+/// Per-column scan result: the foot row and the top of the run above it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Column {
+    foot_row: usize,
+    top_row: usize,
+    distance_m: f64,
+    sigma_m: f64,
+}
+
+/// The floor's appearance: normalised luma and chroma histograms.
+#[derive(Debug, Clone)]
+struct FloorModel {
+    luma: [f64; LUMA_BINS],
+    chroma: [f64; CHROMA_BINS * CHROMA_BINS],
+    ready: bool,
+    /// Scratch histograms of the current frame's reference band.
+    frame_luma: [f64; LUMA_BINS],
+    frame_chroma: [f64; CHROMA_BINS * CHROMA_BINS],
+    /// Which bins are floor, derived from the histograms.
+    luma_is_floor: [bool; LUMA_BINS],
+    chroma_is_floor: [bool; CHROMA_BINS * CHROMA_BINS],
+}
+
+impl Default for FloorModel {
+    fn default() -> Self {
+        Self {
+            luma: [0.0; LUMA_BINS],
+            chroma: [0.0; CHROMA_BINS * CHROMA_BINS],
+            ready: false,
+            frame_luma: [0.0; LUMA_BINS],
+            frame_chroma: [0.0; CHROMA_BINS * CHROMA_BINS],
+            luma_is_floor: [false; LUMA_BINS],
+            chroma_is_floor: [false; CHROMA_BINS * CHROMA_BINS],
+        }
+    }
+}
+
+fn chroma_bin(cb: u8, cr: u8) -> usize {
+    usize::from(cb >> 4) * CHROMA_BINS + usize::from(cr >> 4)
+}
+
+impl FloorModel {
+    fn clear_frame(&mut self) {
+        self.frame_luma.fill(0.0);
+        self.frame_chroma.fill(0.0);
+    }
+
+    fn add(&mut self, y: u8, cb: u8, cr: u8) {
+        self.frame_luma[usize::from(y >> 3)] += 1.0;
+        self.frame_chroma[chroma_bin(cb, cr)] += 1.0;
+    }
+
+    /// Blends the frame's histograms (normalised) into the model and derives the floor bins.
+    fn update(&mut self, weight: f64, floor_share: f64) {
+        let total: f64 = self.frame_luma.iter().sum();
+        if total < 1.0 {
+            return;
+        }
+        let w = if self.ready { weight } else { 1.0 };
+        for (m, f) in self.luma.iter_mut().zip(&self.frame_luma) {
+            *m = (1.0 - w) * *m + w * f / total;
+        }
+        for (m, f) in self.chroma.iter_mut().zip(&self.frame_chroma) {
+            *m = (1.0 - w) * *m + w * f / total;
+        }
+        self.ready = true;
+        for i in 0..LUMA_BINS {
+            let near = self.luma[i]
+                + 0.5 * (self.luma[i.saturating_sub(1)] + self.luma[(i + 1).min(LUMA_BINS - 1)]);
+            self.luma_is_floor[i] = near >= floor_share;
+        }
+        for cb in 0..CHROMA_BINS {
+            for cr in 0..CHROMA_BINS {
+                let at = |b: usize, r: usize| self.chroma[b * CHROMA_BINS + r];
+                let (b0, b1) = (cb.saturating_sub(1), (cb + 1).min(CHROMA_BINS - 1));
+                let (r0, r1) = (cr.saturating_sub(1), (cr + 1).min(CHROMA_BINS - 1));
+                let near = at(cb, cr) + 0.5 * (at(b0, cr) + at(b1, cr) + at(cb, r0) + at(cb, r1));
+                self.chroma_is_floor[cb * CHROMA_BINS + cr] = near >= floor_share;
+            }
+        }
+    }
+
+    fn is_floor(&self, y: u8, cb: u8, cr: u8) -> bool {
+        self.luma_is_floor[usize::from(y >> 3)] && self.chroma_is_floor[chroma_bin(cb, cr)]
+    }
+}
+
+/// The camera, pose and tilt set-up a detection needs.
+#[derive(Debug, Clone, Copy)]
+pub struct Scene<'a> {
+    /// The camera at the frame's resolution.
+    pub camera: &'a CameraModel,
+    /// The camera's rotation at the frame's time.
+    pub pose: &'a Pose,
+    /// Camera height above the floor (metres).
+    pub camera_height_m: f64,
+    /// Uncertainties of the tilt method's inputs.
+    pub noise: &'a TiltNoise,
+}
+
+/// The ground-plane boundary detector with every buffer it needs, allocated once for one frame size.
+#[derive(Debug, Clone)]
+pub struct GroundPlaneDetector {
+    params: GroundParams,
+    raw: [Plane; 3],
+    smooth: [Plane; 3],
+    scratch: Vec<u16>,
+    model: FloorModel,
+    columns: Vec<Option<Column>>,
+    /// Foot rows of the previous frame, to keep obstacles out of the floor model.
+    previous_foot: Vec<Option<usize>>,
+    distances: Vec<f64>,
+}
+
+impl GroundPlaneDetector {
+    /// A detector for `width × height` frames.
+    #[must_use]
+    pub fn new(width: usize, height: usize, params: GroundParams) -> Self {
+        let plane = Plane::new(width, height);
+        Self {
+            params,
+            raw: [plane.clone(), plane.clone(), plane.clone()],
+            smooth: [plane.clone(), plane.clone(), plane],
+            scratch: Vec::with_capacity(width * height),
+            model: FloorModel::default(),
+            columns: vec![None; width],
+            previous_foot: vec![None; width],
+            distances: Vec::with_capacity(width),
+        }
+    }
+
+    /// Forgets the floor model (e.g. after the camera was pointed elsewhere for long).
+    pub fn reset(&mut self) {
+        self.model = FloorModel::default();
+        self.previous_foot.fill(None);
+    }
+
+    /// Finds the obstacles in an RGBA frame, nearest first, into `out` (cleared first, at most
+    /// [`MAX_OBSTACLES`]; `out` should have that capacity so that nothing is allocated).
+    ///
+    /// # Errors
+    /// [`SightlineError::FrameSizeMismatch`] when `rgba` is not the detector's frame size.
+    pub fn detect(
+        &mut self,
+        rgba: &[u8],
+        scene: &Scene<'_>,
+        out: &mut Vec<Obstacle>,
+    ) -> Result<(), SightlineError> {
+        out.clear();
+        let [y, cb, cr] = &mut self.raw;
+        ycbcr_from_rgba(rgba, y, cb, cr)?;
+        for (raw, smooth) in self.raw.iter().zip(self.smooth.iter_mut()) {
+            gaussian_blur5(raw, smooth, &mut self.scratch)?;
+        }
+        let horizons = Horizons::new(scene, self.smooth[0].width(), self.smooth[0].height());
+        self.learn_floor(&horizons);
+        for x in 0..self.columns.len() {
+            self.columns[x] = self.scan_column(x, &horizons, scene);
+            self.previous_foot[x] = self.columns[x].map(|c| c.foot_row);
+        }
+        self.group_columns(scene, out);
+        out.sort_unstable_by(|a, b| a.estimate.distance_m.total_cmp(&b.estimate.distance_m));
+        Ok(())
+    }
+
+    /// Step 2: feeds the reference band (below the horizon and below last frame's feet) to the model.
+    fn learn_floor(&mut self, horizons: &Horizons) {
+        let [y, cb, cr] = &self.smooth;
+        let (w, h) = (y.width(), y.height());
+        let band = ((h as f64 * self.params.reference_band).ceil() as usize).clamp(1, h);
+        self.model.clear_frame();
+        for x in 0..w {
+            let floor_from = horizons
+                .first_floor_row(x)
+                .max(self.previous_foot[x].map_or(0, |f| f + 1));
+            for row in (h - band).max(floor_from)..h {
+                self.model
+                    .add(y.get(x, row), cb.get(x, row), cr.get(x, row));
+            }
+        }
+        self.model
+            .update(self.params.model_update, self.params.floor_share);
+    }
+
+    /// Step 3–4 for one column.
+    fn scan_column(&self, x: usize, horizons: &Horizons, scene: &Scene<'_>) -> Option<Column> {
+        let [y, cb, cr] = &self.smooth;
+        let h = y.height();
+        let min_run = ((h as f64 * self.params.min_run).round() as usize).max(2);
+        let top_limit = horizons.first_floor_row(x);
+        let mut run = 0;
+        let mut foot = None;
+        for row in (top_limit..h).rev() {
+            if self
+                .model
+                .is_floor(y.get(x, row), cb.get(x, row), cr.get(x, row))
+            {
+                if foot.is_some() {
+                    break;
+                }
+                run = 0;
+            } else {
+                run += 1;
+                if run == min_run {
+                    foot = Some((row + min_run - 1, row));
+                } else if let Some((f, _)) = foot {
+                    foot = Some((f, row));
+                }
+            }
+        }
+        let (foot_row, top_row) = foot?;
+        let foot_row = strongest_step(y, x, foot_row);
+        let e = estimate_at_pixel(
+            scene.camera,
+            scene.pose,
+            scene.camera_height_m,
+            scene.noise,
+            x as f64 + 0.5,
+            foot_row as f64 + 1.0,
+        )
+        .ok()?;
+        (e.distance_m <= self.params.max_distance_m).then_some(Column {
+            foot_row,
+            top_row,
+            distance_m: e.distance_m,
+            sigma_m: e.sigma_m,
+        })
+    }
+
+    /// Step 5: neighbouring columns at similar distances → obstacles.
+    fn group_columns(&mut self, scene: &Scene<'_>, out: &mut Vec<Obstacle>) {
+        let w = self.columns.len();
+        let min_width = ((w as f64 * self.params.min_width).round() as usize).max(2);
+        let mut start = 0;
+        while start < w {
+            let Some(first) = self.columns[start] else {
+                start += 1;
+                continue;
+            };
+            let mut end = start + 1;
+            let mut last = first.distance_m;
+            while let Some(Some(c)) = self.columns.get(end) {
+                if (c.distance_m - last).abs() > self.params.split_ratio * last.min(c.distance_m) {
+                    break;
+                }
+                last = c.distance_m;
+                end += 1;
+            }
+            if end - start >= min_width {
+                if let Some(obstacle) = self.obstacle_of(start, end, scene) {
+                    push_keeping_nearest(out, obstacle);
+                }
+            }
+            start = end;
+        }
+    }
+
+    /// The obstacle made of columns `start..end` (all `Some`).
+    fn obstacle_of(&mut self, start: usize, end: usize, scene: &Scene<'_>) -> Option<Obstacle> {
+        self.distances.clear();
+        let (mut top, mut foot) = (usize::MAX, 0);
+        let mut sigma = 0.0;
+        for c in self.columns[start..end].iter().flatten() {
+            self.distances.push(c.distance_m);
+            top = top.min(c.top_row);
+            foot = foot.max(c.foot_row);
+            sigma += c.sigma_m;
+        }
+        let n = self.distances.len();
+        let k = n / 5;
+        let (_, nearest, _) = self.distances.select_nth_unstable_by(k, f64::total_cmp);
+        let distance_m = *nearest;
+        let centre = (start + end) as f64 / 2.0;
+        let centre_row = self.columns[(start + end) / 2].map_or(foot, |c| c.foot_row) as f64 + 1.0;
+        let bearing = scene.pose.bearing_rad(scene.camera.ray(centre, centre_row));
+        let estimate = crate::methods::Estimate {
+            distance_m,
+            sigma_m: sigma / n as f64,
+            method: crate::methods::Method::Tilt,
+        };
+        bearing.is_finite().then_some(Obstacle {
+            estimate,
+            bearing_deg: bearing.to_degrees(),
+            box_px: [start as f64, top as f64, end as f64, foot as f64 + 1.0],
+        })
+    }
+}
+
+/// Keeps `out` at most [`MAX_OBSTACLES`] long, dropping the farthest.
+fn push_keeping_nearest(out: &mut Vec<Obstacle>, obstacle: Obstacle) {
+    if out.len() < MAX_OBSTACLES {
+        out.push(obstacle);
+        return;
+    }
+    let farthest = out
+        .iter_mut()
+        .max_by(|a, b| a.estimate.distance_m.total_cmp(&b.estimate.distance_m));
+    if let Some(f) = farthest {
+        if obstacle.estimate.distance_m < f.estimate.distance_m {
+            *f = obstacle;
+        }
+    }
+}
+
+/// The row with the largest luma step `|Y(r) − Y(r+1)|` within ±2 rows of `row` in column `x`:
+/// the foot is the last obstacle row above that step.
+fn strongest_step(luma: &Plane, x: usize, row: usize) -> usize {
+    let h = luma.height();
+    let step = |r: usize| u8::abs_diff(luma.get(x, r), luma.get(x, (r + 1).min(h - 1)));
+    (row.saturating_sub(2)..=(row + 2).min(h - 1))
+        .max_by_key(|&r| (step(r), usize::MAX - r.abs_diff(row)))
+        .unwrap_or(row)
+}
+
+/// Per column, the first row below the horizon (rows above it are never floor).
+struct Horizons {
+    left: f64,
+    slope: f64,
+    height: usize,
+}
+
+impl Horizons {
+    fn new(scene: &Scene<'_>, width: usize, height: usize) -> Self {
+        let at = |u: f64| scene.pose.horizon_row(scene.camera, u);
+        match (at(0.0), at(width as f64)) {
+            (Some(a), Some(b)) if a.is_finite() && b.is_finite() => Self {
+                left: a,
+                slope: (b - a) / width as f64,
+                height,
+            },
+            // A vertical horizon: treat the whole frame as below it, tilt decides per pixel.
+            _ => Self {
+                left: -1.0,
+                slope: 0.0,
+                height,
+            },
+        }
+    }
+
+    fn first_floor_row(&self, x: usize) -> usize {
+        let row = self.left + self.slope * (x as f64 + 0.5);
+        if row.is_nan() {
+            return self.height;
+        }
+        (row.floor() + 1.0).clamp(0.0, self.height as f64) as usize
+    }
+}

@@ -1,0 +1,286 @@
+//! The engine: frames, orientation samples and time in; one report per frame out.
+//!
+//! [`Engine::new`] validates the configuration and allocates every buffer; after the first
+//! frames, [`Engine::process_frame`] allocates nothing (tested in `tests/alloc_free.rs`).
+
+use serde::{Deserialize, Serialize, Serializer};
+
+use crate::camera::{CameraIntrinsics, CameraModel};
+use crate::detect::ground::{GroundParams, GroundPlaneDetector, Scene};
+use crate::detect::{Obstacle, MAX_OBSTACLES};
+use crate::error::{check_range, SightlineError};
+use crate::methods::tilt::TiltNoise;
+use crate::pose::{OrientationSample, PoseTrack, SampleOutcome};
+use crate::vision::check_len;
+use crate::warn::{WarnPolicy, WarnSettings, Warning, EN};
+
+/// Everything the engine is configured with; crosses from JS once, as JSON.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EngineConfig {
+    /// Width of the frames given to the engine (pixels).
+    pub width_px: u32,
+    /// Height of the frames given to the engine (pixels).
+    pub height_px: u32,
+    /// The camera's intrinsics (default: the uncalibrated 26 mm-equivalent prior).
+    #[serde(default)]
+    pub camera: CameraIntrinsics,
+    /// Height of the camera above the floor (metres, 0.2–2.5).
+    #[serde(default = "default_camera_height_m")]
+    pub camera_height_m: f64,
+    /// Standard deviation of the camera height (metres).
+    #[serde(default = "default_camera_height_sigma_m")]
+    pub camera_height_sigma_m: f64,
+    /// Standard deviation of the orientation sensor's pitch (degrees).
+    #[serde(default = "default_pitch_sigma_deg")]
+    pub pitch_sigma_deg: f64,
+    /// Warning distances and repeat interval.
+    #[serde(default)]
+    pub warn: WarnSettings,
+}
+
+fn default_camera_height_m() -> f64 {
+    1.4
+}
+fn default_camera_height_sigma_m() -> f64 {
+    0.05
+}
+fn default_pitch_sigma_deg() -> f64 {
+    1.0
+}
+
+/// SD of a detected foot point's row (pixels): the blur and the colour classification smear the
+/// boundary by about this much.
+const FOOT_ROW_SIGMA_PX: f64 = 1.5;
+
+impl EngineConfig {
+    /// A configuration with every default for `width_px × height_px` frames.
+    #[must_use]
+    pub fn new(width_px: u32, height_px: u32) -> Self {
+        Self {
+            width_px,
+            height_px,
+            camera: CameraIntrinsics::default(),
+            camera_height_m: default_camera_height_m(),
+            camera_height_sigma_m: default_camera_height_sigma_m(),
+            pitch_sigma_deg: default_pitch_sigma_deg(),
+            warn: WarnSettings::default(),
+        }
+    }
+
+    /// Checks every field.
+    ///
+    /// # Errors
+    /// [`SightlineError::InvalidConfig`] naming the first bad field.
+    pub fn validate(&self) -> Result<CameraModel, SightlineError> {
+        check_range(
+            "camera_height_m",
+            self.camera_height_m,
+            0.2,
+            2.5,
+            "0.2–2.5 metres",
+        )?;
+        check_range(
+            "camera_height_sigma_m",
+            self.camera_height_sigma_m,
+            0.0,
+            1.0,
+            "0–1 metres",
+        )?;
+        check_range(
+            "pitch_sigma_deg",
+            self.pitch_sigma_deg,
+            0.0,
+            20.0,
+            "0–20 degrees",
+        )?;
+        self.warn.validate()?;
+        CameraModel::new(&self.camera, self.width_px, self.height_px)
+    }
+}
+
+/// Whether this frame could be analysed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FrameStatus {
+    /// Analysed.
+    Ok,
+    /// No orientation sample within 500 ms of the frame: nothing can be said about distances.
+    NoPose,
+}
+
+/// The camera's attitude at the frame's time.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PoseSummary {
+    /// Optical axis below the horizontal (degrees).
+    pub pitch_deg: f64,
+    /// Rotation about the optical axis (degrees, positive when the image's right edge points down).
+    pub roll_deg: f64,
+    /// Row of the horizon at the image's centre column (pixels), if the horizon crosses it.
+    pub horizon_row: Option<f64>,
+}
+
+/// What the engine found in one frame. Reused from frame to frame.
+#[derive(Debug, Clone)]
+pub struct FrameReport {
+    /// The frame's time (ms).
+    pub t_ms: f64,
+    /// Whether it could be analysed.
+    pub status: FrameStatus,
+    /// False while the camera runs on the default focal length.
+    pub camera_calibrated: bool,
+    /// The pose used, if any.
+    pub pose: Option<PoseSummary>,
+    /// Obstacles, nearest first.
+    pub obstacles: Vec<Obstacle>,
+    has_warning: bool,
+    warning_slot: Warning,
+}
+
+impl FrameReport {
+    /// The warning to give now, if any.
+    #[must_use]
+    pub fn warning(&self) -> Option<&Warning> {
+        self.has_warning.then_some(&self.warning_slot)
+    }
+}
+
+impl Serialize for FrameReport {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        #[derive(Serialize)]
+        struct View<'a> {
+            t_ms: f64,
+            status: FrameStatus,
+            camera_calibrated: bool,
+            pose: Option<PoseSummary>,
+            obstacles: &'a [Obstacle],
+            warning: Option<&'a Warning>,
+        }
+        View {
+            t_ms: self.t_ms,
+            status: self.status,
+            camera_calibrated: self.camera_calibrated,
+            pose: self.pose,
+            obstacles: &self.obstacles,
+            warning: self.warning(),
+        }
+        .serialize(serializer)
+    }
+}
+
+/// The engine. One per camera stream; all its memory is allocated by [`Engine::new`].
+#[derive(Debug, Clone)]
+pub struct Engine {
+    config: EngineConfig,
+    camera: CameraModel,
+    noise: TiltNoise,
+    poses: PoseTrack,
+    input: Vec<u8>,
+    detector: GroundPlaneDetector,
+    policy: WarnPolicy,
+    report: FrameReport,
+}
+
+impl Engine {
+    /// An engine for `config`.
+    ///
+    /// # Errors
+    /// [`SightlineError::InvalidConfig`] naming the first invalid field.
+    pub fn new(config: EngineConfig) -> Result<Self, SightlineError> {
+        let camera = config.validate()?;
+        let (w, h) = (config.width_px as usize, config.height_px as usize);
+        Ok(Self {
+            noise: TiltNoise {
+                pitch_sigma_rad: config.pitch_sigma_deg.to_radians(),
+                height_sigma_m: config.camera_height_sigma_m,
+                row_sigma_px: FOOT_ROW_SIGMA_PX,
+            },
+            poses: PoseTrack::default(),
+            input: vec![0; w * h * 4],
+            detector: GroundPlaneDetector::new(w, h, GroundParams::default()),
+            policy: WarnPolicy::new(config.warn, EN)?,
+            report: FrameReport {
+                t_ms: 0.0,
+                status: FrameStatus::NoPose,
+                camera_calibrated: camera.calibrated,
+                pose: None,
+                obstacles: Vec::with_capacity(MAX_OBSTACLES),
+                has_warning: false,
+                warning_slot: Warning::default(),
+            },
+            camera,
+            config,
+        })
+    }
+
+    /// The configuration the engine runs with.
+    #[must_use]
+    pub fn config(&self) -> &EngineConfig {
+        &self.config
+    }
+
+    /// The camera at the working resolution.
+    #[must_use]
+    pub fn camera(&self) -> &CameraModel {
+        &self.camera
+    }
+
+    /// The input frame buffer, RGBA, `width × height × 4` bytes: write the next frame here.
+    pub fn input_rgba_mut(&mut self) -> &mut [u8] {
+        &mut self.input
+    }
+
+    /// Copies a frame into the input buffer.
+    ///
+    /// # Errors
+    /// [`SightlineError::FrameSizeMismatch`] unless `rgba` is `width × height × 4` bytes.
+    pub fn set_input_rgba(&mut self, rgba: &[u8]) -> Result<(), SightlineError> {
+        check_len(rgba.len(), self.input.len())?;
+        self.input.copy_from_slice(rgba);
+        Ok(())
+    }
+
+    /// Adds an orientation sample; null, invalid and out-of-order samples are ignored.
+    pub fn push_orientation(&mut self, sample: &OrientationSample) -> SampleOutcome {
+        self.poses.push(sample)
+    }
+
+    /// Analyses the frame in the input buffer, taken at `t_ms`.
+    ///
+    /// # Errors
+    /// [`SightlineError::InvalidTime`] when `t_ms` is not finite.
+    pub fn process_frame(&mut self, t_ms: f64) -> Result<&FrameReport, SightlineError> {
+        if !t_ms.is_finite() {
+            return Err(SightlineError::InvalidTime { t_ms });
+        }
+        let report = &mut self.report;
+        report.t_ms = t_ms;
+        report.obstacles.clear();
+        report.has_warning = false;
+        let Some(pose) = self.poses.pose_at(t_ms) else {
+            report.status = FrameStatus::NoPose;
+            report.pose = None;
+            return Ok(&self.report);
+        };
+        report.status = FrameStatus::Ok;
+        report.pose = Some(PoseSummary {
+            pitch_deg: pose.pitch_rad().to_degrees(),
+            roll_deg: pose.roll_rad().to_degrees(),
+            horizon_row: pose
+                .horizon_row(&self.camera, self.camera.cx_px)
+                .filter(|r| r.is_finite()),
+        });
+        let scene = Scene {
+            camera: &self.camera,
+            pose: &pose,
+            camera_height_m: self.config.camera_height_m,
+            noise: &self.noise,
+        };
+        self.detector
+            .detect(&self.input, &scene, &mut report.obstacles)?;
+        report.has_warning =
+            self.policy
+                .decide(t_ms, report.obstacles.first(), &mut report.warning_slot);
+        Ok(&self.report)
+    }
+}

@@ -1,0 +1,420 @@
+//! Warning policy: from the obstacles of a frame to at most one warning, and its words.
+//!
+//! Rules, in order:
+//! 1. Only the nearest obstacle within the warning distance is worth a warning.
+//! 2. The first one is said at once.
+//! 3. Within the repeat interval after a warning, another is said only when something is closer:
+//!    a higher urgency, or a spoken distance at least one step (0.5 m) shorter, and then only
+//!    [`MIN_INTERRUPT_GAP_MS`] after the last; it interrupts whatever is being said.
+//! 4. After the repeat interval, the current nearest obstacle is said again.
+//!
+//! The engine never says "clear": with no pose, or nothing detected, it stays silent.
+
+use std::fmt::Write as _;
+
+use serde::{Deserialize, Serialize};
+
+use crate::detect::Obstacle;
+use crate::error::{check_range, SightlineError};
+use crate::methods::Method;
+
+/// Shortest time between two warnings even when the second is closer (ms): long enough for the
+/// first phrase to be heard.
+pub const MIN_INTERRUPT_GAP_MS: f64 = 1500.0;
+/// Half-width of the "ahead" sector (degrees).
+pub const AHEAD_HALF_WIDTH_DEG: f64 = 10.0;
+
+/// What the user set about warnings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct WarnSettings {
+    /// Obstacles nearer than this are warned of (metres, 0.5–8).
+    pub warn_distance_m: f64,
+    /// Obstacles nearer than this are urgent (metres, 0.3–8, below `warn_distance_m`).
+    pub close_distance_m: f64,
+    /// An identical warning is not repeated sooner than this (milliseconds, 1000–60000).
+    pub repeat_interval_ms: f64,
+}
+
+impl Default for WarnSettings {
+    fn default() -> Self {
+        Self {
+            warn_distance_m: 2.5,
+            close_distance_m: 1.0,
+            repeat_interval_ms: 4000.0,
+        }
+    }
+}
+
+impl WarnSettings {
+    /// Checks the ranges.
+    ///
+    /// # Errors
+    /// [`SightlineError::InvalidConfig`] naming the first bad field.
+    pub fn validate(&self) -> Result<(), SightlineError> {
+        check_range(
+            "warn.warn_distance_m",
+            self.warn_distance_m,
+            0.5,
+            8.0,
+            "0.5–8 metres",
+        )?;
+        check_range(
+            "warn.close_distance_m",
+            self.close_distance_m,
+            0.3,
+            self.warn_distance_m,
+            "0.3 m up to the warning distance",
+        )?;
+        check_range(
+            "warn.repeat_interval_ms",
+            self.repeat_interval_ms,
+            1000.0,
+            60_000.0,
+            "1000–60000 ms",
+        )?;
+        Ok(())
+    }
+}
+
+/// Where the obstacle is, in words.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Direction {
+    /// More than [`AHEAD_HALF_WIDTH_DEG`] to the left.
+    Left,
+    /// Within [`AHEAD_HALF_WIDTH_DEG`] of straight ahead.
+    Ahead,
+    /// More than [`AHEAD_HALF_WIDTH_DEG`] to the right.
+    Right,
+}
+
+impl Direction {
+    /// The direction of a bearing (degrees, positive right).
+    #[must_use]
+    pub fn from_bearing_deg(bearing_deg: f64) -> Self {
+        if bearing_deg < -AHEAD_HALF_WIDTH_DEG {
+            Self::Left
+        } else if bearing_deg > AHEAD_HALF_WIDTH_DEG {
+            Self::Right
+        } else {
+            Self::Ahead
+        }
+    }
+}
+
+/// How urgent a warning is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Urgency {
+    /// Within the warning distance.
+    Warning,
+    /// Within the close-warning distance.
+    Close,
+}
+
+/// A warning to give now.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Warning {
+    /// The words to say, from the locale table.
+    pub phrase: String,
+    /// The obstacle's estimated distance (metres).
+    pub distance_m: f64,
+    /// The obstacle's bearing (degrees, positive right).
+    pub bearing_deg: f64,
+    /// Its direction in words.
+    pub direction: Direction,
+    /// How urgent it is.
+    pub urgency: Urgency,
+    /// The method behind the distance.
+    pub method: Method,
+    /// True when it is closer than the last warning and should cut it off.
+    pub interrupt: bool,
+}
+
+impl Default for Warning {
+    fn default() -> Self {
+        Self {
+            phrase: String::with_capacity(PHRASE_CAPACITY),
+            distance_m: 0.0,
+            bearing_deg: 0.0,
+            direction: Direction::Ahead,
+            urgency: Urgency::Warning,
+            method: Method::Tilt,
+            interrupt: false,
+        }
+    }
+}
+
+/// Bytes reserved for a phrase, so that writing one never allocates.
+const PHRASE_CAPACITY: usize = 128;
+
+/// Distances as people say them: "under 1" below 0.75 m, half metres to 5 m, whole metres beyond.
+/// Returns the spoken value in metres (0 for "under 1").
+#[must_use]
+pub fn spoken_distance_m(distance_m: f64) -> f64 {
+    if distance_m < 0.75 {
+        0.0
+    } else if distance_m < 5.25 {
+        (distance_m * 2.0).round() / 2.0
+    } else {
+        distance_m.round()
+    }
+}
+
+/// The words of one language.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Locale {
+    /// "Obstacle".
+    pub obstacle: &'static str,
+    /// "under 1 metre".
+    pub under_one_metre: &'static str,
+    /// "metre" (singular).
+    pub metre: &'static str,
+    /// "metres" (plural).
+    pub metres: &'static str,
+    /// The decimal separator.
+    pub decimal: char,
+    /// "left", "ahead", "right".
+    pub directions: [&'static str; 3],
+}
+
+/// English.
+pub const EN: Locale = Locale {
+    obstacle: "Obstacle",
+    under_one_metre: "under 1 metre",
+    metre: "metre",
+    metres: "metres",
+    decimal: '.',
+    directions: ["left", "ahead", "right"],
+};
+
+impl Locale {
+    /// Writes "Obstacle, 2.5 metres, ahead" for a spoken distance and a direction into `out`
+    /// (cleared first).
+    pub fn write_phrase(&self, out: &mut String, spoken_m: f64, direction: Direction) {
+        out.clear();
+        let dir = self.directions[direction as usize];
+        // A String never fails to take a write.
+        let _ = if spoken_m == 0.0 {
+            write!(out, "{}, {}, {dir}", self.obstacle, self.under_one_metre)
+        } else {
+            let whole = spoken_m.trunc() as u32;
+            let unit = if spoken_m == 1.0 {
+                self.metre
+            } else {
+                self.metres
+            };
+            if spoken_m.fract() == 0.0 {
+                write!(out, "{}, {whole} {unit}, {dir}", self.obstacle)
+            } else {
+                write!(
+                    out,
+                    "{}, {whole}{}5 {unit}, {dir}",
+                    self.obstacle, self.decimal
+                )
+            }
+        };
+    }
+}
+
+/// What was last said.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Said {
+    t_ms: f64,
+    spoken_m: f64,
+    urgency: Urgency,
+}
+
+/// The warning policy's state: what was last said and when.
+#[derive(Debug, Clone)]
+pub struct WarnPolicy {
+    settings: WarnSettings,
+    locale: Locale,
+    last: Option<Said>,
+}
+
+impl WarnPolicy {
+    /// A policy with validated settings.
+    ///
+    /// # Errors
+    /// [`SightlineError::InvalidConfig`] for settings out of range.
+    pub fn new(settings: WarnSettings, locale: Locale) -> Result<Self, SightlineError> {
+        settings.validate()?;
+        Ok(Self {
+            settings,
+            locale,
+            last: None,
+        })
+    }
+
+    /// Decides whether to warn at `t_ms` about the `nearest` obstacle; when it does, fills `out`
+    /// and returns true.
+    pub fn decide(&mut self, t_ms: f64, nearest: Option<&Obstacle>, out: &mut Warning) -> bool {
+        let Some(obstacle) =
+            nearest.filter(|o| o.estimate.distance_m <= self.settings.warn_distance_m)
+        else {
+            return false;
+        };
+        let distance = obstacle.estimate.distance_m;
+        let spoken = spoken_distance_m(distance);
+        let urgency = if distance <= self.settings.close_distance_m {
+            Urgency::Close
+        } else {
+            Urgency::Warning
+        };
+        let interrupt = match self.last {
+            None => false,
+            Some(last) => {
+                let elapsed = t_ms - last.t_ms;
+                let closer = urgency > last.urgency || spoken <= last.spoken_m - 0.5;
+                if elapsed >= self.settings.repeat_interval_ms || elapsed < 0.0 {
+                    false
+                } else if closer && elapsed >= MIN_INTERRUPT_GAP_MS {
+                    true
+                } else {
+                    return false;
+                }
+            }
+        };
+        let direction = Direction::from_bearing_deg(obstacle.bearing_deg);
+        self.locale.write_phrase(&mut out.phrase, spoken, direction);
+        out.distance_m = distance;
+        out.bearing_deg = obstacle.bearing_deg;
+        out.direction = direction;
+        out.urgency = urgency;
+        out.method = obstacle.estimate.method;
+        out.interrupt = interrupt;
+        self.last = Some(Said {
+            t_ms,
+            spoken_m: spoken,
+            urgency,
+        });
+        true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::methods::Estimate;
+
+    fn obstacle(distance_m: f64, bearing_deg: f64) -> Obstacle {
+        Obstacle {
+            estimate: Estimate {
+                distance_m,
+                sigma_m: 0.1,
+                method: Method::Tilt,
+            },
+            bearing_deg,
+            box_px: [0.0; 4],
+        }
+    }
+
+    fn said(policy: &mut WarnPolicy, t_ms: f64, o: Option<Obstacle>) -> Option<(String, bool)> {
+        let mut w = Warning::default();
+        policy
+            .decide(t_ms, o.as_ref(), &mut w)
+            .then(|| (w.phrase.clone(), w.interrupt))
+    }
+
+    fn policy() -> WarnPolicy {
+        WarnPolicy::new(WarnSettings::default(), EN).unwrap()
+    }
+
+    #[test]
+    fn phrases() {
+        let mut s = String::new();
+        EN.write_phrase(&mut s, 2.5, Direction::Ahead);
+        assert_eq!(s, "Obstacle, 2.5 metres, ahead");
+        EN.write_phrase(&mut s, 1.0, Direction::Left);
+        assert_eq!(s, "Obstacle, 1 metre, left");
+        EN.write_phrase(&mut s, 0.0, Direction::Right);
+        assert_eq!(s, "Obstacle, under 1 metre, right");
+        EN.write_phrase(&mut s, 7.0, Direction::Ahead);
+        assert_eq!(s, "Obstacle, 7 metres, ahead");
+        assert_eq!(spoken_distance_m(2.26), 2.5);
+        assert_eq!(spoken_distance_m(2.24), 2.0);
+        assert_eq!(spoken_distance_m(0.7), 0.0);
+        assert_eq!(spoken_distance_m(6.4), 6.0);
+    }
+
+    #[test]
+    fn directions_from_bearing() {
+        assert_eq!(Direction::from_bearing_deg(-14.0), Direction::Left);
+        assert_eq!(Direction::from_bearing_deg(3.0), Direction::Ahead);
+        assert_eq!(Direction::from_bearing_deg(25.0), Direction::Right);
+    }
+
+    #[test]
+    fn far_obstacles_and_nothing_are_silent() {
+        let mut p = policy();
+        assert_eq!(said(&mut p, 0.0, None), None);
+        assert_eq!(said(&mut p, 0.0, Some(obstacle(3.0, 0.0))), None);
+    }
+
+    #[test]
+    fn identical_warning_waits_for_the_repeat_interval() {
+        let mut p = policy();
+        assert_eq!(
+            said(&mut p, 0.0, Some(obstacle(2.0, 0.0))),
+            Some(("Obstacle, 2 metres, ahead".into(), false))
+        );
+        for t in [100.0, 1000.0, 2000.0, 3999.0] {
+            assert_eq!(said(&mut p, t, Some(obstacle(2.05, 0.0))), None, "{t}");
+        }
+        // Jitter across a rounding boundary is not "closer" and not a new warning.
+        assert_eq!(said(&mut p, 3000.0, Some(obstacle(2.3, 0.0))), None);
+        // Another direction at the same distance waits too: at most one every few seconds.
+        assert_eq!(said(&mut p, 3000.0, Some(obstacle(2.0, 30.0))), None);
+        assert_eq!(
+            said(&mut p, 4000.0, Some(obstacle(2.0, 0.0))),
+            Some(("Obstacle, 2 metres, ahead".into(), false))
+        );
+    }
+
+    #[test]
+    fn closer_interrupts_but_not_too_soon() {
+        let mut p = policy();
+        assert!(said(&mut p, 0.0, Some(obstacle(2.5, 0.0))).is_some());
+        assert_eq!(
+            said(&mut p, 1000.0, Some(obstacle(2.0, 0.0))),
+            None,
+            "too soon after the last"
+        );
+        assert_eq!(
+            said(&mut p, 1500.0, Some(obstacle(2.0, 0.0))),
+            Some(("Obstacle, 2 metres, ahead".into(), true))
+        );
+        // Close urgency: within 1 m.
+        let mut w = Warning::default();
+        assert!(p.decide(3100.0, Some(&obstacle(0.9, -20.0)), &mut w));
+        assert_eq!(
+            (w.phrase.as_str(), w.urgency, w.interrupt),
+            ("Obstacle, 1 metre, left", Urgency::Close, true)
+        );
+    }
+
+    #[test]
+    fn settings_are_validated() {
+        let bad = |s: WarnSettings| WarnPolicy::new(s, EN).is_err();
+        let d = WarnSettings::default();
+        assert!(bad(WarnSettings {
+            warn_distance_m: f64::NAN,
+            ..d
+        }));
+        assert!(bad(WarnSettings {
+            warn_distance_m: 9.0,
+            ..d
+        }));
+        assert!(bad(WarnSettings {
+            close_distance_m: 3.0,
+            ..d
+        }));
+        assert!(bad(WarnSettings {
+            repeat_interval_ms: 10.0,
+            ..d
+        }));
+        assert!(!bad(d));
+    }
+}
