@@ -14,7 +14,10 @@ pub mod methods;
 pub mod pose;
 
 pub use error::SightlineError;
+/// The vector and quaternion types of the public API (poses, rays).
+pub use glam;
 pub mod detect;
 pub mod engine;
+pub mod record;
 pub mod vision;
 pub mod warn;

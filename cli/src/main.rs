@@ -1,1 +1,29 @@
-fn main() {}
+//! `sightline`: the command-line tool. Every subcommand prints one JSON document on stdout,
+//! human-readable text on stderr, and exits non-zero with a one-line reason on bad input
+//! (the contract in DESIGN.md).
+
+mod replay;
+
+use std::process::ExitCode;
+
+const USAGE: &str =
+    "usage: sightline replay RECORDING   (a recording directory or its recording.json)";
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let result = match args.first().map(String::as_str) {
+        Some("replay") => replay::run(&args[1..]),
+        Some("--help" | "-h") | None => Err(USAGE.to_string()),
+        Some(other) => Err(format!("unknown command {other:?}; {USAGE}")),
+    };
+    match result {
+        Ok(json) => {
+            println!("{json}");
+            ExitCode::SUCCESS
+        }
+        Err(reason) => {
+            eprintln!("sightline: {reason}");
+            ExitCode::FAILURE
+        }
+    }
+}

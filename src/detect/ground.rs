@@ -5,7 +5,8 @@
 //! 1. Luma and chroma planes of the frame, blurred 5×5 to calm floor texture and sensor noise.
 //! 2. A floor model: histograms of luma and chroma over a reference band at the bottom of the
 //!    frame (where a walker's next steps are), blended over frames and never fed pixels that lie
-//!    above an obstacle's foot in the previous frame.
+//!    above, or within a margin below, an obstacle's foot in the previous frame (so an obstacle
+//!    walked towards is never learnt as floor when it reaches the band).
 //! 3. Per column, from the bottom up to the horizon: the first run of at least `min_run_rows`
 //!    non-floor pixels; its lowest row is the foot point, moved to the strongest vertical luma
 //!    step within ±2 rows (the edge the run starts at).
@@ -43,6 +44,12 @@ pub struct GroundParams {
     pub floor_share: f64,
     /// Weight of the current frame in the floor model (0–1).
     pub model_update: f64,
+    /// Rows below last frame's foot point that are still kept out of the floor model, as a
+    /// fraction of the height: how far a foot point may move down between two frames (and, as a
+    /// fraction of the width, how far an obstacle may widen).
+    pub foot_margin: f64,
+    /// Weight, relative to a floor-like pixel, of a reference pixel the model does not call floor.
+    pub unfamiliar_weight: f64,
     /// Relative distance step between neighbouring columns that splits two obstacles.
     pub split_ratio: f64,
     /// Farthest foot point considered (metres).
@@ -57,6 +64,8 @@ impl Default for GroundParams {
             min_width: 0.03,
             floor_share: 0.01,
             model_update: 0.3,
+            foot_margin: 0.08,
+            unfamiliar_weight: 0.05,
             split_ratio: 0.15,
             max_distance_m: 15.0,
         }
@@ -110,9 +119,17 @@ impl FloorModel {
         self.frame_chroma.fill(0.0);
     }
 
-    fn add(&mut self, y: u8, cb: u8, cr: u8) {
-        self.frame_luma[usize::from(y >> 3)] += 1.0;
-        self.frame_chroma[chroma_bin(cb, cr)] += 1.0;
+    /// Adds one reference pixel. Once the model is ready, pixels it does not call floor count
+    /// only `unfamiliar_weight`: the model adapts to a new floor slowly and is hard to teach an
+    /// obstacle.
+    fn add(&mut self, y: u8, cb: u8, cr: u8, unfamiliar_weight: f64) {
+        let weight = if !self.ready || self.is_floor(y, cb, cr) {
+            1.0
+        } else {
+            unfamiliar_weight
+        };
+        self.frame_luma[usize::from(y >> 3)] += weight;
+        self.frame_chroma[chroma_bin(cb, cr)] += weight;
     }
 
     /// Blends the frame's histograms (normalised) into the model and derives the floor bins.
@@ -228,19 +245,27 @@ impl GroundPlaneDetector {
         Ok(())
     }
 
-    /// Step 2: feeds the reference band (below the horizon and below last frame's feet) to the model.
+    /// Step 2: feeds the reference band to the model: rows below the horizon, and below the
+    /// lowest foot point of last frame near the column (obstacles widen as they come closer)
+    /// by more than the margin.
     fn learn_floor(&mut self, horizons: &Horizons) {
         let [y, cb, cr] = &self.smooth;
         let (w, h) = (y.width(), y.height());
         let band = ((h as f64 * self.params.reference_band).ceil() as usize).clamp(1, h);
+        let margin = (h as f64 * self.params.foot_margin).ceil() as usize;
+        let reach = (w as f64 * self.params.foot_margin).ceil() as usize;
         self.model.clear_frame();
         for x in 0..w {
-            let floor_from = horizons
-                .first_floor_row(x)
-                .max(self.previous_foot[x].map_or(0, |f| f + 1));
+            let near = &self.previous_foot[x.saturating_sub(reach)..(x + reach + 1).min(w)];
+            let below_foot = near.iter().flatten().max().map_or(0, |f| f + 1 + margin);
+            let floor_from = horizons.first_floor_row(x).max(below_foot);
             for row in (h - band).max(floor_from)..h {
-                self.model
-                    .add(y.get(x, row), cb.get(x, row), cr.get(x, row));
+                self.model.add(
+                    y.get(x, row),
+                    cb.get(x, row),
+                    cr.get(x, row),
+                    self.params.unfamiliar_weight,
+                );
             }
         }
         self.model

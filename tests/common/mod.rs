@@ -4,8 +4,8 @@
 
 #![allow(dead_code, reason = "each test binary uses part of the helpers")]
 
-use glam::DVec3;
 use sightline::camera::CameraModel;
+use sightline::glam::DVec3;
 use sightline::pose::Pose;
 
 /// An axis-aligned box standing on the floor (world metres: x east/right, y north/ahead, z up).

@@ -1,0 +1,89 @@
+//! `sightline replay RECORDING`: runs a recording through the engine and prints the warnings.
+
+use std::error::Error;
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+use sightline::record::{replay, FrameEntry, Recording};
+use sightline::warn::Urgency;
+
+/// One warning in the output, as the contract names its fields.
+#[derive(Serialize)]
+struct WarningOut {
+    t_ms: f64,
+    phrase: String,
+    distance_m: f64,
+    bearing_deg: f64,
+    urgency: Urgency,
+    method: &'static str,
+}
+
+#[derive(Serialize)]
+struct ReplayOut {
+    frames: usize,
+    warnings: Vec<WarningOut>,
+}
+
+/// Runs the subcommand on `args` (the recording's path); returns the JSON document.
+pub fn run(args: &[String]) -> Result<String, String> {
+    let [path] = args else {
+        return Err(
+            "replay takes exactly one argument: a recording directory or its recording.json".into(),
+        );
+    };
+    let (dir, manifest) = locate(Path::new(path));
+    let json = std::fs::read_to_string(&manifest)
+        .map_err(|e| format!("cannot read {}: {e}", manifest.display()))?;
+    let recording =
+        Recording::from_json(&json).map_err(|e| format!("{}: {e}", manifest.display()))?;
+    let mut warnings = Vec::new();
+    let frames = replay(
+        &recording,
+        |frame, buffer| load_png(&dir, frame, buffer),
+        |report| {
+            if let Some(w) = report.warning() {
+                eprintln!("{:>8.0} ms  {}", report.t_ms, w.phrase);
+                warnings.push(WarningOut {
+                    t_ms: report.t_ms,
+                    phrase: w.phrase.clone(),
+                    distance_m: w.distance_m,
+                    bearing_deg: w.bearing_deg,
+                    urgency: w.urgency,
+                    method: w.method.as_str(),
+                });
+            }
+        },
+    )
+    .map_err(|e| e.to_string())?;
+    serde_json::to_string(&ReplayOut { frames, warnings }).map_err(|e| e.to_string())
+}
+
+/// The recording's directory and manifest path, given either.
+fn locate(path: &Path) -> (PathBuf, PathBuf) {
+    if path.is_dir() {
+        (path.to_path_buf(), path.join("recording.json"))
+    } else {
+        (
+            path.parent().unwrap_or(Path::new(".")).to_path_buf(),
+            path.to_path_buf(),
+        )
+    }
+}
+
+/// Decodes a frame's PNG into the engine's RGBA buffer, checking its size.
+fn load_png(dir: &Path, frame: &FrameEntry, buffer: &mut [u8]) -> Result<(), Box<dyn Error>> {
+    let path = dir.join(&frame.file);
+    let image = image::open(&path)
+        .map_err(|e| format!("{}: {e}", path.display()))?
+        .into_rgba8();
+    let (w, h) = image.dimensions();
+    if image.as_raw().len() != buffer.len() {
+        return Err(format!(
+            "{}: {w}×{h} does not match the recording's frame size",
+            path.display()
+        )
+        .into());
+    }
+    buffer.copy_from_slice(image.as_raw());
+    Ok(())
+}

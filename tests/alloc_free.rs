@@ -1,0 +1,108 @@
+//! The per-frame path allocates nothing after warm-up: a counting global allocator wraps the
+//! system one, and frames after the first few must not touch it.
+#![allow(clippy::unwrap_used, reason = "integration tests fail loudly")]
+#![allow(
+    unsafe_code,
+    reason = "a GlobalAlloc wrapper is unsafe by definition; it only counts and forwards"
+)]
+
+mod common;
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use common::{BoxObstacle, Scene};
+use sightline::camera::{CameraIntrinsics, CameraModel};
+use sightline::engine::{Engine, EngineConfig};
+use sightline::pose::{OrientationSample, Pose, Reading};
+use sightline::warn::WarnSettings;
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+// SAFETY: every call is forwarded unchanged to the system allocator.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        // SAFETY: same contract as the caller's.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: same contract as the caller's.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        // SAFETY: same contract as the caller's.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn process_frame_allocates_nothing_after_warm_up() {
+    let config = EngineConfig {
+        camera: CameraIntrinsics::from_long_side_fov_deg(60.0, true).unwrap(),
+        warn: WarnSettings {
+            warn_distance_m: 6.0,
+            repeat_interval_ms: 1000.0,
+            ..WarnSettings::default()
+        },
+        ..EngineConfig::new(160, 120)
+    };
+    let camera = CameraModel::new(&config.camera, 160, 120).unwrap();
+    let pose = Pose::from_pitch_roll(20f64.to_radians(), 0.0);
+    // An approach: the box comes closer, so obstacles, warnings and interrupts all happen.
+    let frames: Vec<Vec<u8>> = [5.0, 4.0, 3.0, 2.5, 2.0, 1.5, 1.2]
+        .iter()
+        .map(|&d| {
+            let scene = Scene {
+                camera_height_m: 1.4,
+                boxes: vec![BoxObstacle::standard(0.2, d)],
+                wall_y_m: 10.0,
+            };
+            scene.render(&camera, &pose)
+        })
+        .collect();
+    let mut engine = Engine::new(config).unwrap();
+    let mut warnings = 0;
+    let run = |engine: &mut Engine, i: usize| {
+        let t = i as f64 * 400.0;
+        let sample = OrientationSample {
+            t_ms: t,
+            screen_angle_deg: 0.0,
+            reading: Reading::Euler {
+                alpha_deg: None,
+                beta_deg: Some(70.0),
+                gamma_deg: Some(0.0),
+            },
+        };
+        let _ = engine.push_orientation(&sample);
+        engine
+            .input_rgba_mut()
+            .copy_from_slice(&frames[i % frames.len()]);
+        let report = engine.process_frame(t).unwrap();
+        usize::from(report.warning().is_some())
+    };
+    for i in 0..frames.len() {
+        run(&mut engine, i);
+    }
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    for i in frames.len()..frames.len() * 6 {
+        warnings += run(&mut engine, i);
+    }
+    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    assert!(
+        warnings > 3,
+        "the measured frames must exercise the warning path ({warnings})"
+    );
+    assert_eq!(
+        after - before,
+        0,
+        "allocations during {} frames",
+        frames.len() * 5
+    );
+}
