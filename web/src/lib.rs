@@ -1,1 +1,158 @@
-//! placeholder
+//! # sightline-web: the browser edge of Sightline
+//!
+//! One opaque [`Engine`] handle over [`sightline::engine::Engine`], nothing more (STYLE.md #1, #3):
+//! configuration crosses once through serde, frames are written by JS straight into the engine's
+//! own input buffer (see [`Engine::input_ptr`]), and each call returns a small report.
+//!
+//! Every core error becomes a JS `Error` whose `name` is the core's stable error name
+//! (`FrameSizeMismatch`, `InvalidConfig`, `InvalidTime`, `InvalidRecording`) and whose message is
+//! its `Display` text, so the JS side can switch on `err.name` (STYLE.md #7). A panic is printed
+//! to the console by `console_error_panic_hook`; the JS side then treats the instance as dead.
+#![deny(missing_docs)]
+
+use std::sync::Once;
+
+use sightline::engine::{Engine as CoreEngine, EngineConfig};
+use sightline::pose::{OrientationSample, Reading, SampleOutcome};
+use sightline::SightlineError;
+use wasm_bindgen::prelude::*;
+
+/// Installs the panic hook the first time an engine is made.
+static PANIC_HOOK: Once = Once::new();
+
+/// Maps a core error to a JS `Error` with `name` = the error kind and `message` = its text.
+fn js_error(err: &SightlineError) -> JsValue {
+    named_error(err.name(), &err.to_string())
+}
+
+/// A JS `Error` with the given `name` and `message`.
+fn named_error(name: &str, message: &str) -> JsValue {
+    let error = js_sys::Error::new(message);
+    error.set_name(name);
+    error.into()
+}
+
+/// The stable snake_case name of a sample outcome (`accepted`, `ignored_null`, …).
+fn outcome_name(outcome: SampleOutcome) -> String {
+    match outcome {
+        SampleOutcome::Accepted => "accepted",
+        SampleOutcome::IgnoredNull => "ignored_null",
+        SampleOutcome::IgnoredInvalid => "ignored_invalid",
+        SampleOutcome::IgnoredOutOfOrder => "ignored_out_of_order",
+    }
+    .to_owned()
+}
+
+/// One obstacle-detection engine: owns its input frame buffer and all per-frame state.
+#[wasm_bindgen]
+pub struct Engine {
+    inner: CoreEngine,
+    /// The serializer for reports: JSON-like plain objects rather than `Map`s.
+    serializer: serde_wasm_bindgen::Serializer,
+}
+
+#[wasm_bindgen]
+impl Engine {
+    /// Makes an engine from a configuration object shaped like the core's `EngineConfig`
+    /// (`{ width_px, height_px, camera?, camera_height_m?, warn? }`).
+    ///
+    /// # Errors
+    /// A JS `Error` named `InvalidConfig` when the object does not deserialize or a value is
+    /// out of range.
+    #[wasm_bindgen(constructor)]
+    pub fn new(config: JsValue) -> Result<Engine, JsValue> {
+        PANIC_HOOK.call_once(console_error_panic_hook::set_once);
+        let config: EngineConfig = serde_wasm_bindgen::from_value(config)
+            .map_err(|err| named_error("InvalidConfig", &format!("configuration: {err}")))?;
+        let inner = CoreEngine::new(config).map_err(|err| js_error(&err))?;
+        Ok(Engine {
+            inner,
+            serializer: serde_wasm_bindgen::Serializer::json_compatible()
+                .serialize_maps_as_objects(true),
+        })
+    }
+
+    /// Address of the engine's RGBA input buffer in WASM memory (bytes). JS makes a fresh
+    /// `Uint8Array(memory.buffer, input_ptr(), input_len())` right before each write: any
+    /// allocation inside WASM may detach an older view.
+    #[must_use]
+    pub fn input_ptr(&mut self) -> usize {
+        self.inner.input_rgba_mut().as_ptr() as usize
+    }
+
+    /// Length of the input buffer (bytes): `width_px × height_px × 4`.
+    #[must_use]
+    pub fn input_len(&mut self) -> usize {
+        self.inner.input_rgba_mut().len()
+    }
+
+    /// Copies an RGBA frame into the input buffer (for callers that cannot write in place).
+    ///
+    /// # Errors
+    /// A JS `Error` named `FrameSizeMismatch` when `rgba` is not `width_px × height_px × 4` bytes.
+    pub fn set_input(&mut self, rgba: &[u8]) -> Result<(), JsValue> {
+        self.inner
+            .set_input_rgba(rgba)
+            .map_err(|err| js_error(&err))
+    }
+
+    /// Pushes a `deviceorientation` reading (degrees; `null` angles allowed) taken at `t_ms`
+    /// with the screen turned by `screen_angle_deg`. Returns what became of it: `accepted`,
+    /// `ignored_null`, `ignored_invalid` or `ignored_out_of_order`.
+    pub fn push_orientation(
+        &mut self,
+        t_ms: f64,
+        alpha: Option<f64>,
+        beta: Option<f64>,
+        gamma: Option<f64>,
+        screen_angle_deg: f64,
+    ) -> String {
+        self.push(OrientationSample {
+            t_ms,
+            screen_angle_deg,
+            reading: Reading::Euler {
+                alpha_deg: alpha,
+                beta_deg: beta,
+                gamma_deg: gamma,
+            },
+        })
+    }
+
+    /// Pushes a gravity reading (`accelerationIncludingGravity`, m/s², device frame) taken at
+    /// `t_ms`. Returns the outcome as [`Engine::push_orientation`] does.
+    pub fn push_gravity(
+        &mut self,
+        t_ms: f64,
+        x: f64,
+        y: f64,
+        z: f64,
+        screen_angle_deg: f64,
+    ) -> String {
+        self.push(OrientationSample {
+            t_ms,
+            screen_angle_deg,
+            reading: Reading::Gravity { x, y, z },
+        })
+    }
+
+    /// Processes the frame in the input buffer, taken at `t_ms`, and returns the report as a
+    /// plain object (`{ t_ms, status, camera_calibrated, pose, obstacles, warning }`).
+    ///
+    /// # Errors
+    /// A JS `Error` named `InvalidTime` for a timestamp that is not finite.
+    pub fn process_frame(&mut self, t_ms: f64) -> Result<JsValue, JsValue> {
+        let report = self
+            .inner
+            .process_frame(t_ms)
+            .map_err(|err| js_error(&err))?;
+        serde::Serialize::serialize(report, &self.serializer)
+            .map_err(|err| named_error("SerializeError", &err.to_string()))
+    }
+}
+
+impl Engine {
+    /// Pushes one sample into the core and names the outcome.
+    fn push(&mut self, sample: OrientationSample) -> String {
+        outcome_name(self.inner.push_orientation(&sample))
+    }
+}

@@ -1,0 +1,86 @@
+/**
+ * The engine's Web Worker: frames and orientation samples in, reports out, off the main thread.
+ *
+ * Messages in:
+ * - `{type: 'init', config}` → `{type: 'ready', accepts: 'bitmap' | 'pixels'}`
+ * - `{type: 'sample', sample}` (the core's `OrientationSample` JSON)
+ * - `{type: 'frame', t_ms, bitmap}` (an `ImageBitmap` or `VideoFrame`, transferred) or
+ *   `{type: 'frame', t_ms, pixels}` (an RGBA `ArrayBuffer` of the working size, transferred)
+ *   → `{type: 'report', report}`
+ *
+ * Any error → `{type: 'error', name, message}`; after one the engine is dead and the page
+ * makes a new worker.
+ */
+import { loadWasm, EngineHandle } from './engine.js';
+
+/** The engine, once `init` has run. */
+let engine = null;
+/** The working-size canvas every frame is drawn to, when OffscreenCanvas 2D is available. */
+let context = null;
+
+/** Makes the drawing surface, or null where OffscreenCanvas 2D is missing (older Safari). */
+function makeContext(width, height) {
+  try {
+    const canvas = new OffscreenCanvas(width, height);
+    return canvas.getContext('2d', { willReadFrequently: true, alpha: false });
+  } catch {
+    return null;
+  }
+}
+
+/** Draws a transferred frame at the working size and returns its RGBA pixels. */
+function pixelsOfBitmap(bitmap) {
+  try {
+    context.drawImage(bitmap, 0, 0, engine.width, engine.height);
+  } finally {
+    bitmap.close();
+  }
+  return context.getImageData(0, 0, engine.width, engine.height).data;
+}
+
+/** Handles one message; returns the reply, if any. */
+async function handle(message) {
+  switch (message.type) {
+    case 'init': {
+      await loadWasm();
+      engine?.free();
+      engine = new EngineHandle(message.config);
+      context = makeContext(engine.width, engine.height);
+      return { type: 'ready', accepts: context ? 'bitmap' : 'pixels' };
+    }
+    case 'frame': {
+      if (!engine) throw new Error('frame before init');
+      const rgba = message.bitmap ? pixelsOfBitmap(message.bitmap) : new Uint8Array(message.pixels);
+      engine.writeRgba(rgba);
+      return { type: 'report', report: engine.processFrame(message.t_ms) };
+    }
+    default:
+      throw new Error(`unknown message ${message.type}`);
+  }
+}
+
+/** `init` and frames are handled strictly in order, one at a time. */
+let queue = Promise.resolve();
+
+self.onmessage = (event) => {
+  const message = event.data;
+  if (message.type === 'sample') {
+    // Samples are cheap and frequent: handled at once, outside the queue (a sample newer than a
+    // queued frame only helps its interpolation). Before `init` has finished they are dropped.
+    try {
+      if (engine) engine.pushSample(message.sample);
+    } catch (error) {
+      engine = null;
+      self.postMessage({ type: 'error', name: error?.name ?? 'Error', message: String(error?.message ?? error) });
+    }
+    return;
+  }
+  queue = queue
+    .then(() => handle(message))
+    .then((reply) => reply && self.postMessage(reply))
+    .catch((error) => {
+      message.bitmap?.close?.();
+      engine = null; // the instance is dead after any exception
+      self.postMessage({ type: 'error', name: error?.name ?? 'Error', message: String(error?.message ?? error) });
+    });
+};
