@@ -10,6 +10,7 @@
 
 pub mod camera;
 pub mod error;
+pub mod fuse;
 pub mod methods;
 pub mod pose;
 

@@ -17,6 +17,16 @@ pub enum Method {
     Rule57,
     /// Pinhole known width or height: `D = W·f/w` (seed 001).
     Pinhole,
+    /// Stereo disparity: `D = B·f/d` (seeds 000, 003).
+    Stereo,
+    /// DisNet: a small network from box shape and class size to distance (seed 002 §3.5).
+    Disnet,
+    /// Optical: the camera's focus distance (seed 002 §3.1).
+    Optical,
+    /// AR anchor: camera-to-anchor distance from WebXR poses (seed 002 §3.3).
+    Anchor,
+    /// Inverse-variance fusion of the methods that applied.
+    Fused,
 }
 
 impl Method {
@@ -27,6 +37,11 @@ impl Method {
             Self::Tilt => "tilt",
             Self::Rule57 => "rule57",
             Self::Pinhole => "pinhole",
+            Self::Stereo => "stereo",
+            Self::Disnet => "disnet",
+            Self::Optical => "optical",
+            Self::Anchor => "anchor",
+            Self::Fused => "fused",
         }
     }
 }
@@ -56,6 +71,10 @@ pub enum NotApplicable {
     NoKnownSize,
     /// A zero, negative or non-finite size, extent or angle was given.
     InvalidInput,
+    /// This device or browser does not provide what the method needs (focus distance, WebXR).
+    Unsupported,
+    /// No reliable correspondence (stereo) or reading was found.
+    NoMatch,
 }
 
 /// A method's answer: an estimate, or the reason there is none.
