@@ -201,7 +201,7 @@ export function renderFrame(scene, width, height, supersample = 2) {
         }
       }
       const n = s * s;
-      const k = (j * width + i) * 8;
+      const k = (j * width + i) * 4;
       out[k] = r / n;
       out[k + 1] = g / n;
       out[k + 2] = bl / n;

@@ -1,0 +1,81 @@
+/**
+ * The whole path with a fake camera: a synthetic scene rendered by the independent JS renderer
+ * is played as the camera (`.y4m`), the orientation comes from CDP, and the test listens to
+ * what the page says. Two scenes: a box 2 m ahead, and a box 4 m away on the left.
+ */
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import {
+  requireBuild, serveRoot, launch, spiedContext, spoken, reports, holdOrientation, waitFor,
+  parseWarning, directionOf, writeClip, boxAt,
+} from './helpers.mjs';
+
+const CAMERA = { height_m: 1.4, pitch_deg: 35, hfov_deg: 65 };
+const QUERY = `?height=${CAMERA.height_m}&hfov=${CAMERA.hfov_deg}&warn=5`;
+
+let server;
+before(async () => {
+  requireBuild();
+  server = await serveRoot();
+});
+after(() => server?.close());
+
+/**
+ * Plays `scene` as the camera and returns what was said (all phrases, warnings parsed) within
+ * `listenMs` of the first report, plus the last reports for diagnosis.
+ */
+async function listen(name, scene, listenMs = 9000) {
+  const { path, truth } = writeClip(name, scene);
+  const browser = await launch({ clip: path });
+  try {
+    const context = await spiedContext(browser, { serviceWorkers: 'block' });
+    const page = await context.newPage();
+    const errors = [];
+    page.on('pageerror', (error) => errors.push(String(error)));
+    page.on('console', (message) => message.type() === 'error' && errors.push(message.text()));
+    await page.goto(server.url + QUERY);
+    const release = await holdOrientation(page, { beta: 90 - CAMERA.pitch_deg });
+    await page.click('#start');
+    const first = await waitFor(async () => (await reports(page)).length > 0, 10000);
+    assert.ok(first, `no report within 10 s; said: ${JSON.stringify(await spoken(page))}; errors: ${errors.join(' | ')}`);
+    await page.waitForTimeout(listenMs);
+    const said = await spoken(page);
+    const all = await reports(page);
+    const last = all.slice(-3);
+    const estimates = all.filter((r) => r.warning).map((r) => r.warning);
+    await release();
+    await context.close();
+    return { truth, said, warnings: said.map(parseWarning).filter(Boolean), estimates, last, errors };
+  } finally {
+    await browser.close();
+  }
+}
+
+/** Asserts one spoken warning is within 10 % of the truth with the right direction. */
+function assertHeard(name, { truth, said, warnings, estimates, last, errors }) {
+  const direction = directionOf(truth.bearing_deg);
+  console.log(`[${name}] truth: ${truth.distance_m.toFixed(2)} m, bearing ${truth.bearing_deg.toFixed(1)}° (${direction})`);
+  for (const text of said) console.log(`[${name}] spoken: "${text}"`);
+  for (const w of estimates) {
+    console.log(`[${name}] engine warning: ${w.distance_m.toFixed(3)} m, bearing ${w.bearing_deg.toFixed(1)}°, ${w.urgency}, ${w.method}`);
+  }
+  const good = warnings.find(
+    (w) => Math.abs(w.distance_m - truth.distance_m) <= 0.1 * truth.distance_m && w.direction === direction,
+  );
+  assert.ok(
+    good,
+    `[${name}] no spoken warning within 10 % of ${truth.distance_m.toFixed(2)} m, ${direction}.\n` +
+      `spoken: ${JSON.stringify(said)}\nlast reports: ${JSON.stringify(last)}\npage errors: ${errors.join(' | ')}`,
+  );
+  console.log(`[${name}] OK: "${good.distance_m} metres, ${good.direction}" vs truth ${truth.distance_m.toFixed(2)} m ${direction}`);
+}
+
+test('a box 2 m ahead is announced at 2 m (±10 %), "ahead"', async () => {
+  const scene = { camera: CAMERA, box: boxAt(2.0, 0), wall_y_m: 10 };
+  assertHeard('2 m ahead', await listen('box-2m-ahead', scene));
+});
+
+test('a box 4 m away on the left is announced at 4 m (±10 %), "left"', async () => {
+  const scene = { camera: CAMERA, box: boxAt(4.0, -14), wall_y_m: 10 };
+  assertHeard('4 m left', await listen('box-4m-left', scene));
+});
