@@ -24,7 +24,7 @@ after(() => server?.close());
  * Plays `scene` as the camera and returns what was said (all phrases, warnings parsed) within
  * `listenMs` of the first report, plus the last reports for diagnosis.
  */
-async function listen(name, scene, listenMs = 9000) {
+async function listen(name, scene, listenMs = 9000, query = QUERY) {
   const { path, truth } = writeClip(name, scene);
   const browser = await launch({ clip: path });
   try {
@@ -33,7 +33,7 @@ async function listen(name, scene, listenMs = 9000) {
     const errors = [];
     page.on('pageerror', (error) => errors.push(String(error)));
     page.on('console', (message) => message.type() === 'error' && errors.push(message.text()));
-    await page.goto(server.url + QUERY);
+    await page.goto(server.url + query);
     const release = await holdOrientation(page, { beta: 90 - CAMERA.pitch_deg });
     await page.click('#start');
     const first = await waitFor(async () => (await reports(page)).length > 0, 10000);
@@ -78,4 +78,12 @@ test('a box 2 m ahead is announced at 2 m (±10 %), "ahead"', async () => {
 test('a box 4 m away on the left is announced at 4 m (±10 %), "left"', async () => {
   const scene = { camera: CAMERA, box: boxAt(4.0, -14), wall_y_m: 10 };
   assertHeard('4 m left', await listen('box-4m-left', scene));
+});
+
+test('with the default camera model the page says once that distances are uncalibrated', async () => {
+  const scene = { camera: CAMERA, box: boxAt(2.0, 0), wall_y_m: 10 };
+  const { said } = await listen('box-2m-default-camera', scene, 5000, '?height=1.4');
+  for (const text of said) console.log(`[default camera] spoken: "${text}"`);
+  const notes = said.filter((text) => text === 'Distances use a default camera setting; calibrate for accuracy.');
+  assert.equal(notes.length, 1, `said: ${JSON.stringify(said)}`);
 });

@@ -43,7 +43,8 @@ fn get(object: &JsValue, key: &str) -> JsValue {
 
 /// Every key of a plain object, sorted.
 fn keys(object: &JsValue) -> Vec<String> {
-    let mut keys: Vec<String> = Object::keys(object.unchecked_ref())
+    let object: &Object = object.unchecked_ref();
+    let mut keys: Vec<String> = Object::keys(object)
         .iter()
         .filter_map(|k| k.as_string())
         .collect();
@@ -149,7 +150,7 @@ fn non_finite_angles_are_ignored_and_never_reach_the_report() {
         "ignored_invalid"
     );
     assert_eq!(
-        engine.push_orientation(11.0, nan, 70.0, 0.0, 0.0),
+        engine.push_orientation(11.0, Some(nan), Some(70.0), Some(0.0), 0.0),
         "ignored_invalid"
     );
     assert_eq!(
