@@ -8,6 +8,7 @@
 //! Units: metres, pixels, milliseconds; degrees at the boundary and radians inside, as names say.
 #![deny(missing_docs)]
 
+pub mod calibrate;
 pub mod camera;
 pub mod error;
 pub mod fuse;

@@ -1,0 +1,1 @@
+//! Chessboard intrinsics (placeholder).
