@@ -14,6 +14,7 @@ pub mod error;
 pub mod fuse;
 pub mod methods;
 pub mod pose;
+pub mod priors;
 
 pub use error::SightlineError;
 /// The vector and quaternion types of the public API (poses, rays).

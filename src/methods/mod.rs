@@ -5,6 +5,7 @@ use serde::Serialize;
 
 pub mod pinhole;
 pub mod rule57;
+pub mod stereo;
 pub mod tilt;
 
 /// Which method produced an estimate.

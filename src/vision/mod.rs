@@ -7,6 +7,10 @@
 
 pub mod blur;
 pub mod color;
+pub mod hsv;
+pub mod moments;
+pub mod morph;
+pub mod stereo_match;
 
 use crate::error::SightlineError;
 

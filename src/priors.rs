@@ -1,0 +1,226 @@
+//! Class size priors: the real height, width and breadth of each object class with their spread,
+//! for the methods that need a known size (pinhole, Rule of 57, DisNet's `Ch, Cw, Cb`).
+//!
+//! Keys are the class labels of the data sets and the detector: KITTI's (`Car`, `Van`, `Truck`,
+//! `Pedestrian`, `Person_sitting`, `Cyclist`, `Tram`) and the 23 classes of MediaPipe's
+//! OpenImages-v4 SSD (`Person`, `Bicycle`, `Chair`, `Table`, `Dog`, …), plus the exit sign of
+//! `exit_sign_iphone8/`. Look-ups ignore case and treat `_`, `-` and spaces alike.
+//!
+//! Axes: **height** is vertical; **width** is the object's side-to-side extent as usually seen
+//! (a car's or a person's shoulder width, a sign's long side); **breadth** is its front-to-back
+//! extent (a car's length). Sources: the KITTI classes are the means and spreads of the KITTI
+//! object training labels (h, w, l), the values 3D-box papers use as class priors; the person is
+//! seed 002's 175 × 55 × 30 cm with the 1.70 ± 0.10 m height of issue 4; furniture follows the
+//! usual standards (a table top at 0.72–0.76 m); the rest are typical sizes with a generous spread.
+
+use serde::{Deserialize, Serialize};
+
+/// One class's real size (metres) with one standard deviation of each side (metres).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SizePrior {
+    /// Mean height (metres).
+    pub height_m: f64,
+    /// SD of the height over the class (metres).
+    pub height_sigma_m: f64,
+    /// Mean width, side to side (metres).
+    pub width_m: f64,
+    /// SD of the width (metres).
+    pub width_sigma_m: f64,
+    /// Mean breadth, front to back (metres).
+    pub breadth_m: f64,
+    /// SD of the breadth (metres).
+    pub breadth_sigma_m: f64,
+}
+
+/// Shorthand for the table: `(height, σ), (width, σ), (breadth, σ)` in metres.
+const fn prior(h: (f64, f64), w: (f64, f64), b: (f64, f64)) -> SizePrior {
+    SizePrior {
+        height_m: h.0,
+        height_sigma_m: h.1,
+        width_m: w.0,
+        width_sigma_m: w.1,
+        breadth_m: b.0,
+        breadth_sigma_m: b.1,
+    }
+}
+
+/// The built-in table: class label → size prior (metres).
+pub const BUILT_IN: &[(&str, SizePrior)] = &[
+    // KITTI classes (object training labels: h, w, l).
+    ("Car", prior((1.53, 0.14), (1.63, 0.10), (3.88, 0.43))),
+    ("Van", prior((2.21, 0.32), (1.90, 0.14), (5.08, 0.52))),
+    ("Truck", prior((3.25, 0.46), (2.59, 0.22), (10.11, 2.82))),
+    ("Tram", prior((3.53, 0.17), (2.54, 0.12), (16.09, 4.00))),
+    (
+        "Pedestrian",
+        prior((1.76, 0.11), (0.66, 0.14), (0.84, 0.23)),
+    ),
+    (
+        "Person_sitting",
+        prior((1.27, 0.11), (0.59, 0.10), (0.80, 0.20)),
+    ),
+    ("Cyclist", prior((1.74, 0.09), (0.60, 0.12), (1.76, 0.17))),
+    // MediaPipe OpenImages-v4 SSD classes.
+    ("Person", prior((1.70, 0.10), (0.55, 0.08), (0.30, 0.06))),
+    ("Bicycle", prior((1.05, 0.10), (0.60, 0.10), (1.75, 0.12))),
+    (
+        "Stationary bicycle",
+        prior((1.20, 0.15), (0.60, 0.10), (1.20, 0.20)),
+    ),
+    ("Vehicle", prior((1.80, 0.60), (1.90, 0.40), (5.00, 2.50))),
+    ("Chair", prior((0.90, 0.10), (0.50, 0.08), (0.55, 0.08))),
+    ("Table", prior((0.74, 0.04), (1.20, 0.40), (0.80, 0.20))),
+    ("Desk", prior((0.74, 0.03), (1.40, 0.30), (0.70, 0.10))),
+    ("Dog", prior((0.55, 0.20), (0.30, 0.10), (0.80, 0.25))),
+    ("Cat", prior((0.30, 0.05), (0.15, 0.04), (0.45, 0.08))),
+    ("Cattle", prior((1.45, 0.15), (0.70, 0.15), (2.40, 0.30))),
+    ("Box", prior((0.40, 0.25), (0.45, 0.25), (0.40, 0.25))),
+    ("Bottle", prior((0.25, 0.07), (0.07, 0.02), (0.07, 0.02))),
+    ("Mug", prior((0.095, 0.01), (0.11, 0.02), (0.08, 0.01))),
+    (
+        "Coffee cup",
+        prior((0.11, 0.03), (0.08, 0.01), (0.08, 0.01)),
+    ),
+    ("Laptop", prior((0.24, 0.03), (0.34, 0.04), (0.24, 0.03))),
+    (
+        "Computer monitor",
+        prior((0.40, 0.08), (0.55, 0.12), (0.20, 0.05)),
+    ),
+    (
+        "Computer mouse",
+        prior((0.04, 0.01), (0.06, 0.01), (0.11, 0.01)),
+    ),
+    ("Book", prior((0.24, 0.04), (0.17, 0.03), (0.03, 0.015))),
+    ("Camera", prior((0.08, 0.02), (0.12, 0.03), (0.07, 0.03))),
+    ("Boot", prior((0.30, 0.08), (0.11, 0.02), (0.28, 0.03))),
+    (
+        "High heels",
+        prior((0.12, 0.03), (0.08, 0.01), (0.24, 0.02)),
+    ),
+    ("Footwear", prior((0.12, 0.04), (0.10, 0.02), (0.27, 0.03))),
+    // The exit sign of exit_sign_iphone8/ (0.335 × 0.195 m as given with the set).
+    (
+        "Exit sign",
+        prior((0.195, 0.005), (0.335, 0.005), (0.06, 0.03)),
+    ),
+];
+
+/// True when two labels name the same class: case-insensitive, `_`, `-` and space alike.
+fn same_label(a: &str, b: &str) -> bool {
+    let norm = |c: char| match c {
+        '_' | '-' => ' ',
+        c => c.to_ascii_lowercase(),
+    };
+    a.chars().map(norm).eq(b.chars().map(norm))
+}
+
+/// The built-in prior of class `label`, or `None` for a class without one (KITTI's `Misc`,
+/// the detector's `???`).
+#[must_use]
+pub fn built_in(label: &str) -> Option<SizePrior> {
+    BUILT_IN
+        .iter()
+        .find(|(name, _)| same_label(name, label))
+        .map(|(_, p)| *p)
+}
+
+/// An editable table of size priors (settings): the built-in one, with user entries taking
+/// precedence.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct SizeTable {
+    /// User entries: class label → prior, searched before the built-in table.
+    pub overrides: Vec<(String, SizePrior)>,
+}
+
+impl SizeTable {
+    /// The prior of class `label`: a user entry if there is one, else the built-in one.
+    #[must_use]
+    pub fn get(&self, label: &str) -> Option<SizePrior> {
+        self.overrides
+            .iter()
+            .find(|(name, _)| same_label(name, label))
+            .map(|(_, p)| *p)
+            .or_else(|| built_in(label))
+    }
+
+    /// Sets the prior of class `label`, replacing an earlier user entry for it.
+    pub fn set(&mut self, label: &str, prior: SizePrior) {
+        self.overrides.retain(|(name, _)| !same_label(name, label));
+        self.overrides.push((label.to_string(), prior));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_dataset_and_detector_class_has_a_prior() {
+        let kitti = [
+            "Car",
+            "Van",
+            "Truck",
+            "Pedestrian",
+            "Person_sitting",
+            "Cyclist",
+            "Tram",
+        ];
+        // MediaPipe's OpenImages-v4 label map, less its "???" background.
+        let ssd = [
+            "Bicycle",
+            "Boot",
+            "Laptop",
+            "Person",
+            "Chair",
+            "Cattle",
+            "Desk",
+            "Cat",
+            "Computer mouse",
+            "Computer monitor",
+            "Box",
+            "Mug",
+            "Coffee cup",
+            "Stationary bicycle",
+            "Table",
+            "Bottle",
+            "High heels",
+            "Vehicle",
+            "Footwear",
+            "Dog",
+            "Book",
+            "Camera",
+            "Car",
+        ];
+        for label in kitti.iter().chain(&ssd) {
+            let p = built_in(label).unwrap_or_else(|| panic!("{label}"));
+            for (v, s) in [
+                (p.height_m, p.height_sigma_m),
+                (p.width_m, p.width_sigma_m),
+                (p.breadth_m, p.breadth_sigma_m),
+            ] {
+                assert!(v > 0.0 && s > 0.0 && s < v, "{label}");
+            }
+        }
+        assert!(built_in("Misc").is_none() && built_in("???").is_none());
+    }
+
+    #[test]
+    fn person_is_1_70_m_and_labels_match_loosely() {
+        let p = built_in("person").unwrap();
+        assert_eq!((p.height_m, p.height_sigma_m), (1.70, 0.10));
+        assert_eq!(built_in("PERSON SITTING"), built_in("Person_sitting"));
+        assert_eq!(built_in("computer-monitor"), built_in("Computer monitor"));
+    }
+
+    #[test]
+    fn user_entries_take_precedence() {
+        let mut table = SizeTable::default();
+        assert_eq!(table.get("Chair"), built_in("Chair"));
+        let tall = prior((1.10, 0.05), (0.5, 0.05), (0.5, 0.05));
+        table.set("chair", tall);
+        table.set("Chair", tall);
+        assert_eq!(table.overrides.len(), 1);
+        assert_eq!(table.get("CHAIR"), Some(tall));
+        assert_eq!(table.get("Door"), None);
+    }
+}
