@@ -175,6 +175,21 @@ async function startSample(current) {
   setState('Running on the sample recording (not your camera).', true);
 }
 
+/**
+ * Keeps the screen on while running (a locked phone stops the camera), where the browser
+ * offers the Screen Wake Lock API; re-acquired when the page becomes visible again.
+ */
+async function keepScreenOn(current) {
+  if (session !== current || document.visibilityState !== 'visible' || !navigator.wakeLock) return;
+  try {
+    const lock = await navigator.wakeLock.request('screen');
+    if (session !== current) return lock.release();
+    current.wakeLock = lock;
+  } catch {
+    // Refused (battery saver, no gesture): the app still runs while the screen stays on.
+  }
+}
+
 /** Starts the engine worker and the watchdog for a session. */
 function run(current, config) {
   current.engine = new EngineWorker(config, {
@@ -185,6 +200,8 @@ function run(current, config) {
   watchdog.arm(performance.now());
   const timer = setInterval(() => checkWatchdog(current), 250);
   current.stops.push(() => clearInterval(timer));
+  keepScreenOn(current);
+  current.stops.push(() => current.wakeLock?.release().catch(() => {}));
 }
 
 /** One report from the engine: speak its warning, and the one-time notes. */
@@ -259,7 +276,10 @@ function fail(phrase) {
 
 /** While the page is hidden the camera is paused: no watchdog alarms until it is back. */
 document.addEventListener('visibilitychange', () => {
-  if (document.visibilityState === 'visible' && session) watchdog.arm(performance.now());
+  if (document.visibilityState === 'visible' && session) {
+    watchdog.arm(performance.now());
+    keepScreenOn(session);
+  }
 });
 
 ui.start.addEventListener('click', onTap);
