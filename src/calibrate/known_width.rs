@@ -83,7 +83,8 @@ impl ReferenceObject {
     }
 }
 
-/// Corners of a quadrilateral in the image (pixels, `[x, y]`), in order around it (either way).
+/// Corners of a convex quadrilateral in the image (pixels, `[x, y]`), in any order: they are
+/// put in order around it before the sides are measured (labelled data and detectors differ).
 pub type Quad = [[f64; 2]; 4];
 
 /// The side lengths of a quadrilateral, paired as opposite sides.
@@ -102,6 +103,7 @@ impl QuadSides {
     /// The sides of `quad`.
     #[must_use]
     pub fn from_quad(quad: &Quad) -> Self {
+        let quad = around_centroid(quad);
         let side = |i: usize| {
             let (a, b) = (quad[i], quad[(i + 1) % 4]);
             (b[0] - a[0]).hypot(b[1] - a[1])
@@ -116,6 +118,19 @@ impl QuadSides {
             pair_mismatch: mismatch(a0, a1, mean_a).max(mismatch(b0, b1, mean_b)),
         }
     }
+}
+
+/// The corners sorted by their angle about the centroid: in order around a convex quadrilateral.
+fn around_centroid(quad: &Quad) -> Quad {
+    let cx = quad.iter().map(|p| p[0]).sum::<f64>() / 4.0;
+    let cy = quad.iter().map(|p| p[1]).sum::<f64>() / 4.0;
+    let mut sorted = *quad;
+    sorted.sort_by(|a, b| {
+        (a[1] - cy)
+            .atan2(a[0] - cx)
+            .total_cmp(&(b[1] - cy).atan2(b[0] - cx))
+    });
+    sorted
 }
 
 /// What the app tells the user about one attempt to capture the reference object.
@@ -429,6 +444,10 @@ mod tests {
             H,
         );
         assert_eq!(found, Guidance::Found { width_px: 400.0 });
+        // The same corners in another order (top-left, top-right, bottom-left, bottom-right).
+        let [a, b, c, d] = card_quad(960.0, 720.0, 400.0, 400.0 / aspect);
+        let zigzag = guidance_from_quad(Some(&[a, b, d, c]), &card, W, H);
+        assert_eq!(zigzag, found);
         let small = guidance_from_quad(
             Some(&card_quad(960.0, 720.0, 100.0, 100.0 / aspect)),
             &card,
