@@ -290,8 +290,8 @@ fn result(
     intrinsics.principal_point_rel = [m.cx / f64::from(width), m.cy / f64::from(height)];
     let [sx, sy] = refined.focal_sigma_px;
     let rel_sigma = (sx.hypot(sy) / 2.0 / focal).max((m.fx - m.fy).abs() / (m.fx + m.fy));
-    // NaN-safe: a singular normal matrix gives an infinite or NaN SD.
-    if !(rel_sigma <= MAX_FOCAL_REL_SIGMA) {
+    // A singular normal matrix gives an infinite or NaN SD: refuse those too.
+    if rel_sigma.is_nan() || rel_sigma > MAX_FOCAL_REL_SIGMA {
         return Err(CalibrationError::Degenerate {
             reason: "the views do not determine the focal length (vary the board's tilt)",
         });
