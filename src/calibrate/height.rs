@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::robust::{inliers, mean_sd};
+use super::robust::{inliers, keep, mean_sd};
 use super::{check, CalibrationError};
 use crate::camera::CameraModel;
 use crate::pose::{angle_below_horizontal, OrientationSample, Pose};
@@ -231,11 +231,7 @@ pub fn height_from_floor_aims(
     // 2. Combine the aims robustly.
     let heights: Vec<f64> = per_aim.iter().map(|a| a.0).collect();
     let used = inliers(&heights, 0.01);
-    let kept: Vec<(f64, f64, f64)> = per_aim
-        .iter()
-        .zip(&used)
-        .filter_map(|(a, &u)| u.then_some(*a))
-        .collect();
+    let kept = keep(&per_aim, &used);
     let kept_heights: Vec<f64> = kept.iter().map(|a| a.0).collect();
     let (height_m, spread) = mean_sd(&kept_heights).ok_or(CalibrationError::Degenerate {
         reason: "every aim was rejected",

@@ -11,7 +11,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::robust::{inliers, mean_sd, median};
+use super::robust::{inliers, keep, mean_sd, median};
 use super::{check, CalibrationError};
 use crate::camera::{CameraIntrinsics, CameraModel};
 use crate::methods::pinhole::{estimate_known_size, focal_px_from_shot};
@@ -338,15 +338,6 @@ pub fn calibrate_known_width(
         focal_px_per_shot,
         used,
     })
-}
-
-/// The items of `values` whose flag in `used` is set.
-fn keep<T: Copy>(values: &[T], used: &[bool]) -> Vec<T> {
-    values
-        .iter()
-        .zip(used)
-        .filter_map(|(v, &u)| u.then_some(*v))
-        .collect()
 }
 
 /// A check of a calibration against a shot at a known distance: "checked: 1.02 m measured,

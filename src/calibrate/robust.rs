@@ -50,6 +50,15 @@ pub(crate) fn mean_sd(values: &[f64]) -> Option<(f64, f64)> {
     Some((mean, var.sqrt()))
 }
 
+/// The items of `values` whose flag in `used` is set.
+pub(crate) fn keep<T: Copy>(values: &[T], used: &[bool]) -> Vec<T> {
+    values
+        .iter()
+        .zip(used)
+        .filter_map(|(v, &u)| u.then_some(*v))
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -5,7 +5,7 @@
 //! `arrsac` pipelines) work in `f32`, pull image processing or RANSAC machinery the calibration
 //! does not need, or use another nalgebra version; the DLT is 40 lines over nalgebra's SVD.
 
-use nalgebra::{DMatrix, Matrix3, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
 /// The similarity that moves `points` to their centroid and scales them to a mean distance √2.
 fn normalising_transform(points: &[[f64; 2]]) -> Matrix3<f64> {
@@ -31,6 +31,19 @@ fn apply(t: &Matrix3<f64>, p: [f64; 2]) -> [f64; 2] {
     [v.x / v.z, v.y / v.z]
 }
 
+/// The least-squares null vector of `a` (unit length): the right singular vector of its smallest
+/// singular value. `None` when the SVD fails.
+pub(crate) fn null_vector(a: DMatrix<f64>) -> Option<DVector<f64>> {
+    let svd = a.svd(false, true);
+    let v_t = svd.v_t?;
+    let (smallest, _) = svd
+        .singular_values
+        .iter()
+        .enumerate()
+        .min_by(|x, y| x.1.total_cmp(y.1))?;
+    Some(v_t.row(smallest).transpose())
+}
+
 /// The homography `H` with `image ≃ H · [X, Y, 1]ᵀ` for corresponding `plane` and `image` points
 /// (at least 4, not collinear), scaled so that `H[(2, 2)] = 1` where it is not near zero.
 /// `None` when the points do not determine one.
@@ -54,15 +67,8 @@ pub(crate) fn homography(plane: &[[f64; 2]], image: &[[f64; 2]]) -> Option<Matri
             }
         }
     }
-    // 3. h is the right singular vector of the smallest singular value.
-    let svd = a.svd(false, true);
-    let v_t = svd.v_t?;
-    let (smallest, _) = svd
-        .singular_values
-        .iter()
-        .enumerate()
-        .min_by(|a, b| a.1.total_cmp(b.1))?;
-    let h = v_t.row(smallest);
+    // 3. h is the null vector of A.
+    let h = null_vector(a)?;
     let hn = Matrix3::from_row_slice(&[h[0], h[1], h[2], h[3], h[4], h[5], h[6], h[7], h[8]]);
     // 4. Undo the normalisations.
     let hm = ti.try_inverse()? * hn * tp;

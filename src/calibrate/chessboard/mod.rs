@@ -23,10 +23,10 @@ pub use grid::LabelledCorner;
 use nalgebra::{Matrix3, Vector3};
 use serde::Serialize;
 
-use super::robust::median;
+use super::robust::{keep, median};
 use super::{check, CalibrationError};
 use crate::camera::CameraIntrinsics;
-use refine::{refine, Model, Refined};
+use refine::{refine, Refined};
 
 /// Fewest views the closed form needs.
 pub const MIN_VIEWS: usize = 3;
@@ -89,13 +89,11 @@ pub struct BoardView {
     pub image_points: Vec<[f64; 2]>,
 }
 
-/// The result of a chessboard calibration at the photos' resolution.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct ChessboardCalibration {
-    /// Image width of the photos (pixels).
-    pub width: u32,
-    /// Image height of the photos (pixels).
-    pub height: u32,
+/// A pinhole camera with two-term radial distortion, at one resolution: a camera-frame point
+/// `(X, Y, Z)` projects to `u = fx·x·d + cx`, `v = fy·y·d + cy` with `x = X/Z`, `y = Y/Z`,
+/// `d = 1 + k1·r² + k2·r⁴`, `r² = x² + y²` (OpenCV's model without tangential terms).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LensModel {
     /// Focal length along x (pixels).
     pub fx: f64,
     /// Focal length along y (pixels).
@@ -108,6 +106,18 @@ pub struct ChessboardCalibration {
     pub k1: f64,
     /// Radial distortion, `r⁴` coefficient (dimensionless).
     pub k2: f64,
+}
+
+/// The result of a chessboard calibration at the photos' resolution.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ChessboardCalibration {
+    /// Image width of the photos (pixels).
+    pub width: u32,
+    /// Image height of the photos (pixels).
+    pub height: u32,
+    /// The camera, flattened into the JSON (`fx`, `fy`, `cx`, `cy`, `k1`, `k2`).
+    #[serde(flatten)]
+    pub lens: LensModel,
     /// Reprojection error over all used views: `√(Σ|e|² / points)` (pixels), as OpenCV reports it.
     pub rms_px: f64,
     /// Views the final refinement used.
@@ -171,7 +181,7 @@ pub fn calibrate_chessboard(
         .ok_or(CalibrationError::Degenerate {
             reason: "a view's pose could not be recovered",
         })?;
-    let model = Model {
+    let model = LensModel {
         fx: initial.fx,
         fy: initial.fy,
         cx: initial.cx,
@@ -267,14 +277,6 @@ fn inlier_views(rms: &[f64]) -> Vec<bool> {
     rms.iter().map(|&r| r <= limit).collect()
 }
 
-fn keep<T: Copy>(values: &[T], used: &[bool]) -> Vec<T> {
-    values
-        .iter()
-        .zip(used)
-        .filter_map(|(v, &u)| u.then_some(*v))
-        .collect()
-}
-
 fn result(
     refined: &Refined,
     used: Vec<bool>,
@@ -305,12 +307,7 @@ fn result(
     Ok(ChessboardCalibration {
         width,
         height,
-        fx: m.fx,
-        fy: m.fy,
-        cx: m.cx,
-        cy: m.cy,
-        k1: m.k1,
-        k2: m.k2,
+        lens: m,
         rms_px: (refined.residuals.norm_squared() / points).sqrt(),
         views_used,
         used,
@@ -327,7 +324,7 @@ mod tests {
 
     /// The board seen by `m` at pose `(w, t)`, with a deterministic ±`noise_px` pattern.
     fn project(
-        m: &Model,
+        m: &LensModel,
         board: &BoardSpec,
         w: Vector3<f64>,
         t: Vector3<f64>,
@@ -350,7 +347,7 @@ mod tests {
         BoardView { image_points }
     }
 
-    fn synthetic_views(m: &Model, board: &BoardSpec, noise_px: f64) -> Vec<BoardView> {
+    fn synthetic_views(m: &LensModel, board: &BoardSpec, noise_px: f64) -> Vec<BoardView> {
         poses()
             .into_iter()
             .chain([(
@@ -362,7 +359,7 @@ mod tests {
             .collect()
     }
 
-    const TRUTH: Model = Model {
+    const TRUTH: LensModel = LensModel {
         fx: 820.0,
         fy: 824.0,
         cx: 512.0,
@@ -377,15 +374,15 @@ mod tests {
         let views = synthetic_views(&TRUTH, &board, 0.0);
         let cal = calibrate_chessboard(&views, &board, 1008, 756).unwrap();
         for (a, b) in [
-            (cal.fx, TRUTH.fx),
-            (cal.fy, TRUTH.fy),
-            (cal.cx, TRUTH.cx),
-            (cal.cy, TRUTH.cy),
+            (cal.lens.fx, TRUTH.fx),
+            (cal.lens.fy, TRUTH.fy),
+            (cal.lens.cx, TRUTH.cx),
+            (cal.lens.cy, TRUTH.cy),
         ] {
             assert!((a - b).abs() < 1e-4, "{cal:?}");
         }
         assert!(
-            (cal.k1 - TRUTH.k1).abs() < 1e-5 && (cal.k2 - TRUTH.k2).abs() < 1e-4,
+            (cal.lens.k1 - TRUTH.k1).abs() < 1e-5 && (cal.lens.k2 - TRUTH.k2).abs() < 1e-4,
             "{cal:?}"
         );
         assert!(cal.rms_px < 1e-6 && cal.views_used == 5);
@@ -404,7 +401,7 @@ mod tests {
         views.push(bad);
         let cal = calibrate_chessboard(&views, &board, 1008, 756).unwrap();
         assert_eq!(cal.used, [true, true, true, true, true, false]);
-        assert!((cal.fx / TRUTH.fx - 1.0).abs() < 0.005, "{cal:?}");
+        assert!((cal.lens.fx / TRUTH.fx - 1.0).abs() < 0.005, "{cal:?}");
         assert!(cal.rms_px > 0.1 && cal.rms_px < 0.5, "{}", cal.rms_px);
     }
 
@@ -425,7 +422,7 @@ mod tests {
         assert!(calibrate_chessboard(&views, &board, 0, 756).is_err());
         // Parallel boards (turned only about the optical axis): focal length and distance trade
         // off, Zhang's classic degenerate case.
-        let flat = Model {
+        let flat = LensModel {
             k1: 0.0,
             k2: 0.0,
             ..TRUTH

@@ -5,24 +5,14 @@
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::{storage::Owned, DMatrix, DVector, Dyn, Matrix3, Rotation3, Vector3};
 
+use super::LensModel as Model;
+
 /// Parameters of the camera model.
 const INTRINSICS: usize = 6;
 /// Parameters of one view's pose: rotation vector (3) and translation (3).
 const POSE: usize = 6;
 /// Residual given to a point behind the camera (pixels), so that a trial step there is refused.
 const BEHIND_CAMERA_PX: f64 = 1e4;
-
-/// Pinhole camera with two-term radial distortion: a camera-frame point `(X, Y, Z)` projects to
-/// `u = fx·x·d + cx`, `v = fy·y·d + cy`, `x = X/Z`, `y = Y/Z`, `d = 1 + k1·r² + k2·r⁴`, `r² = x² + y²`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Model {
-    pub fx: f64,
-    pub fy: f64,
-    pub cx: f64,
-    pub cy: f64,
-    pub k1: f64,
-    pub k2: f64,
-}
 
 /// One view's pose: the rotation vector (radians, axis × angle) and translation (metres) taking
 /// board points into the camera frame.

@@ -7,6 +7,8 @@
 
 use nalgebra::{DMatrix, Matrix3, Rotation3, Vector3};
 
+use super::homography::null_vector;
+
 /// Pinhole intrinsics without distortion (pixels).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Pinhole {
@@ -51,14 +53,7 @@ pub(crate) fn closed_form(homographies: &[Matrix3<f64>]) -> Option<Pinhole> {
         }
     }
     // 2. b is the null vector; its sign makes B11 positive.
-    let svd = a.svd(false, true);
-    let v_t = svd.v_t?;
-    let (smallest, _) = svd
-        .singular_values
-        .iter()
-        .enumerate()
-        .min_by(|x, y| x.1.total_cmp(y.1))?;
-    let row = v_t.row(smallest);
+    let row = null_vector(a)?;
     let sign = if row[0] < 0.0 { -1.0 } else { 1.0 };
     let [b11, b12, b22, b13, b23, b33] = [0, 1, 2, 3, 4, 5].map(|i| sign * row[i]);
     // 3. Zhang's appendix B.
