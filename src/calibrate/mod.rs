@@ -19,6 +19,7 @@ pub mod chessboard;
 pub mod exif;
 pub mod height;
 pub mod known_width;
+pub mod quad;
 mod robust;
 
 /// Why a calibration could not produce a result.
