@@ -2,17 +2,22 @@
 //! human-readable text on stderr, and exits non-zero with a one-line reason on bad input
 //! (the contract in DESIGN.md).
 
+mod calibrate;
+mod flags;
 mod replay;
 
 use std::process::ExitCode;
 
-const USAGE: &str =
-    "usage: sightline replay RECORDING   (a recording directory or its recording.json)";
+const USAGE: &str = "usage: sightline replay RECORDING   (a recording directory or its recording.json)
+       sightline calibrate chessboard --inner COLSxROWS --square-mm S IMAGE…
+       sightline calibrate known-width --object id1|a4|letter|LONGxSHORT_MM --image-size WxH --shot WIDTH_PX@DISTANCE_M…
+       sightline calibrate exif IMAGE [--stream WxH]";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
         Some("replay") => replay::run(&args[1..]),
+        Some("calibrate") => calibrate::run(&args[1..]),
         Some("--help" | "-h") | None => Err(USAGE.to_string()),
         Some(other) => Err(format!("unknown command {other:?}; {USAGE}")),
     };
