@@ -19,7 +19,10 @@ fn main() -> ExitCode {
         Some("replay") => replay::run(&args[1..]),
         Some("calibrate") => calibrate::run(&args[1..]),
         Some("--help" | "-h") | None => Err(USAGE.to_string()),
-        Some(other) => Err(format!("unknown command {other:?}; {USAGE}")),
+        // One line, as every error (the usage has a line per command: `sightline --help`).
+        Some(other) => Err(format!(
+            "unknown command {other:?}; `sightline --help` lists the commands"
+        )),
     };
     match result {
         Ok(json) => {
