@@ -3,12 +3,16 @@
 //! (the contract in DESIGN.md).
 
 mod calibrate;
+mod detect;
 mod flags;
+mod recall;
 mod replay;
 
 use std::process::ExitCode;
 
 const USAGE: &str = "usage: sightline replay RECORDING   (a recording directory or its recording.json)
+       sightline detect [--model M] [--min-score S] [--horizon-row PX] IMAGE…
+       sightline recall kitti DIR [--model M] [--min-score S] [--iou T] [--min-height PX]
        sightline calibrate chessboard --inner COLSxROWS --square-mm S IMAGE…
        sightline calibrate known-width --object id1|a4|letter|LONGxSHORT_MM --image-size WxH --shot WIDTH_PX@DISTANCE_M…
        sightline calibrate exif IMAGE [--stream WxH]";
@@ -18,6 +22,8 @@ fn main() -> ExitCode {
     let result = match args.first().map(String::as_str) {
         Some("replay") => replay::run(&args[1..]),
         Some("calibrate") => calibrate::run(&args[1..]),
+        Some("detect") => detect::run(&args[1..]),
+        Some("recall") => recall::run(&args[1..]),
         Some("--help" | "-h") | None => Err(USAGE.to_string()),
         // One line, as every error (the usage has a line per command: `sightline --help`).
         Some(other) => Err(format!(

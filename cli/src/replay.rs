@@ -4,6 +4,8 @@ use std::error::Error;
 use std::path::{Path, PathBuf};
 
 use serde::Serialize;
+
+use crate::flags::Flags;
 use sightline::record::{replay, FrameEntry, Recording};
 use sightline::warn::Urgency;
 
@@ -18,17 +20,31 @@ struct WarningOut {
     method: &'static str,
 }
 
+/// The nearest obstacle of one frame, with the recording's truth (`--per-frame`).
+#[derive(Serialize)]
+struct FrameOut {
+    t_ms: f64,
+    nearest_m: Option<f64>,
+    bearing_deg: Option<f64>,
+    truth_m: Option<f64>,
+}
+
 #[derive(Serialize)]
 struct ReplayOut {
     frames: usize,
     warnings: Vec<WarningOut>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    per_frame: Option<Vec<FrameOut>>,
 }
 
 /// Runs the subcommand on `args` (the recording's path); returns the JSON document.
 pub fn run(args: &[String]) -> Result<String, String> {
-    let [path] = args else {
+    let flags = Flags::parse(args, &["per-frame"])?;
+    let per_frame = flags.get::<bool>("per-frame")?.unwrap_or(false);
+    let [path] = &flags.positional[..] else {
         return Err(
-            "replay takes exactly one argument: a recording directory or its recording.json".into(),
+            "replay takes one recording (a directory or its recording.json) [--per-frame true]"
+                .into(),
         );
     };
     let (dir, manifest) = locate(Path::new(path));
@@ -37,10 +53,22 @@ pub fn run(args: &[String]) -> Result<String, String> {
     let recording =
         Recording::from_json(&json).map_err(|e| format!("{}: {e}", manifest.display()))?;
     let mut warnings = Vec::new();
+    let mut frames_out = Vec::new();
     let frames = replay(
         &recording,
         |frame, buffer| load_png(&dir, frame, buffer),
         |report| {
+            let nearest = report.obstacles.first();
+            frames_out.push(FrameOut {
+                t_ms: report.t_ms,
+                nearest_m: nearest.map(|o| o.estimate.distance_m),
+                bearing_deg: nearest.map(|o| o.bearing_deg),
+                truth_m: recording
+                    .truth
+                    .iter()
+                    .find(|e| e.t_ms == report.t_ms)
+                    .map(|e| e.distance_m),
+            });
             if let Some(w) = report.warning() {
                 eprintln!("{:>8.0} ms  {}", report.t_ms, w.phrase);
                 warnings.push(WarningOut {
@@ -55,7 +83,12 @@ pub fn run(args: &[String]) -> Result<String, String> {
         },
     )
     .map_err(|e| e.to_string())?;
-    serde_json::to_string(&ReplayOut { frames, warnings }).map_err(|e| e.to_string())
+    serde_json::to_string(&ReplayOut {
+        frames,
+        warnings,
+        per_frame: per_frame.then_some(frames_out),
+    })
+    .map_err(|e| e.to_string())
 }
 
 /// The recording's directory and manifest path, given either.

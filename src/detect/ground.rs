@@ -63,9 +63,9 @@ impl Default for GroundParams {
             min_run: 1.0 / 30.0,
             min_width: 0.03,
             floor_share: 0.01,
-            model_update: 0.3,
+            model_update: 0.1,
             foot_margin: 0.08,
-            unfamiliar_weight: 0.05,
+            unfamiliar_weight: 0.3,
             split_ratio: 0.15,
             max_distance_m: 15.0,
         }
@@ -147,8 +147,12 @@ impl FloorModel {
         }
         self.ready = true;
         for i in 0..LUMA_BINS {
-            let near = self.luma[i]
-                + 0.5 * (self.luma[i.saturating_sub(1)] + self.luma[(i + 1).min(LUMA_BINS - 1)]);
+            // Shading varies more than hue: neighbours up to two bins (16 levels) away count.
+            let at = |offset: isize| {
+                let j = (i as isize + offset).clamp(0, LUMA_BINS as isize - 1) as usize;
+                self.luma[j]
+            };
+            let near = at(0) + 0.5 * (at(-1) + at(1)) + 0.25 * (at(-2) + at(2));
             self.luma_is_floor[i] = near >= floor_share;
         }
         for cb in 0..CHROMA_BINS {

@@ -5,6 +5,7 @@ use serde::Serialize;
 use crate::methods::Estimate;
 
 pub mod ground;
+pub mod ssd;
 
 /// Most obstacles reported per frame; the nearest are kept.
 pub const MAX_OBSTACLES: usize = 16;

@@ -1,0 +1,121 @@
+//! `sightline detect [--model M] [--min-score S] [--no-zoom] IMAGE…`: runs the learned detector on
+//! photos; boxes in pixels of each image as given.
+
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+use sightline::detect::ssd::{Detection, TilePlan};
+use sightline_ssd::SsdDetector;
+
+use crate::flags::Flags;
+
+/// Where `cargo xtask model` puts the converted model, relative to the workspace root.
+pub const MODEL_PATH: &str = "web/models/ssd_mobilenetv2_oidv4.onnx";
+/// Default score threshold.
+const MIN_SCORE: f32 = 0.4;
+
+#[derive(Serialize)]
+struct ImageOut {
+    image: String,
+    width: u32,
+    height: u32,
+    detections: Vec<Detection>,
+}
+
+#[derive(Serialize)]
+struct DetectOut {
+    images: Vec<ImageOut>,
+}
+
+/// The model file: `--model`, else `$SIGHTLINE_SSD_MODEL`, else the build's output in the workspace.
+pub fn model_path(flag: Option<String>) -> PathBuf {
+    flag.or_else(|| std::env::var("SIGHTLINE_SSD_MODEL").ok())
+        .map_or_else(
+            || {
+                Path::new(env!("CARGO_MANIFEST_DIR"))
+                    .join("..")
+                    .join(MODEL_PATH)
+            },
+            PathBuf::from,
+        )
+}
+
+/// Loads the detector from `path`, with a one-line hint when the model has not been built.
+pub fn load_detector(path: &Path) -> Result<SsdDetector, String> {
+    let bytes = std::fs::read(path).map_err(|e| {
+        format!(
+            "cannot read the detector model {} ({e}); run `cargo xtask model`",
+            path.display()
+        )
+    })?;
+    SsdDetector::from_onnx(&bytes).map_err(|e| e.to_string())
+}
+
+/// Detections in an RGBA image: square tiles, plus horizon-band zoom tiles when `horizon_row` is
+/// given.
+pub fn detect_rgba(
+    detector: &mut SsdDetector,
+    rgba: &[u8],
+    width: u32,
+    height: u32,
+    horizon_row: Option<f64>,
+    min_score: f32,
+) -> Result<Vec<Detection>, String> {
+    let plan = TilePlan::new(
+        width as usize,
+        height as usize,
+        horizon_row,
+        horizon_row.is_some(),
+    );
+    let mut out = Vec::new();
+    detector
+        .detect(
+            rgba,
+            width as usize,
+            height as usize,
+            &plan,
+            min_score,
+            &mut out,
+        )
+        .map_err(|e| e.to_string())?;
+    Ok(out)
+}
+
+/// Runs the subcommand; returns the JSON document.
+pub fn run(args: &[String]) -> Result<String, String> {
+    let flags = Flags::parse(args, &["model", "min-score", "horizon-row"])?;
+    if flags.positional.is_empty() {
+        return Err("detect needs at least one image".into());
+    }
+    let min_score = flags.get::<f32>("min-score")?.unwrap_or(MIN_SCORE);
+    if !(0.0..1.0).contains(&min_score) {
+        return Err(format!("--min-score {min_score} must be in [0, 1)"));
+    }
+    let horizon = flags.get::<f64>("horizon-row")?;
+    let mut detector = load_detector(&model_path(flags.get("model")?))?;
+    let mut images = Vec::new();
+    for path in &flags.positional {
+        let rgba = image::open(path)
+            .map_err(|e| format!("{path}: {e}"))?
+            .into_rgba8();
+        let (width, height) = rgba.dimensions();
+        // Without a horizon, zoom on the middle row: a level camera's horizon is near cy.
+        let horizon_row = horizon.or(Some(f64::from(height) / 2.0));
+        let detections = detect_rgba(
+            &mut detector,
+            rgba.as_raw(),
+            width,
+            height,
+            horizon_row,
+            min_score,
+        )?;
+        eprintln!("{path}: {} detections", detections.len());
+        images.push(ImageOut {
+            image: path.clone(),
+            width,
+            height,
+            detections,
+        });
+    }
+    serde_json::to_string(&DetectOut { images }).map_err(|e| e.to_string())
+}
