@@ -3,16 +3,24 @@
 //! (the contract in DESIGN.md).
 
 mod calibrate;
+mod datasets;
 mod detect;
+mod eval;
 mod flags;
 mod recall;
 mod replay;
+mod stereo;
+mod train;
 
 use std::process::ExitCode;
 
 const USAGE: &str = "usage: sightline replay RECORDING   (a recording directory or its recording.json)
        sightline detect [--model M] [--min-score S] [--horizon-row PX] IMAGE…
        sightline recall kitti DIR [--model M] [--min-score S] [--iou T] [--min-height PX]
+       sightline stereo --left L --right R --fx PX --baseline-m B [--doffs PX] [--max-disparity PX] --region x0,y0,x1,y1 [--region …]
+       sightline eval kitti DIR [--boxes truth|detector] --per-object OUT.csv [--disnet FILE]
+       sightline eval all --data DIR [--disnet FILE]
+       sightline train disnet --data DIR --out FILE [--fold K] [--seed N] [--epochs N] [--hidden 16,16]
        sightline calibrate chessboard --inner COLSxROWS --square-mm S IMAGE…
        sightline calibrate known-width --object id1|a4|letter|LONGxSHORT_MM --image-size WxH --shot WIDTH_PX@DISTANCE_M…
        sightline calibrate exif IMAGE [--stream WxH]";
@@ -24,6 +32,9 @@ fn main() -> ExitCode {
         Some("calibrate") => calibrate::run(&args[1..]),
         Some("detect") => detect::run(&args[1..]),
         Some("recall") => recall::run(&args[1..]),
+        Some("stereo") => stereo::run(&args[1..]),
+        Some("train") => train::run(&args[1..]),
+        Some("eval") => eval::run(&args[1..]),
         Some("--help" | "-h") | None => Err(USAGE.to_string()),
         // One line, as every error (the usage has a line per command: `sightline --help`).
         Some(other) => Err(format!(

@@ -3,6 +3,7 @@
 
 use serde::Serialize;
 
+pub mod disnet;
 pub mod pinhole;
 pub mod rule57;
 pub mod stereo;

@@ -209,6 +209,44 @@ pub fn estimate_region_points(
     })
 }
 
+/// Lowest NCC accepted for a whole-region match in [`estimate_region`]: a region has many
+/// more pixels than a point's window, so a lower correlation is as unlikely by chance.
+const REGION_MIN_NCC: f64 = 0.3;
+
+/// Most points [`estimate_region`] matches in one region: larger regions are sampled on a
+/// coarser grid.
+pub const MAX_REGION_POINTS: usize = 1024;
+
+/// A region's depth: seed 003's matched points ([`estimate_region_points`], on a grid of at most
+/// [`MAX_REGION_POINTS`]) where enough of them match, else seed 000's whole-region shift
+/// ([`estimate_region_shift`]), which needs less texture per pixel.
+///
+/// # Errors
+/// As [`estimate_region_shift`] when neither way finds a match.
+pub fn estimate_region(
+    rig: &StereoRig,
+    left: &Plane,
+    right: &Plane,
+    region: &Rect,
+    params: &MatchParams,
+    disparities: &mut Vec<f64>,
+) -> Result<RegionEstimate, NotApplicable> {
+    let step = (region.area() as f64 / MAX_REGION_POINTS as f64)
+        .sqrt()
+        .ceil()
+        .max(1.0) as usize;
+    match estimate_region_points(rig, left, right, region, params, step, disparities) {
+        Err(NotApplicable::NoMatch) => {
+            let whole = MatchParams {
+                min_ncc: params.min_ncc.min(REGION_MIN_NCC),
+                ..*params
+            };
+            estimate_region_shift(rig, left, right, region, &whole)
+        }
+        other => other,
+    }
+}
+
 /// Keeps the values within `OUTLIER_SDS` robust SDs (1.4826 × MAD, at least
 /// `OUTLIER_FLOOR_PX / OUTLIER_SDS`) of the median, in their sorted order.
 fn keep_inliers(values: &mut Vec<f64>) {
@@ -328,9 +366,16 @@ mod tests {
         let by_shift = estimate_region_shift(&rig(), &left, &right, &region, &params).unwrap();
         assert!((by_shift.disparity_px - 25.0).abs() < 0.1);
         assert!(by_shift.estimate.sigma_m > by_points.estimate.sigma_m * 0.99);
+        let both = estimate_region(&rig(), &left, &right, &region, &params, &mut buf).unwrap();
+        assert_eq!(both.points_used, region.area());
+        assert!((both.disparity_px - 25.0).abs() < 0.1);
         let flat = Plane::new(240, 80);
         assert_eq!(
             estimate_region_points(&rig(), &flat, &flat, &region, &params, 2, &mut buf),
+            Err(NotApplicable::NoMatch)
+        );
+        assert_eq!(
+            estimate_region(&rig(), &flat, &flat, &region, &params, &mut buf),
             Err(NotApplicable::NoMatch)
         );
     }

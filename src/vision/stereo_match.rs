@@ -73,6 +73,9 @@ pub struct MatchParams {
     pub min_texture: f64,
     /// Largest difference between the left→right and right→left disparities (pixels).
     pub lr_tolerance_px: f64,
+    /// Smallest lead of the best NCC over any other candidate two or more pixels away: an
+    /// ambiguous match (repeated or faint texture) is refused.
+    pub min_margin: f64,
 }
 
 impl Default for MatchParams {
@@ -82,8 +85,9 @@ impl Default for MatchParams {
             min_disparity_px: 0,
             max_disparity_px: 64,
             min_ncc: 0.6,
-            min_texture: 2.0,
+            min_texture: 1.0,
             lr_tolerance_px: 1.0,
+            min_margin: 0.02,
         }
     }
 }
@@ -97,6 +101,9 @@ pub struct Match {
     pub ncc: f64,
 }
 
+/// Most disparities searched for one window (a range wider than this is cut at its far end).
+pub const MAX_CANDIDATES: usize = 512;
+
 /// Which way a window moves from the source image to the other one.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Direction {
@@ -106,41 +113,54 @@ pub enum Direction {
     RightToLeft,
 }
 
-/// Mean and SD (grey levels) of `rect` shifted by `dx` columns.
-fn window_stats(plane: &Plane, rect: &Rect, dx: isize) -> (f64, f64) {
-    let (mut sum, mut sum2) = (0.0, 0.0);
+/// The row of `rect` at `y` in `plane`, shifted by `dx` columns (already checked to fit).
+fn row_slice<'a>(plane: &'a Plane, rect: &Rect, y: usize, x0: usize) -> &'a [u8] {
+    let start = y * plane.width() + x0;
+    &plane.data()[start..=start + (rect.x1 - rect.x0)]
+}
+
+/// Mean and SD (grey levels) of `rect` in `plane`.
+fn window_stats(plane: &Plane, rect: &Rect) -> (f64, f64) {
+    let (mut sum, mut sum2) = (0u64, 0u64);
     for y in rect.y0..=rect.y1 {
-        for x in rect.x0..=rect.x1 {
-            let v = f64::from(plane.get(x.wrapping_add_signed(dx), y));
-            sum += v;
-            sum2 += v * v;
+        for &v in row_slice(plane, rect, y, rect.x0) {
+            sum += u64::from(v);
+            sum2 += u64::from(v) * u64::from(v);
         }
     }
     let n = rect.area() as f64;
-    let mean = sum / n;
-    (mean, (sum2 / n - mean * mean).max(0.0).sqrt())
+    let mean = sum as f64 / n;
+    (mean, (sum2 as f64 / n - mean * mean).max(0.0).sqrt())
 }
 
 /// NCC between `rect` of `src` and the same rectangle shifted by `dx` columns in `dst`, given
 /// the source window's mean and SD; `None` when the shifted window leaves `dst` or is flat.
+/// One pass of integer sums: `cov = ΣLR/n − μL·μR`, `var_R = ΣR²/n − μR²`.
 fn ncc(src: &Plane, dst: &Plane, rect: &Rect, dx: isize, src_stats: (f64, f64)) -> Option<f64> {
     let x0 = rect.x0.checked_add_signed(dx)?;
-    let x1 = rect.x1.checked_add_signed(dx)?;
-    if x1 >= dst.width() {
+    if rect.x1.checked_add_signed(dx)? >= dst.width() {
         return None;
     }
-    let (dst_mean, dst_sd) = window_stats(dst, rect, dx);
-    if dst_sd <= 1e-9 {
-        return None;
-    }
-    let mut cross = 0.0;
+    let (mut sum, mut sum2, mut cross) = (0u64, 0u64, 0u64);
     for y in rect.y0..=rect.y1 {
-        for (x, xd) in (rect.x0..=rect.x1).zip(x0..=x1) {
-            cross +=
-                (f64::from(src.get(x, y)) - src_stats.0) * (f64::from(dst.get(xd, y)) - dst_mean);
+        let (l, r) = (
+            row_slice(src, rect, y, rect.x0),
+            row_slice(dst, rect, y, x0),
+        );
+        for (&a, &b) in l.iter().zip(r) {
+            let b = u64::from(b);
+            sum += b;
+            sum2 += b * b;
+            cross += u64::from(a) * b;
         }
     }
-    Some(cross / (rect.area() as f64 * src_stats.1 * dst_sd))
+    let n = rect.area() as f64;
+    let mean = sum as f64 / n;
+    let sd = (sum2 as f64 / n - mean * mean).max(0.0).sqrt();
+    if sd <= 1e-9 {
+        return None;
+    }
+    Some((cross as f64 / n - src_stats.0 * mean) / (src_stats.1 * sd))
 }
 
 /// The sub-pixel offset of a parabola's peak through `(−1, a)`, `(0, b)`, `(1, c)`, in `[−0.5, 0.5]`.
@@ -169,7 +189,7 @@ pub fn best_shift(
     if !rect.inside(src) || !src.same_size(dst) {
         return None;
     }
-    let stats = window_stats(src, rect, 0);
+    let stats = window_stats(src, rect);
     if stats.1 < params.min_texture {
         return None;
     }
@@ -181,17 +201,42 @@ pub fn best_shift(
         }
     };
     let score = |d: usize| ncc(src, dst, rect, shift(d), stats);
-    // 1. Integer search over the range.
-    let (best_d, best) = (params.min_disparity_px..=params.max_disparity_px)
-        .filter_map(|d| score(d).map(|s| (d, s)))
+    // 1. Integer search over the range, keeping every score for the uniqueness test.
+    let mut scores = [f64::NEG_INFINITY; MAX_CANDIDATES];
+    let first = params.min_disparity_px;
+    let last = params.max_disparity_px.min(first + MAX_CANDIDATES - 1);
+    for (slot, d) in scores.iter_mut().zip(first..=last) {
+        *slot = score(d).unwrap_or(f64::NEG_INFINITY);
+    }
+    let (best_i, best) = scores
+        .iter()
+        .copied()
+        .enumerate()
         .max_by(|a, b| a.1.total_cmp(&b.1))?;
-    if best < params.min_ncc {
+    if !best.is_finite() || best < params.min_ncc {
         return None;
     }
-    // 2. Sub-pixel refinement where both neighbours exist.
-    let below = best_d.checked_sub(1).and_then(score);
-    let above = score(best_d + 1);
-    let offset = match (below, above) {
+    // 2. Uniqueness: no other peak (two or more pixels away) nearly as good.
+    let rival = scores
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| i.abs_diff(best_i) >= 2)
+        .map(|(_, s)| *s)
+        .fold(f64::NEG_INFINITY, f64::max);
+    if best - rival < params.min_margin {
+        return None;
+    }
+    // 3. Sub-pixel refinement where both neighbours exist.
+    let best_d = first + best_i;
+    let neighbour = |i: Option<usize>| {
+        i.and_then(|i| scores.get(i))
+            .copied()
+            .filter(|s| s.is_finite())
+    };
+    let offset = match (
+        neighbour(best_i.checked_sub(1)),
+        neighbour(Some(best_i + 1)),
+    ) {
         (Some(a), Some(c)) => parabola_peak(a, best, c),
         _ => 0.0,
     };
@@ -293,7 +338,7 @@ pub(crate) mod tests {
             *v = ((i * 7919) % 251) as u8;
         }
         let strict = MatchParams {
-            min_ncc: 0.9,
+            min_ncc: 0.5,
             ..MatchParams::default()
         };
         assert!(match_point(&left, &noise, 40, 16, &strict).is_none());

@@ -1,0 +1,269 @@
+//! KITTI object labels (`kitti_object_tiny/kitti_objects_gt.csv`) and the evaluation of the
+//! monocular methods on their truth boxes.
+//!
+//! Conventions of issue 4 §4: usable objects are cars, vans, trucks, pedestrians and cyclists
+//! with truncation ≤ 0.3 and occlusion ≤ 1; the camera is level at the rig's nominal 1.65 m with
+//! the horizon at `cy`; the truth is the horizontal distance from the camera (image_2's centre)
+//! to the nearest point of the object's footprint, and, for comparison, the depth `Z` of its
+//! centre. DisNet's split is by frame: frames whose number is a multiple of 3 are held out.
+
+use crate::camera::CameraModel;
+use crate::eval::footprint::Footprint;
+use serde::Serialize;
+
+use crate::eval::per_box::{
+    estimate_box, method_tables, BoxEstimates, BoxPx, MethodBands, MonoSetup, SizeAxis,
+};
+use crate::eval::stats::KITTI_BANDS;
+use crate::eval::table::{Table, TableError};
+use crate::methods::disnet::DisNet;
+use crate::methods::tilt::TiltNoise;
+use crate::pose::Pose;
+use crate::priors::built_in;
+
+/// The rig's nominal camera height (metres).
+pub const NOMINAL_CAMERA_HEIGHT_M: f64 = 1.65;
+/// Relative SD of KITTI's calibrated focal lengths.
+const FOCAL_REL_SIGMA: f64 = 0.005;
+/// The classes issue 4 counts as usable.
+pub const USABLE_CLASSES: [&str; 5] = ["Car", "Van", "Truck", "Pedestrian", "Cyclist"];
+
+/// The tilt method's input noise on KITTI: the road's pitch under the car and under the
+/// object (0.6°), the camera height over the object's foot (kerbs, 0.1 m) and a box edge (1 px).
+pub const KITTI_TILT_NOISE: TiltNoise = TiltNoise {
+    pitch_sigma_rad: 0.6 * std::f64::consts::PI / 180.0,
+    height_sigma_m: 0.1,
+    row_sigma_px: 1.0,
+};
+
+/// One labelled object.
+#[derive(Debug, Clone, PartialEq)]
+pub struct KittiObject {
+    /// Frame number as in the labels (`000042`).
+    pub frame: String,
+    /// Index of the object in its frame's label file.
+    pub obj_index: u32,
+    /// KITTI class (`Car`, `Pedestrian`, …).
+    pub class: String,
+    /// Truncation (0–1).
+    pub truncated: f64,
+    /// Occlusion state (0 visible … 3 unknown).
+    pub occluded: u8,
+    /// The 2D box `[x1, y1, x2, y2]` in image_2 (pixels).
+    pub box_px: BoxPx,
+    /// The footprint of the 3D box (metres, camera-0 frame).
+    pub footprint: Footprint,
+    /// Depth of the 3D box's bottom centre (metres).
+    pub z_m: f64,
+    /// Focal length of image_2 (pixels).
+    pub fx_px: f64,
+    /// Principal point of image_2 (pixels).
+    pub cx_px: f64,
+    /// Principal point row of image_2 (pixels).
+    pub cy_px: f64,
+    /// Offset of image_2's centre along `x` from camera 0 (metres): image_2's frame is camera
+    /// 0's shifted by `+P2_tx_m`.
+    pub p2_tx_m: f64,
+}
+
+impl KittiObject {
+    /// True for the objects issue 4 counts.
+    #[must_use]
+    pub fn usable(&self) -> bool {
+        USABLE_CLASSES.contains(&self.class.as_str()) && self.truncated <= 0.3 && self.occluded <= 1
+    }
+
+    /// Horizontal distance from image_2's centre to the footprint's nearest point (metres).
+    #[must_use]
+    pub fn nearest_m(&self) -> f64 {
+        self.footprint.distance_from(-self.p2_tx_m, 0.0)
+    }
+
+    /// True for objects of frames held out from DisNet's training.
+    #[must_use]
+    pub fn held_out(&self) -> bool {
+        held_out_frame(&self.frame)
+    }
+
+    /// The setup the methods use for this object's frame: level camera, nominal height.
+    #[must_use]
+    pub fn setup(&self) -> MonoSetup {
+        MonoSetup {
+            camera: CameraModel {
+                width_px: (2.0 * self.cx_px).round() as u32,
+                height_px: (2.0 * self.cy_px).round() as u32,
+                focal_px: self.fx_px,
+                cx_px: self.cx_px,
+                cy_px: self.cy_px,
+                calibrated: true,
+                focal_rel_sigma: FOCAL_REL_SIGMA,
+            },
+            pose: Some(Pose::from_pitch_roll(0.0, 0.0)),
+            camera_height_m: NOMINAL_CAMERA_HEIGHT_M,
+            tilt_noise: KITTI_TILT_NOISE,
+            box_sigma_px: 1.0,
+            axis: SizeAxis::Height,
+        }
+    }
+
+    /// Every method on this object's truth box.
+    pub fn estimate(&self, disnet: Option<&mut DisNet>) -> BoxEstimates {
+        estimate_box(
+            &self.setup(),
+            &self.box_px,
+            built_in(&self.class).as_ref(),
+            disnet,
+        )
+    }
+}
+
+/// Which truth an estimate is scored against.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Truth {
+    /// Horizontal distance to the footprint's nearest point (what a walker needs).
+    NearestFace,
+    /// Depth `Z` of the object's centre.
+    CentreDepth,
+}
+
+impl Truth {
+    /// The truth of `object` (metres).
+    #[must_use]
+    pub fn of(self, object: &KittiObject) -> f64 {
+        match self {
+            Self::NearestFace => object.nearest_m(),
+            Self::CentreDepth => object.z_m,
+        }
+    }
+}
+
+/// The accuracy of every method on a subset of the objects, against both truths.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct KittiSummary {
+    /// Objects in the subset.
+    pub objects: usize,
+    /// Against the distance to the nearest face, per method and band.
+    pub nearest_face: Vec<MethodBands>,
+    /// Against the centre depth `Z`, per method and band.
+    pub centre_depth: Vec<MethodBands>,
+}
+
+/// Summarises `estimates` (one per object, in order) over the objects `keep` accepts.
+#[must_use]
+pub fn summarise(
+    objects: &[KittiObject],
+    estimates: &[BoxEstimates],
+    keep: impl Fn(&KittiObject) -> bool,
+) -> KittiSummary {
+    let chosen: Vec<(&KittiObject, &BoxEstimates)> = objects
+        .iter()
+        .zip(estimates)
+        .filter(|(o, _)| keep(o))
+        .collect();
+    let table = |truth: Truth| {
+        let scored: Vec<(f64, &BoxEstimates)> =
+            chosen.iter().map(|(o, e)| (truth.of(o), *e)).collect();
+        method_tables(&scored, &KITTI_BANDS)
+    };
+    KittiSummary {
+        objects: chosen.len(),
+        nearest_face: table(Truth::NearestFace),
+        centre_depth: table(Truth::CentreDepth),
+    }
+}
+
+/// True when frame `frame` (its number, as text) is held out from DisNet's training: every
+/// third frame (000000, 000003, …), 34 of the 101.
+#[must_use]
+pub fn held_out_frame(frame: &str) -> bool {
+    frame.trim().parse::<u64>().is_ok_and(|n| n % 3 == 0)
+}
+
+/// Reads `kitti_objects_gt.csv`.
+///
+/// # Errors
+/// [`TableError`] for a missing column or a field that does not parse.
+pub fn parse_objects(csv: &str) -> Result<Vec<KittiObject>, TableError> {
+    let t = Table::parse(csv)?;
+    (0..t.len()).map(|i| object(&t, i)).collect()
+}
+
+/// Record `i` of the table.
+fn object(t: &Table, i: usize) -> Result<KittiObject, TableError> {
+    let n = |name| t.number(i, name);
+    Ok(KittiObject {
+        frame: t.text(i, "frame")?.to_string(),
+        obj_index: n("obj_index")? as u32,
+        class: t.text(i, "class")?.to_string(),
+        truncated: n("truncated")?,
+        occluded: n("occluded")? as u8,
+        box_px: [n("x1")?, n("y1")?, n("x2")?, n("y2")?],
+        footprint: Footprint {
+            x_m: n("X_m")?,
+            z_m: n("Z_m")?,
+            length_m: n("l3d_m")?,
+            width_m: n("w3d_m")?,
+            rotation_rad: n("rotation_y")?,
+        },
+        z_m: n("Z_m")?,
+        fx_px: n("fx_px")?,
+        cx_px: n("cx_px")?,
+        cy_px: n("cy_px")?,
+        p2_tx_m: n("P2_tx_m")?,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TWO: &str = "frame,image,obj_index,class,truncated,occluded,alpha,x1,y1,x2,y2,bbox_w_px,bbox_h_px,h3d_m,w3d_m,l3d_m,X_m,Y_m,Z_m,rotation_y,range_m,ground_dist_m,fx_px,fy_px,cx_px,cy_px,P2_tx_m,u_foot_px,v_foot_px,v_top_px,proj_h_px,cam_height_nominal_m
+000000,image_2/000000.jpg,0,Pedestrian,0.0,0,-0.2,712.4,143.0,810.73,307.92,98.33,164.92,1.89,0.48,1.2,1.84,1.47,8.41,0.01,8.734,8.609,707.0493,707.0493,604.0814,180.5066,0.06472,763.76,303.87,145.07,158.8,1.65
+000001,image_2/000001.jpg,0,Truck,0.0,0,-1.57,599.41,156.4,629.75,189.25,30.34,32.85,2.85,2.63,12.34,0.47,1.49,69.44,-1.56,69.458,69.442,721.5377,721.5377,609.5593,172.854,0.06217,615.06,188.33,158.72,29.61,1.65";
+
+    #[test]
+    fn parses_rows_and_measures_the_nearest_face() {
+        let objects = parse_objects(TWO).unwrap();
+        assert_eq!(objects.len(), 2);
+        let ped = &objects[0];
+        assert!(ped.usable() && ped.held_out());
+        // Its 1.2 m length across the view (rotation ≈ 0): the nearest point is the near corner,
+        // 0.6 m nearer the centre line and 0.24 m nearer the camera.
+        let corner = (1.84f64 - 0.6 + 0.06472).hypot(8.41 - 0.24);
+        assert!(
+            (ped.nearest_m() - corner).abs() < 0.01,
+            "{}",
+            ped.nearest_m()
+        );
+        // The truck, length along the view: its rear is half its 12.34 m closer.
+        let truck = &objects[1];
+        assert!(!truck.held_out());
+        assert!(
+            (truck.nearest_m() - (69.44 - 6.17)).abs() < 0.05,
+            "{}",
+            truck.nearest_m()
+        );
+        let e = ped.estimate(None);
+        let d = e.pinhole.unwrap().distance_m;
+        assert!((d - ped.nearest_m()).abs() / ped.nearest_m() < 0.15, "{d}");
+        assert!(parse_objects("frame,class\n1,Car\n").is_err());
+        let estimates: Vec<_> = objects.iter().map(|o| o.estimate(None)).collect();
+        let summary = summarise(&objects, &estimates, KittiObject::usable);
+        assert_eq!(summary.objects, 2);
+        let pinhole = &summary.nearest_face[2];
+        assert_eq!(
+            (pinhole.method, pinhole.bands[0].n, pinhole.bands[3].objects),
+            ("pinhole", 1, 0)
+        );
+        assert_eq!(
+            summary.centre_depth[3].bands[0].n, 0,
+            "no DisNet model given"
+        );
+    }
+
+    #[test]
+    fn split_by_frame() {
+        assert!(held_out_frame("000000") && held_out_frame("000099"));
+        assert!(!held_out_frame("000100") && !held_out_frame("x"));
+    }
+}

@@ -1,0 +1,279 @@
+//! Every monocular method on one detected or labelled box: tilt from its foot, pinhole and
+//! Rule of 57 from its extent and the class's size, DisNet, and their fusion.
+//!
+//! The pinhole and Rule of 57 distances are depths of the object's face (along the optical
+//! axis); they are turned into horizontal distances along the ray through the box's foot point,
+//! like the tilt method's, so that every method answers the same question (without a pose they
+//! stay depths).
+//!
+//! The fusion takes tilt, pinhole and DisNet. Rule of 57 is left out: on an image extent it is
+//! the pinhole method restated (the same rows, the same size prior; the two differ by under
+//! 0.1 % for boxes of a few degrees), and counting it again would halve the apparent variance of
+//! one measurement.
+
+use serde::Serialize;
+
+use crate::camera::CameraModel;
+use crate::eval::stats::{band_table, Band, BandStats, Sample};
+use crate::fuse::fuse;
+use crate::methods::disnet::{features, DisNet};
+use crate::methods::tilt::{estimate_at_pixel, TiltNoise};
+use crate::methods::{pinhole, rule57, Estimate, Method, MethodResult, NotApplicable};
+use crate::pose::Pose;
+use crate::priors::SizePrior;
+
+/// Which side of the object the size prior and the box extent measure.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SizeAxis {
+    /// The vertical extent and the class height (upright objects: people, cars).
+    Height,
+    /// The horizontal extent and the class width (signs, wide flat objects).
+    Width,
+}
+
+/// The camera and pose the boxes were seen with, and the noise of the inputs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MonoSetup {
+    /// The camera model at the boxes' resolution.
+    pub camera: CameraModel,
+    /// The camera's orientation, or `None` when unknown (tilt does not apply, and the other
+    /// methods report depths along the optical axis).
+    pub pose: Option<Pose>,
+    /// Camera height above the floor the objects stand on (metres).
+    pub camera_height_m: f64,
+    /// Noise of the tilt method's inputs.
+    pub tilt_noise: TiltNoise,
+    /// SD of a box edge (pixels); an extent has `√2` times it.
+    pub box_sigma_px: f64,
+    /// Which extent the size prior applies to.
+    pub axis: SizeAxis,
+}
+
+/// Every method's answer for one box.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BoxEstimates {
+    /// Tilt / ground plane from the box's foot (bottom centre).
+    pub tilt: MethodResult,
+    /// Rule of 57 from the box's angular extent and the class size.
+    pub rule57: MethodResult,
+    /// Pinhole known size from the box's extent.
+    pub pinhole: MethodResult,
+    /// DisNet, where a model is given.
+    pub disnet: MethodResult,
+    /// Inverse-variance fusion of tilt, pinhole and DisNet, where any applied.
+    pub fused: Option<Estimate>,
+}
+
+/// The methods the evaluation reports, in its order.
+pub const EVAL_METHODS: [Method; 5] = [
+    Method::Tilt,
+    Method::Rule57,
+    Method::Pinhole,
+    Method::Disnet,
+    Method::Fused,
+];
+
+impl BoxEstimates {
+    /// The estimate of `method`, if it applied (`None` too for a method not run on boxes).
+    #[must_use]
+    pub fn get(&self, method: Method) -> Option<Estimate> {
+        match method {
+            Method::Tilt => self.tilt.ok(),
+            Method::Rule57 => self.rule57.ok(),
+            Method::Pinhole => self.pinhole.ok(),
+            Method::Disnet => self.disnet.ok(),
+            Method::Fused => self.fused,
+            _ => None,
+        }
+    }
+}
+
+/// One method's band table.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MethodBands {
+    /// The method's name.
+    pub method: &'static str,
+    /// Its statistics per band.
+    pub bands: Vec<BandStats>,
+}
+
+/// The band table of every method of [`EVAL_METHODS`] over `scored`: each object's truth
+/// (metres) with its estimates.
+#[must_use]
+pub fn method_tables(scored: &[(f64, &BoxEstimates)], bands: &[Band]) -> Vec<MethodBands> {
+    EVAL_METHODS
+        .iter()
+        .map(|&m| {
+            let samples: Vec<Sample> = scored
+                .iter()
+                .map(|(truth_m, e)| Sample {
+                    truth_m: *truth_m,
+                    estimate_m: e.get(m).map(|e| e.distance_m),
+                })
+                .collect();
+            MethodBands {
+                method: m.as_str(),
+                bands: band_table(&samples, bands),
+            }
+        })
+        .collect()
+}
+
+/// A box `[x1, y1, x2, y2]` (pixels, `y2` the foot row).
+pub type BoxPx = [f64; 4];
+
+/// The horizontal distance of the point at depth `depth_m` on the ray through pixel
+/// `(u_px, v_px)`, the uncertainty scaled alike. Without a pose the horizontal is unknown and
+/// the depth is returned as it is.
+fn horizontal(setup: &MonoSetup, e: Estimate, u_px: f64, v_px: f64) -> MethodResult {
+    let Some(pose) = setup.pose else {
+        return Ok(e);
+    };
+    let factor = pose
+        .to_world(setup.camera.ray(u_px, v_px))
+        .truncate()
+        .length();
+    crate::methods::estimate(e.distance_m * factor, e.sigma_m * factor, e.method)
+}
+
+/// The box's extent along the prior's axis (pixels) and the prior's size and SD (metres).
+fn extent_and_size(setup: &MonoSetup, b: &BoxPx, prior: &SizePrior) -> (f64, f64, f64) {
+    match setup.axis {
+        SizeAxis::Height => (b[3] - b[1], prior.height_m, prior.height_sigma_m),
+        SizeAxis::Width => (b[2] - b[0], prior.width_m, prior.width_sigma_m),
+    }
+}
+
+/// Rule of 57 on the box's angular extent.
+fn rule57_of_box(setup: &MonoSetup, b: &BoxPx, prior: &SizePrior) -> MethodResult {
+    let (_, size, size_sigma) = extent_and_size(setup, b, prior);
+    let angle = match setup.axis {
+        SizeAxis::Height => rule57::angle_from_rows(&setup.camera, b[1], b[3]),
+        SizeAxis::Width => rule57::angle_from_columns(&setup.camera, b[0], b[2]),
+    };
+    let angle_sigma = std::f64::consts::SQRT_2 * setup.box_sigma_px / setup.camera.focal_px;
+    rule57::estimate_exact(size, size_sigma, angle, angle_sigma)
+}
+
+/// Every method on box `b` of a class of size `prior` (`None`: a class without a prior, so only
+/// tilt applies), with `disnet` where a model is loaded.
+pub fn estimate_box(
+    setup: &MonoSetup,
+    b: &BoxPx,
+    prior: Option<&SizePrior>,
+    disnet: Option<&mut DisNet>,
+) -> BoxEstimates {
+    let (u_foot, v_foot) = ((b[0] + b[2]) / 2.0, b[3]);
+    let tilt = setup
+        .pose
+        .as_ref()
+        .map_or(Err(NotApplicable::NoPose), |pose| {
+            estimate_at_pixel(
+                &setup.camera,
+                pose,
+                setup.camera_height_m,
+                &setup.tilt_noise,
+                u_foot,
+                v_foot,
+            )
+        });
+    let sized =
+        |f: &dyn Fn(&SizePrior) -> MethodResult| prior.map_or(Err(NotApplicable::NoKnownSize), f);
+    let pinhole = sized(&|p| {
+        let (extent, size, size_sigma) = extent_and_size(setup, b, p);
+        let sigma_px = std::f64::consts::SQRT_2 * setup.box_sigma_px;
+        let depth =
+            pinhole::estimate_known_size(&setup.camera, size, size_sigma, extent, sigma_px)?;
+        horizontal(setup, depth, u_foot, v_foot)
+    });
+    let rule57 = sized(&|p| horizontal(setup, rule57_of_box(setup, b, p)?, u_foot, v_foot));
+    let disnet = match (prior, disnet) {
+        (Some(p), Some(net)) => features(b[2] - b[0], b[3] - b[1], setup.camera.focal_px, p)
+            .and_then(|v| net.estimate(&v)),
+        (None, _) => Err(NotApplicable::NoKnownSize),
+        (Some(_), None) => Err(NotApplicable::Unsupported),
+    };
+    let applied: Vec<Estimate> = [tilt, pinhole, disnet].into_iter().flatten().collect();
+    BoxEstimates {
+        tilt,
+        rule57,
+        pinhole,
+        disnet,
+        fused: fuse(&applied),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::camera::CameraIntrinsics;
+    use crate::priors::built_in;
+
+    fn setup(pose: Option<Pose>) -> MonoSetup {
+        let camera = CameraModel::new(
+            &CameraIntrinsics::from_focal_px(720.0, 1240, 376, true).unwrap(),
+            1240,
+            376,
+        )
+        .unwrap();
+        MonoSetup {
+            camera,
+            pose,
+            camera_height_m: 1.65,
+            tilt_noise: TiltNoise {
+                pitch_sigma_rad: 0.5f64.to_radians(),
+                height_sigma_m: 0.1,
+                row_sigma_px: 1.0,
+            },
+            box_sigma_px: 1.0,
+            axis: SizeAxis::Height,
+        }
+    }
+
+    /// The box of a person of the prior's height standing `z` m ahead and `x` m right.
+    fn person_box(s: &MonoSetup, x: f64, z: f64) -> BoxPx {
+        let c = &s.camera;
+        let u = c.cx_px + c.focal_px * x / z;
+        let foot = c.cy_px + c.focal_px * 1.65 / z;
+        let head = c.cy_px + c.focal_px * (1.65 - 1.70) / z;
+        [u - 20.0, head, u + 20.0, foot]
+    }
+
+    #[test]
+    fn all_methods_agree_on_an_ideal_box() {
+        let s = setup(Some(Pose::from_pitch_roll(0.0, 0.0)));
+        let person = built_in("Person").unwrap();
+        let truth = 12f64.hypot(3.0);
+        let e = estimate_box(&s, &person_box(&s, 3.0, 12.0), Some(&person), None);
+        for r in [e.tilt, e.pinhole] {
+            let d = r.unwrap().distance_m;
+            assert!((d - truth).abs() / truth < 1e-9, "{d} vs {truth}");
+        }
+        // The exact Rule of 57 assumes the object centred on the line of sight: 0.4 % off here.
+        let d = e.rule57.unwrap().distance_m;
+        assert!((d - truth).abs() / truth < 5e-3, "{d} vs {truth}");
+        assert_eq!(e.disnet, Err(NotApplicable::Unsupported));
+        let fused = e.fused.unwrap();
+        assert!((fused.distance_m - truth).abs() / truth < 2e-3);
+        assert!(fused.sigma_m < e.pinhole.unwrap().sigma_m);
+        assert_eq!(e.get(Method::Fused), e.fused);
+        assert_eq!(e.get(Method::Stereo), None);
+    }
+
+    #[test]
+    fn without_pose_or_prior_the_methods_say_why() {
+        let s = setup(None);
+        let b = person_box(&setup(None), 0.0, 8.0);
+        let e = estimate_box(&s, &b, None, None);
+        assert_eq!(e.tilt, Err(NotApplicable::NoPose));
+        assert_eq!(e.pinhole, Err(NotApplicable::NoKnownSize));
+        assert!(e.fused.is_none());
+        // No pose: the depth along the optical axis.
+        let person = built_in("Person").unwrap();
+        let d = estimate_box(&s, &b, Some(&person), None)
+            .pinhole
+            .unwrap()
+            .distance_m;
+        assert!((d - 8.0).abs() < 0.02, "{d}");
+    }
+}
