@@ -6,7 +6,7 @@
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import {
-  requireBuild, serveRoot, launch, spiedContext, spoken, reports, holdOrientation, waitFor,
+  requireBuild, serveRoot, launch, spiedContext, openPage, spoken, reports, tones, holdOrientation, waitFor,
   parseWarning, directionOf, writeClip, boxAt,
 } from './helpers.mjs';
 
@@ -25,15 +25,11 @@ after(() => server?.close());
  * `listenMs` of the first report, plus the last reports for diagnosis.
  */
 async function listen(name, scene, listenMs = 9000, query = QUERY) {
-  const { path, truth } = writeClip(name, scene);
+  const { path, truth } = writeClip(name, () => scene);
   const browser = await launch({ clip: path });
   try {
     const context = await spiedContext(browser, { serviceWorkers: 'block' });
-    const page = await context.newPage();
-    const errors = [];
-    page.on('pageerror', (error) => errors.push(String(error)));
-    page.on('console', (message) => message.type() === 'error' && errors.push(message.text()));
-    await page.goto(server.url + query);
+    const { page, errors } = await openPage(context, server.url + query);
     const release = await holdOrientation(page, { beta: 90 - CAMERA.pitch_deg });
     await page.click('#start');
     const first = await waitFor(async () => (await reports(page)).length > 0, 10000);
@@ -43,9 +39,10 @@ async function listen(name, scene, listenMs = 9000, query = QUERY) {
     const all = await reports(page);
     const last = all.slice(-3);
     const estimates = all.filter((r) => r.warning).map((r) => r.warning);
+    const sounds = await tones(page);
     await release();
     await context.close();
-    return { truth, said, warnings: said.map(parseWarning).filter(Boolean), estimates, last, errors };
+    return { truth, said, warnings: said.map(parseWarning).filter(Boolean), estimates, last, errors, sounds };
   } finally {
     await browser.close();
   }
@@ -75,14 +72,19 @@ test('a box 2 m ahead is announced at 2 m (±10 %), "ahead"', async () => {
   assertHeard('2 m ahead', await listen('box-2m-ahead', scene));
 });
 
-test('a box 4 m away on the left is announced at 4 m (±10 %), "left"', async () => {
+test('a box 4 m away on the left is announced at 4 m (±10 %), "left", and its pulses pan left', async () => {
   const scene = { camera: CAMERA, box: boxAt(4.0, -14), wall_y_m: 10 };
-  assertHeard('4 m left', await listen('box-4m-left', scene));
+  const heard = await listen('box-4m-left', scene);
+  assertHeard('4 m left', heard);
+  const pulses = heard.sounds.filter((s) => s.kind === 'pulse');
+  console.log(`[4 m left] ${pulses.length} pulses, pan ${pulses.map((p) => p.pan.toFixed(2)).slice(0, 5).join(', ')}…`);
+  assert.ok(pulses.length > 3, 'pulses while the box is within the warning distance (5 m here)');
+  assert.ok(pulses.every((p) => p.pan < -0.2), 'panned toward the left');
 });
 
 test('with the default camera model the page says once that distances are uncalibrated', async () => {
   const scene = { camera: CAMERA, box: boxAt(2.0, 0), wall_y_m: 10 };
-  const { said } = await listen('box-2m-default-camera', scene, 5000, '?height=1.4');
+  const { said } = await listen('box-2m-default-camera', scene, 9000, '?height=1.4');
   for (const text of said) console.log(`[default camera] spoken: "${text}"`);
   const notes = said.filter((text) => text === 'Distances use a default camera setting; calibrate for accuracy.');
   assert.equal(notes.length, 1, `said: ${JSON.stringify(said)}`);

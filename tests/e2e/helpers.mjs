@@ -1,10 +1,10 @@
 /**
  * Shared set-up of the browser tests: a static server over the repo root, Debian's Chromium
- * driven by playwright-core, speech captured by replacing `speechSynthesis.speak`, reports
- * captured from the page's `sightline:report` events, orientation through CDP, and fake-camera
- * clips rendered by the sample's independent renderer.
+ * driven by playwright-core, speech captured by replacing `speechSynthesis.speak` with a
+ * simulated voice, the live regions, sounds and reports recorded, orientation through CDP,
+ * and fake-camera clips (still or moving) rendered by the sample's independent renderer.
  */
-import { mkdirSync, writeFileSync, existsSync } from 'node:fs';
+import { mkdirSync, writeFileSync, existsSync, readdirSync, unlinkSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
@@ -29,52 +29,151 @@ export function serveRoot() {
 }
 
 /**
- * Launches Chromium; with `clip`, a fake camera plays that `.y4m` (absolute path).
- * @param {{clip?: string}} [options]
+ * Launches Chromium; with `clip`, a fake camera plays that `.y4m` (absolute path). Without
+ * `fakeUi` the camera permission prompt is answered "deny", as by a user refusing it.
+ * @param {{clip?: string, fakeUi?: boolean}} [options]
  */
-export function launch({ clip } = {}) {
-  const args = ['--use-fake-ui-for-media-stream', '--autoplay-policy=no-user-gesture-required'];
+export function launch({ clip, fakeUi = true } = {}) {
+  const args = ['--autoplay-policy=no-user-gesture-required'];
+  if (fakeUi) args.push('--use-fake-ui-for-media-stream');
   if (clip) args.push('--use-fake-device-for-media-stream', `--use-file-for-fake-video-capture=${clip}`);
   return chromium.launch({ executablePath: CHROMIUM, args });
 }
 
+/** The simulated voice's speed (ms a character): about a real voice's at rate 1.1. */
+export const SPY_MS_PER_CHAR = 55;
+
 /**
- * Runs in the page before its scripts: records every utterance (firing `start`/`end` as a
- * voice would; headless Chromium has none) and every report.
+ * Runs in the page before its scripts and records what the user would hear and feel:
+ * - `__spoken`: every `speechSynthesis.speak` (text, time). With `speech: 'spy'` a simulated
+ *   voice takes `msPerChar` a character and fires `start`/`end` (headless Chromium has no
+ *   voice), `cancel()` cuts it off with an `interrupted` error, and `__queuedBehind` counts
+ *   utterances the page handed over while another was still being said; with
+ *   `speech: 'native'` the browser's own (failing) speech is left to fail.
+ * - `__live`: every text written to the `aria-live` regions;
+ * - `__tones`: every sound played (`sightline:tone`); `__reports`: every report;
+ * - `__streams`: the camera streams opened (to check they are released).
+ * `motion: 'denied'` makes `DeviceOrientationEvent.requestPermission` refuse, as on iOS;
+ * `wakeLock: 'refused'` makes the Screen Wake Lock request fail.
  */
-function pageSpy() {
+function pageSpy({ speech = 'spy', motion = null, wakeLock = null, msPerChar }) {
   window.__spoken = [];
   window.__cancels = 0;
+  window.__queuedBehind = 0;
   window.__reports = [];
+  window.__tones = [];
+  window.__live = [];
+  window.__streams = [];
   const synth = window.speechSynthesis;
-  synth.speak = (utterance) => {
-    window.__spoken.push({ text: utterance.text, at_ms: performance.now() });
-    setTimeout(() => {
+  const speak = synth.speak.bind(synth);
+  if (speech === 'spy') {
+    const waiting = [];
+    let current = null;
+    let timer = null;
+    const next = () => {
+      if (current || !waiting.length) return;
+      current = waiting.shift();
+      const utterance = current;
       utterance.dispatchEvent(new Event('start'));
-      setTimeout(() => utterance.dispatchEvent(new Event('end')), 30);
-    }, 0);
-  };
-  synth.cancel = () => {
-    window.__cancels += 1;
+      timer = setTimeout(() => {
+        current = null;
+        utterance.dispatchEvent(new Event('end'));
+        next();
+      }, Math.max(300, utterance.text.length * msPerChar));
+    };
+    synth.speak = (utterance) => {
+      window.__spoken.push({ text: utterance.text, at_ms: performance.now() });
+      if (current || waiting.length) window.__queuedBehind += 1;
+      waiting.push(utterance);
+      setTimeout(next, 0);
+    };
+    synth.cancel = () => {
+      window.__cancels += 1;
+      waiting.length = 0;
+      clearTimeout(timer);
+      const cut = current;
+      current = null;
+      if (cut) cut.dispatchEvent(Object.assign(new Event('error'), { error: 'interrupted' }));
+    };
+  } else {
+    synth.speak = (utterance) => {
+      window.__spoken.push({ text: utterance.text, at_ms: performance.now() });
+      speak(utterance);
+    };
+  }
+  if (motion === 'denied') window.DeviceOrientationEvent.requestPermission = async () => 'denied';
+  if (wakeLock === 'refused') navigator.wakeLock.request = () => Promise.reject(new DOMException('refused', 'NotAllowedError'));
+  const getUserMedia = navigator.mediaDevices.getUserMedia.bind(navigator.mediaDevices);
+  navigator.mediaDevices.getUserMedia = async (constraints) => {
+    const stream = await getUserMedia(constraints);
+    window.__streams.push(stream);
+    return stream;
   };
   window.addEventListener('sightline:report', (event) => {
-    window.__reports.push(event.detail.report);
-    if (window.__reports.length > 400) window.__reports.shift();
+    window.__reports.push({ ...event.detail.report, arrived_ms: performance.now() });
+    if (window.__reports.length > 600) window.__reports.shift();
+  });
+  window.addEventListener('sightline:tone', (event) => {
+    const { kind, interval_ms, pan, distance_m, at_ms } = event.detail;
+    window.__tones.push({ kind, interval_ms, pan, distance_m, at_ms });
+  });
+  document.addEventListener('DOMContentLoaded', () => {
+    for (const id of ['live-polite', 'live-assertive']) {
+      const region = document.getElementById(id);
+      new MutationObserver(() => {
+        const text = region.textContent.trim();
+        if (text) window.__live.push({ region: id, text, at_ms: performance.now() });
+      }).observe(region, { childList: true, characterData: true, subtree: true });
+    }
   });
 }
 
-/** A new context whose pages have the speech and report spies. */
-export async function spiedContext(browser, options = {}) {
+/**
+ * A new context whose pages have the spies.
+ * @param {import('playwright-core').Browser} browser
+ * @param {object} [options] the context's options
+ * @param {{speech?: 'spy'|'native', motion?: 'denied', wakeLock?: 'refused'}} [spy] see `pageSpy`
+ */
+export async function spiedContext(browser, options = {}, spy = {}) {
   const context = await browser.newContext(options);
-  await context.addInitScript(pageSpy);
+  await context.addInitScript(pageSpy, { msPerChar: SPY_MS_PER_CHAR, ...spy });
   return context;
 }
 
 /** Everything the page has said so far. */
 export const spoken = (page) => page.evaluate(() => window.__spoken.map((s) => s.text));
 
-/** The reports seen so far. */
+/** Everything said, with times (`{text, at_ms}`, the page's clock). */
+export const spokenTimed = (page) => page.evaluate(() => window.__spoken);
+
+/** The reports seen so far (each with `arrived_ms`). */
 export const reports = (page) => page.evaluate(() => window.__reports);
+
+/** The sounds played so far (`{kind, interval_ms, pan, distance_m, at_ms}`). */
+export const tones = (page) => page.evaluate(() => window.__tones);
+
+/** The texts written to the aria-live regions so far (`{region, text, at_ms}`). */
+export const live = (page) => page.evaluate(() => window.__live);
+
+/** How often the page handed speech over while another utterance was still being said. */
+export const queuedBehind = (page) => page.evaluate(() => window.__queuedBehind);
+
+/**
+ * Opens `url` in a new page of `context` and waits until the page is ready. The first-run
+ * choice is made in the link (`output=voice`) unless the link chooses or `firstRun` is asked.
+ * @returns {Promise<{page: import('playwright-core').Page, errors: string[]}>} and the page's errors
+ */
+export async function openPage(context, url, { firstRun = false } = {}) {
+  const page = await context.newPage();
+  const errors = [];
+  page.on('pageerror', (error) => errors.push(String(error)));
+  page.on('console', (message) => message.type() === 'error' && errors.push(message.text()));
+  const target = new URL(url);
+  if (!firstRun && !target.searchParams.has('output')) target.searchParams.set('output', 'voice');
+  await page.goto(target.href);
+  await page.waitForFunction(() => document.getElementById('state').textContent.startsWith('Ready'));
+  return { page, errors };
+}
 
 /**
  * Keeps the emulated device orientation fresh: Chromium fires `deviceorientation` only when
@@ -119,30 +218,59 @@ export function parseWarning(text) {
 export const directionOf = (bearingDeg) => (bearingDeg < -10 ? 'left' : bearingDeg > 10 ? 'right' : 'ahead');
 
 /**
- * Renders a still scene as a `.y4m` clip (a few identical frames; Chromium loops it) and
- * returns its path and the truth. Beside it, the same scene at the working size as a
- * recording folder (`out/NAME/`), so a failure can be replayed natively with
+ * Renders a clip of `sceneAt(t_ms)` as a `.y4m` (Chromium's fake camera loops it) and returns
+ * its path, the truth at time 0 (`truth`) and at any time of the clip (`truthAt`). Beside it,
+ * the same scenes at the working size as a recording folder (`out/NAME/`: 10 fps, orientation
+ * samples every 50 ms, at least 2 s), so a failure can be replayed natively with
  * `sightline replay tests/e2e/out/NAME`.
+ * @param {string} name
+ * @param {(t_ms: number) => object} sceneAt the scene at a time (ms from the clip's start)
+ * @param {{width?: number, height?: number, fps?: number, durationMs?: number}} [clip] size,
+ *   frame rate and length (default: a still, 3 frames of 640 × 480 at 30 fps)
  */
-export function writeClip(name, scene, width = 640, height = 480) {
+export function writeClip(name, sceneAt, { width = 640, height = 480, fps = 30, durationMs = 100 } = {}) {
   mkdirSync(OUT, { recursive: true });
-  const rgba = renderFrame(scene, width, height, 2);
+  // Each distinct scene is rendered once per size (a still clip, or a clip at the working size).
+  const rendered = new Map();
+  const render = (scene, w, h) => {
+    const key = `${w}x${h} ${JSON.stringify(scene)}`;
+    if (!rendered.has(key)) rendered.set(key, renderFrame(scene, w, h, 2));
+    return rendered.get(key);
+  };
+  const frames = [];
+  for (let n = 0; (n * 1000) / fps < durationMs; n++) frames.push(render(sceneAt((n * 1000) / fps), width, height));
   const path = join(OUT, `${name}.y4m`);
-  writeFileSync(path, encodeY4m(width, height, [rgba, rgba, rgba]));
-  const truth = truthOf(scene);
-  writeStillRecording(join(OUT, name), scene, truth);
-  return { path, truth };
+  writeFileSync(path, encodeY4m(width, height, frames, fps));
+  writeRecording(join(OUT, name), sceneAt, Math.max(durationMs, 2000), render);
+  const truthAt = (t_ms) => truthOf(sceneAt(Math.min(t_ms, durationMs)));
+  return { path, truth: truthAt(0), truthAt };
 }
 
-/** A 2 s recording of a still scene at 320 × 240 (10 fps, samples every 50 ms). */
-function writeStillRecording(dir, scene, truth, width = 320, height = 240) {
+/**
+ * A recording of `sceneAt` over `durationMs` at 320 × 240 (10 fps, samples every 50 ms);
+ * `render(scene, width, height)` gives the RGBA frames.
+ */
+function writeRecording(dir, sceneAt, durationMs, render, width = 320, height = 240) {
   mkdirSync(dir, { recursive: true });
-  writeFileSync(join(dir, 'frame_0000.png'), encodePng(width, height, renderFrame(scene, width, height, 2)));
-  const { f } = pixelCamera(width, height, scene.camera.hfov_deg);
+  for (const name of readdirSync(dir)) if (/^frame_\d+\.png$/.test(name)) unlinkSync(join(dir, name));
+  const { camera } = sceneAt(0);
+  const { f } = pixelCamera(width, height, camera.hfov_deg);
+  const files = new Map(); // scene JSON → its PNG: a still has one frame file
   const frames = [];
+  const truth = [];
   const orientation = [];
-  for (let t_ms = 0; t_ms < 2000; t_ms += 50) {
-    if (t_ms % 100 === 0) frames.push({ t_ms, file: 'frame_0000.png' });
+  for (let t_ms = 0; t_ms < durationMs; t_ms += 50) {
+    const scene = sceneAt(t_ms);
+    if (t_ms % 100 === 0) {
+      const key = JSON.stringify(scene);
+      if (!files.has(key)) {
+        const file = `frame_${String(files.size).padStart(4, '0')}.png`;
+        writeFileSync(join(dir, file), encodePng(width, height, render(scene, width, height)));
+        files.set(key, file);
+      }
+      frames.push({ t_ms, file: files.get(key) });
+      truth.push({ t_ms, ...truthOf(scene) });
+    }
     orientation.push({
       t_ms,
       screen_angle_deg: 0,
@@ -152,17 +280,17 @@ function writeStillRecording(dir, scene, truth, width = 320, height = 240) {
   const recording = {
     format: 'sightline-recording',
     version: 1,
-    description: `e2e still scene: ${JSON.stringify(scene)}`,
+    description: `e2e scene at t = 0: ${JSON.stringify(sceneAt(0))}`,
     config: {
       width_px: width,
       height_px: height,
       camera: { focal_per_long_side: f / Math.max(width, height), principal_point_rel: [0.5, 0.5], calibrated: true, focal_rel_sigma: 0.02 },
-      camera_height_m: scene.camera.height_m,
+      camera_height_m: camera.height_m,
       warn: { warn_distance_m: 5, close_distance_m: 1, repeat_interval_ms: 4000 },
     },
     frames,
     orientation,
-    truth: frames.map(({ t_ms }) => ({ t_ms, ...truth })),
+    truth,
   };
   writeFileSync(join(dir, 'recording.json'), `${JSON.stringify(recording, null, 1)}\n`);
 }

@@ -1,7 +1,7 @@
 /**
  * The page's pure logic, in Node (no browser): settings from links, working size, engine
- * configuration, orientation samples, the recording player's timeline, the watchdog, speech
- * policy, and the sample renderer's PNG/Y4M encoders and geometry.
+ * configuration, orientation samples, the recording player's timeline, the watchdog, and the
+ * sample renderer's PNG/Y4M encoders and geometry. (The feedback's unit tests are in web/tests/.)
  */
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
@@ -10,7 +10,6 @@ import { resolveSettings, workingSize, engineConfig, DEFAULTS } from '../../web/
 import { sampleFromEvent } from '../../web/js/orientation.js';
 import { RecordingPlayer } from '../../web/js/sample.js';
 import { Watchdog } from '../../web/js/watchdog.js';
-import { Speaker } from '../../web/js/speech.js';
 import { classifyCameraError } from '../../web/js/camera.js';
 import { crc32, encodePng } from '../../web/sample/png.mjs';
 import { i420FromRgba, encodeY4m } from '../../web/sample/y4m.mjs';
@@ -21,7 +20,7 @@ test('link settings override stored ones and are validated', () => {
   const { settings, errors, fromQuery } = resolveSettings('?height=1.2&hfov=70&warn=4&close=0.8&repeat=6&source=sample', { height: 1.6, warn: 3 });
   assert.deepEqual(
     { ...settings },
-    { height: 1.2, hfov: 70, focal: null, warn: 4, close: 0.8, repeat: 6, source: 'sample' },
+    { ...DEFAULTS, height: 1.2, hfov: 70, warn: 4, close: 0.8, repeat: 6, source: 'sample' },
   );
   assert.deepEqual(errors, []);
   assert.deepEqual(fromQuery.sort(), ['close', 'height', 'hfov', 'repeat', 'source', 'warn']);
@@ -125,27 +124,6 @@ test('watchdog: stalls after a second without reports, gives up after repeated r
   const slow = new Watchdog({ maxRestarts: 1, windowMs: 1000 });
   assert.equal(slow.restart(0), 'restart');
   assert.equal(slow.restart(5000), 'restart', 'old restarts leave the window');
-});
-
-test('speech: warnings spoken, interrupt cancels first, everything shown', () => {
-  const log = [];
-  const synth = { speak: (u) => log.push(`speak ${u.text}`), cancel: () => log.push('cancel') };
-  class Utterance extends EventTarget {
-    constructor(text) {
-      super();
-      this.text = text;
-    }
-  }
-  const shown = [];
-  const speaker = new Speaker({ synth, Utterance, onSpoken: (t) => shown.push(t) });
-  assert.equal(speaker.sayWarning({ warning: null }), false);
-  assert.equal(speaker.sayWarning({ warning: { phrase: 'Obstacle, 2 metres, ahead', interrupt: false } }), true);
-  speaker.sayWarning({ warning: { phrase: 'Obstacle, 1 metre, ahead', interrupt: true } });
-  assert.deepEqual(log, ['speak Obstacle, 2 metres, ahead', 'cancel', 'speak Obstacle, 1 metre, ahead']);
-  assert.deepEqual(shown, ['Obstacle, 2 metres, ahead', 'Obstacle, 1 metre, ahead']);
-  const silent = new Speaker({ synth: undefined, Utterance: undefined, onSpoken: (t) => shown.push(t) });
-  silent.say('no voice here');
-  assert.equal(shown.at(-1), 'no voice here', 'shown even where nothing can speak');
 });
 
 test('phrases parse as the e2e tests read them', () => {

@@ -1,99 +1,127 @@
 /**
- * Sightline's page: the Start button, permissions, the choice of source (the rear camera, or
- * the bundled sample recording when there is no camera or the link asks for it), and what the
- * user hears. The engine runs in a worker (`pipeline.js`); this file only wires and speaks.
+ * Sightline's page: the wiring. The Start tap (permissions, the audio and speech unlock), the
+ * source (the rear camera, or the bundled sample recording when there is none or the link asks
+ * for it), the engine worker and its watchdog, the frame pacing, the page's visibility and the
+ * screen wake lock. What the user hears and feels goes through `feedback.js`; the buttons and
+ * keys are in `controls.js`, the first-run choice and Settings in `panel.js`.
  *
- * Every report is also dispatched as a `sightline:report` event on `window` (for tests and
- * for future tones/vibration), and every phrase shown in the live status region.
+ * Every report is also dispatched as a `sightline:report` event on `window`, and every sound
+ * played as `sightline:tone` (the tests listen to both).
  */
 import { resolveSettings, loadStored, engineConfig, workingSize, STORAGE_KEY } from './settings.js';
-import { Speaker } from './speech.js';
+import { Feedback } from './feedback.js';
+import { TonePlayer } from './tones.js';
 import { openCamera, grabFrame, classifyCameraError } from './camera.js';
 import { requestOrientationPermission, listenOrientation } from './orientation.js';
 import { RecordingPlayer, loadRecording } from './sample.js';
 import { EngineWorker } from './pipeline.js';
 import { Watchdog } from './watchdog.js';
+import { FramePacer } from './pace.js';
+import { bindControls } from './controls.js';
+import { bindPanel } from './panel.js';
 
-/** Everything the page says, in one place. */
+/** Everything the page says, in one place: plain words, and what still works. */
 const SAY = {
   starting: 'Starting Sightline.',
   running: 'Running. Hold the phone upright, camera facing ahead.',
   noCamera: 'No camera found. Playing the sample recording: its warnings are not about your surroundings.',
   sampleAsked: 'Playing the sample recording, as the link asks: its warnings are not about your surroundings.',
-  denied: 'Camera permission refused. Sightline needs the camera to warn of obstacles.',
-  cameraFailed: 'The camera could not start.',
-  motionDenied: 'Motion permission refused: Sightline needs it to measure distances.',
-  noPose: "No orientation from the phone's motion sensors: distances are unavailable.",
+  denied: 'Camera permission refused. Sightline cannot warn of obstacles without the camera. Allow the camera for this page, then tap Start.',
+  cameraFailed: 'The camera could not start, so Sightline cannot warn of obstacles. Close other apps that use the camera, then tap Start.',
+  motionDenied: 'Motion permission refused, so Sightline cannot measure distances and will not warn. Allow motion access for this site, then tap Start again.',
+  noPose: "No orientation from the phone's motion sensors, so Sightline cannot measure distances and will not warn. It will say when they work again.",
+  poseBack: 'Motion sensors working again: distances are back.',
   uncalibrated: 'Distances use a default camera setting; calibrate for accuracy.',
   stalled: 'Obstacle detection stopped. Restarting.',
-  crashed: (message) => `Obstacle detection stopped: ${message}. Restarting.`,
-  gaveUp: 'Obstacle detection failed and has stopped. Tap Start to try again.',
+  crashed: 'Obstacle detection stopped after an error. Restarting.',
+  gaveUp: 'Obstacle detection failed and has stopped: there are no warnings now. Tap Start to try again.',
   stopped: 'Sightline stopped.',
-  sampleFailed: 'The sample recording could not be loaded.',
+  hidden: 'Sightline paused: it cannot see while the screen is off or another app is in front. No warnings until you come back.',
+  visible: 'Sightline running again.',
+  noWakeLock: 'This phone may turn the screen off, and that pauses Sightline: set a longer screen timeout.',
+  sampleFailed: 'The sample recording could not be loaded, so there is nothing to play.',
 };
 
-const CAMERA_FPS = 15;
+/** What is said when the channel is chosen. */
+const CHANNEL_SAY = {
+  voice: "Warnings will be spoken in the app's voice.",
+  reader: 'Warnings will go to your screen reader.',
+  tones: 'Warnings will come as tones and vibration.',
+};
+
 const SAMPLE_TICK_MS = 20;
 const NO_POSE_GRACE_MS = 2000;
 const SAMPLE_URL = new URL('../sample/walk/', import.meta.url);
 
+const byId = (id) => document.getElementById(id);
 const ui = {
-  start: document.getElementById('start'),
-  state: document.getElementById('state'),
-  said: document.getElementById('said'),
-  preview: document.getElementById('preview'),
-  video: document.getElementById('camera'),
+  start: byId('start'),
+  state: byId('state'),
+  said: byId('said'),
+  preview: byId('preview'),
+  video: byId('camera'),
 };
 
-const { settings, errors: settingErrors, fromQuery } = resolveSettings(location.search, loadStored(globalThis.localStorage));
+const storage = globalThis.localStorage;
+const stored = loadStored(storage);
+const { settings, errors: settingErrors, fromQuery } = resolveSettings(location.search, stored);
 rememberLinkSettings();
 
-const speaker = new Speaker({ onSpoken: (text) => (ui.said.textContent = text) });
+const player = new TonePlayer({
+  onPlayed: (sound) => window.dispatchEvent(new CustomEvent('sightline:tone', { detail: { ...sound, at_ms: performance.now() } })),
+});
+const feedback = new Feedback({
+  settings,
+  regions: { polite: byId('live-polite'), assertive: byId('live-assertive') },
+  player,
+  show: (text) => (ui.said.textContent = text),
+});
 const watchdog = new Watchdog();
 /** The running session, or null. */
 let session = null;
-/** Said once per page: the default-camera note. */
+/** Said once per page: the default-camera note, the screen-lock note. */
 let toldUncalibrated = false;
+let toldNoWakeLock = false;
 
-/** Saves the distance settings a link gave (not `source`), so the installed app keeps them. */
+/** Saves the settings a link gave (not `source`), so the installed app keeps them. */
 function rememberLinkSettings() {
   const keep = fromQuery.filter((key) => key !== 'source');
   if (!keep.length) return;
   try {
-    const stored = loadStored(globalThis.localStorage);
-    for (const key of keep) stored[key] = settings[key];
-    globalThis.localStorage.setItem(STORAGE_KEY, JSON.stringify(stored));
+    const saved = loadStored(storage);
+    for (const key of keep) saved[key] = settings[key];
+    storage.setItem(STORAGE_KEY, JSON.stringify(saved));
   } catch {
     // Private browsing without storage: the link still applies to this visit.
   }
 }
 
-/** Shows the state in the live region (and in the button's label). */
+/** Shows the state (and the button's label). */
 function setState(text, running) {
   ui.state.textContent = text;
   ui.start.textContent = running ? 'Stop' : 'Start';
   document.body.dataset.state = running ? 'running' : 'idle';
 }
 
-/** The Start/Stop tap. Permission requests and the speech unlock happen before any await. */
-function onTap() {
+/** The Start/Stop tap. Permission requests and the audio unlock happen before any await. */
+function toggle() {
   if (session) {
     stop(SAY.stopped);
     return;
   }
   const motion = requestOrientationPermission();
-  speaker.unlock(SAY.starting);
+  feedback.unlock(SAY.starting);
   setState('Starting…', true);
-  start(motion).catch((error) => fail(`${SAY.cameraFailed} ${error?.message ?? ''}`.trim()));
+  start(motion).catch((error) => fail(SAY.cameraFailed, error));
 }
 
 /** Starts the camera, or the sample when there is none or the link asks for it. */
 async function start(motion) {
-  for (const error of settingErrors) speaker.say(`Setting ignored: ${error}.`);
+  for (const error of settingErrors) feedback.say(`Setting ignored: ${error}.`);
   session = { source: null, stops: [], noPoseSince: null, toldNoPose: false };
   const current = session;
   if (settings.source === 'sample') {
-    speaker.say(SAY.sampleAsked);
+    feedback.say(SAY.sampleAsked);
     await startSample(current);
     return;
   }
@@ -103,26 +131,41 @@ async function start(motion) {
   } catch (error) {
     const kind = classifyCameraError(error);
     if (kind === 'no-camera') {
-      speaker.say(SAY.noCamera);
+      feedback.say(SAY.noCamera);
       await startSample(current);
-    } else if (kind === 'denied') {
-      fail(SAY.denied);
     } else {
-      fail(`${SAY.cameraFailed} ${error?.message ?? ''}`.trim());
+      fail(kind === 'denied' ? SAY.denied : SAY.cameraFailed, error);
     }
     return;
   }
   if (session !== current) return camera.stop();
-  if ((await motion) === 'denied') speaker.say(SAY.motionDenied);
   current.source = 'camera';
   current.stops.push(() => camera.stop());
+  if ((await motion) === 'denied') {
+    current.toldNoPose = true;
+    feedback.say(SAY.motionDenied, 'alert');
+  }
+  if (session !== current) return;
   const size = workingSize(camera.width, camera.height);
   run(current, engineConfig(settings, size.width, size.height));
   current.stops.push(listenOrientation((sample) => current.engine.sample(sample)));
-  const timer = setInterval(() => pumpCamera(current, size), 1000 / CAMERA_FPS);
-  current.stops.push(() => clearInterval(timer));
+  pace(current, () => pumpCamera(current, size));
   setState('Running on the camera.', true);
-  speaker.say(SAY.running);
+  feedback.say(SAY.running);
+}
+
+/**
+ * Calls `pump` at the pacer's rate (fast when something is near, slow otherwise), and not at
+ * all while the page is hidden.
+ */
+function pace(current, pump) {
+  const loop = () => {
+    if (session !== current) return;
+    if (document.visibilityState === 'visible') pump();
+    current.frameTimer = setTimeout(loop, current.pacer.periodMs(performance.now()));
+  };
+  loop();
+  current.stops.push(() => clearTimeout(current.frameTimer));
 }
 
 /** Grabs one camera frame when the engine is free. */
@@ -142,24 +185,24 @@ async function pumpCamera(current, size) {
   }
 }
 
-/** Plays the bundled sample recording through the same engine. */
+/** Plays the bundled sample recording through the same engine (paused while hidden). */
 async function startSample(current) {
   let loaded;
   try {
     loaded = await loadRecording(SAMPLE_URL);
   } catch (error) {
-    fail(`${SAY.sampleFailed} ${error?.message ?? ''}`.trim());
+    fail(SAY.sampleFailed, error);
     return;
   }
   if (session !== current) return;
   current.source = 'sample';
-  const player = new RecordingPlayer(loaded.recording);
+  const recording = new RecordingPlayer(loaded.recording);
   run(current, loaded.recording.config);
   const startedMs = performance.now();
   const tick = async () => {
-    const { samples, frame } = player.advance(performance.now() - startedMs);
+    const { samples, frame } = recording.advance(performance.now() - startedMs);
     for (const sample of samples) current.engine.sample(sample);
-    if (!frame || !current.engine.idle || current.grabbing) return;
+    if (!frame || !current.engine.idle || current.grabbing || document.visibilityState !== 'visible') return;
     current.grabbing = true;
     try {
       const bitmap = await createImageBitmap(loaded.blobs[frame.index]);
@@ -176,27 +219,33 @@ async function startSample(current) {
 }
 
 /**
- * Keeps the screen on while running (a locked phone stops the camera), where the browser
- * offers the Screen Wake Lock API; re-acquired when the page becomes visible again.
+ * Keeps the screen on while running (a locked phone stops the camera) with the Screen Wake
+ * Lock API, re-acquired when the page is visible again. Where it is missing or refused, the
+ * page says once that the screen may lock.
  */
 async function keepScreenOn(current) {
-  if (session !== current || document.visibilityState !== 'visible' || !navigator.wakeLock) return;
+  if (session !== current || document.visibilityState !== 'visible') return;
   try {
+    if (!navigator.wakeLock) throw new Error('no Screen Wake Lock API');
     const lock = await navigator.wakeLock.request('screen');
     if (session !== current) return lock.release();
     current.wakeLock = lock;
   } catch {
-    // Refused (battery saver, no gesture): the app still runs while the screen stays on.
+    if (session !== current || toldNoWakeLock) return;
+    toldNoWakeLock = true;
+    feedback.say(SAY.noWakeLock);
   }
 }
 
-/** Starts the engine worker and the watchdog for a session. */
+/** Starts the engine worker, the feedback and the watchdog for a session. */
 function run(current, config) {
+  current.pacer = new FramePacer({ warnM: config.warn.warn_distance_m });
   current.engine = new EngineWorker(config, {
     onReport: (report) => onReport(current, report),
     onError: (error) => onEngineError(current, error),
   });
   current.stops.push(() => current.engine.stop());
+  feedback.start(config.warn);
   watchdog.arm(performance.now());
   const timer = setInterval(() => checkWatchdog(current), 250);
   current.stops.push(() => clearInterval(timer));
@@ -204,33 +253,37 @@ function run(current, config) {
   current.stops.push(() => current.wakeLock?.release().catch(() => {}));
 }
 
-/** One report from the engine: speak its warning, and the one-time notes. */
+/** One report from the engine: the one-time notes, the sensors' state, then the feedback. */
 function onReport(current, report) {
   if (session !== current) return;
   const now = performance.now();
   watchdog.report(now);
+  current.pacer.observe(report, now);
   window.dispatchEvent(new CustomEvent('sightline:report', { detail: { source: current.source, report } }));
   if (current.source === 'camera' && report.camera_calibrated === false && !toldUncalibrated) {
     toldUncalibrated = true;
-    speaker.say(SAY.uncalibrated);
+    feedback.say(SAY.uncalibrated);
   }
   if (report.status === 'no_pose') {
     current.noPoseSince ??= now;
     if (!current.toldNoPose && now - current.noPoseSince > NO_POSE_GRACE_MS) {
       current.toldNoPose = true;
-      speaker.say(SAY.noPose);
+      feedback.say(SAY.noPose, 'alert');
     }
   } else {
+    if (current.toldNoPose && current.noPoseSince !== null) feedback.say(SAY.poseBack);
+    current.toldNoPose = false;
     current.noPoseSince = null;
   }
-  speaker.sayWarning(report);
+  feedback.report(report);
 }
 
 /** An engine error: the instance is dead; say so and rebuild it. */
 function onEngineError(current, error) {
   if (session !== current) return;
   console.error(`Sightline engine: ${error.name}: ${error.message}`);
-  restart(current, SAY.crashed(error.message));
+  setState(`Restarting after an engine error (${error.name}: ${error.message}).`, true);
+  restart(current, SAY.crashed);
 }
 
 /** Speaks when reports stop, and rebuilds the worker. */
@@ -241,11 +294,12 @@ function checkWatchdog(current) {
 
 /** Rebuilds the engine after a failure, or gives up after too many in a row. */
 function restart(current, phrase) {
+  feedback.lost();
   if (watchdog.restart(performance.now()) === 'give-up') {
-    stop(SAY.gaveUp);
+    fail(SAY.gaveUp);
     return;
   }
-  speaker.say(phrase, { interrupt: true });
+  feedback.say(phrase, 'alert');
   current.engine.rebuild();
 }
 
@@ -259,31 +313,63 @@ function showPreview(bitmap) {
   canvas.getContext('2d')?.drawImage(bitmap, 0, 0);
 }
 
-/** Ends the session and says why. */
-function stop(phrase) {
+/**
+ * Ends the session (the camera is released) and says why.
+ * @param {string} phrase
+ * @param {'asked'|'alert'} [level]
+ */
+function stop(phrase, level = 'asked') {
   const current = session;
   session = null;
   watchdog.disarm();
   for (const stopOne of current?.stops ?? []) stopOne();
-  speaker.say(phrase, { interrupt: true });
+  feedback.stop(phrase, level);
   setState(phrase, false);
 }
 
-/** A start that could not proceed: said, and back to the start screen. */
-function fail(phrase) {
-  stop(phrase);
+/** Something failed that Sightline cannot go on without: said, shown with the detail, stopped. */
+function fail(phrase, error) {
+  stop(phrase, 'alert');
+  if (error) {
+    console.error(`Sightline: ${error.name}: ${error.message}`);
+    ui.state.textContent = `${phrase} (${error.name ?? 'Error'}: ${error.message ?? error})`;
+  }
 }
 
-/** While the page is hidden the camera is paused: no watchdog alarms until it is back. */
+/** While the page is hidden nothing is processed: said, and no watchdog alarms until it is back. */
 document.addEventListener('visibilitychange', () => {
-  if (document.visibilityState === 'visible' && session) {
+  if (!session) return;
+  if (document.visibilityState === 'visible') {
     watchdog.arm(performance.now());
     keepScreenOn(session);
+    feedback.say(SAY.visible);
+    setState(session.source === 'sample' ? 'Running on the sample recording (not your camera).' : 'Running on the camera.', true);
+  } else {
+    watchdog.disarm();
+    feedback.lost();
+    feedback.say(SAY.hidden, 'alert');
+    setState(SAY.hidden, true);
   }
 });
 
-ui.start.addEventListener('click', onTap);
-setState(settingErrors.length ? `Ready. Some link settings were ignored: ${settingErrors.join('; ')}.` : 'Ready. Tap Start.', false);
+bindControls(
+  { start: ui.start, repeat: byId('repeat'), ahead: byId('ahead'), hush: byId('hush') },
+  { toggle, repeat: () => feedback.repeatLast(), ahead: () => feedback.ahead(), hush: () => feedback.hush() },
+);
+bindPanel({
+  storage,
+  settings,
+  chosen: stored.output !== undefined || fromQuery.includes('output'),
+  ui: { firstRun: byId('first-run'), form: byId('settings-form'), note: byId('settings-note'), start: ui.start },
+  running: () => session !== null,
+  onChange(key, value) {
+    settings[key] = value;
+    settings.close = Math.min(settings.close, settings.warn);
+    feedback.configure(settings);
+    if (key === 'output') feedback.say(CHANNEL_SAY[value], 'asked');
+  },
+});
+setState(settingErrors.length ? `Ready. Some settings were ignored: ${settingErrors.join('; ')}.` : 'Ready. Tap Start.', false);
 
 /** Offline after the first visit: the service worker precaches every file. */
 if ('serviceWorker' in navigator) {

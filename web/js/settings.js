@@ -1,6 +1,7 @@
 /**
- * Settings that change distances and warnings, from the page URL's query string (a caregiver
- * can prepare a link; a test can set up a scene) over settings stored on the device.
+ * Settings that change distances and warnings and how they reach the user, from the page
+ * URL's query string (a caregiver can prepare a link; a test can set up a scene) over settings
+ * stored on the device (the Settings panel writes them).
  *
  * | parameter | meaning | unit | range |
  * |---|---|---|---|
@@ -9,10 +10,16 @@
  * | `focal` | focal length / longer image side (`focal_per_long_side`) | — | 0.2–5 |
  * | `warn` | warn of obstacles nearer than this | m | 0.5–8 |
  * | `close` | "close" urgency below this | m | 0.3–8 (≤ warn) |
- * | `repeat` | repeat an unchanged warning after | s | 1–60 |
- *
- * The ranges are the core's (`EngineConfig::validate`), so a value accepted here is accepted there.
+ * | `repeat` | repeat an unchanged warning after | s | 2–30 |
+ * | `output` | how warnings reach the user: `voice` (the app's), `reader` (the screen reader, through `aria-live`), `tones` (tones and vibration only) | | |
+ * | `tones` | tones and vibration alongside speech: `on`, `off` | | |
+ * | `directions` | `sides` (left, ahead, right) or `clock` (10 to 2 o'clock) | | |
+ * | `units` | `metres` or `feet` | | |
  * | `source` | `camera` (default: the camera, the sample if there is none) or `sample` | | |
+ *
+ * The numeric ranges lie within the core's (`EngineConfig::validate`), so a value accepted here
+ * is accepted there. `directions` and `units` need a core change (`PENDING_CORE`): until it
+ * lands, only their defaults are accepted and nothing about them is sent to the core.
  *
  * Pure functions only: the caller passes the query string and the stored object.
  */
@@ -28,8 +35,19 @@ export const DEFAULTS = Object.freeze({
   warn: 2.5,
   close: 1.0,
   repeat: 4,
+  output: 'voice',
+  tones: 'on',
+  directions: 'sides',
+  units: 'metres',
   source: 'camera',
 });
+
+/**
+ * Settings the core cannot take yet (they need the core change requested in issue 5's note):
+ * only their defaults are accepted, the Settings panel offers the other values disabled, and
+ * `engineConfig` sends them (as `warn.directions`, `warn.units`) once they leave this set.
+ */
+export const PENDING_CORE = new Set(['directions', 'units']);
 
 /** Numeric parameters: [min, max, what it is (for messages)]. */
 const RANGES = {
@@ -38,10 +56,17 @@ const RANGES = {
   focal: [0.2, 5, 'focal length over the long side'],
   warn: [0.5, 8, 'warning distance in metres'],
   close: [0.3, 8, 'close distance in metres'],
-  repeat: [1, 60, 'repeat interval in seconds'],
+  repeat: [2, 30, 'repeat interval in seconds'],
 };
 
-const SOURCES = ['camera', 'sample'];
+/** Parameters with a fixed set of values. */
+export const CHOICES = Object.freeze({
+  output: ['voice', 'reader', 'tones'],
+  tones: ['on', 'off'],
+  directions: ['sides', 'clock'],
+  units: ['metres', 'feet'],
+  source: ['camera', 'sample'],
+});
 
 /**
  * Merges stored settings and the query string (the query wins), validating each value.
@@ -74,6 +99,12 @@ export function resolveSettings(query, stored = {}) {
     errors.push(`close distance ${settings.close} m is beyond the warning distance ${settings.warn} m: using ${settings.warn} m`);
     settings.close = settings.warn;
   }
+  for (const key of PENDING_CORE) {
+    if (settings[key] !== DEFAULTS[key]) {
+      errors.push(`${key} ${settings[key]} needs an engine update: using ${DEFAULTS[key]}`);
+      settings[key] = DEFAULTS[key];
+    }
+  }
   if (settings.hfov !== null && settings.focal !== null) {
     errors.push('both hfov and focal given: using focal');
     settings.hfov = null;
@@ -83,8 +114,9 @@ export function resolveSettings(query, stored = {}) {
 
 /** Parses one parameter: `{ok: value}` or `{error: text}`. */
 function parseValue(key, raw) {
-  if (key === 'source') {
-    return SOURCES.includes(raw) ? { ok: raw } : { error: `"${raw}" is not one of ${SOURCES.join(', ')}` };
+  const choices = CHOICES[key];
+  if (choices) {
+    return choices.includes(raw) ? { ok: raw } : { error: `"${raw}" is not one of ${choices.join(', ')}` };
   }
   const [min, max, what] = RANGES[key];
   const text = String(raw).trim();
@@ -122,6 +154,9 @@ export function engineConfig(settings, width, height) {
       repeat_interval_ms: settings.repeat * 1000,
     },
   };
+  for (const key of ['directions', 'units']) {
+    if (!PENDING_CORE.has(key)) config.warn[key] = settings[key];
+  }
   const focal = settings.focal ?? (settings.hfov === null ? null : 0.5 / Math.tan((settings.hfov * Math.PI) / 360));
   if (focal !== null) {
     config.camera = {

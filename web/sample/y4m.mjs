@@ -1,7 +1,8 @@
 /**
  * YUV4MPEG2 clips for Chromium's fake camera (`--use-file-for-fake-video-capture`): header
- * `YUV4MPEG2 W… H… F30:1 Ip A1:1 C420jpeg`, then per frame `FRAME\n` and the Y, U, V planes
- * (4:2:0, chroma averaged over 2×2 blocks, BT.601 limited range). Chromium loops the clip.
+ * `YUV4MPEG2 W… H… F30:1 Ip A1:1 C420jpeg` (F30:1 unless told another rate), then per frame
+ * `FRAME\n` and the Y, U, V planes (4:2:0, chroma averaged over 2×2 blocks, BT.601 limited
+ * range). Chromium loops the clip.
  */
 
 /** Clamps and rounds to a byte. */
@@ -46,10 +47,11 @@ export function i420FromRgba(width, height, rgba) {
  * @param {number} width
  * @param {number} height
  * @param {Array<Uint8Array|Uint8ClampedArray>} frames
+ * @param {number} [fps] frames per second (whole)
  * @returns {Buffer}
  */
-export function encodeY4m(width, height, frames) {
-  const parts = [Buffer.from(`YUV4MPEG2 W${width} H${height} F30:1 Ip A1:1 C420jpeg\n`, 'latin1')];
+export function encodeY4m(width, height, frames, fps = 30) {
+  const parts = [Buffer.from(`YUV4MPEG2 W${width} H${height} F${fps}:1 Ip A1:1 C420jpeg\n`, 'latin1')];
   for (const rgba of frames) {
     parts.push(Buffer.from('FRAME\n', 'latin1'), i420FromRgba(width, height, rgba));
   }

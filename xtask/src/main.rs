@@ -4,8 +4,9 @@
 //!   sample recording (`web/sample/walk/`, re-rendered when its generator changed) → the service
 //!   worker's precache list and content-hash version (`web/pkg/precache.js`) → sizes.
 //! - `serve [--port 8080] [--host 127.0.0.1] [--https]`: build, then serve the repo root.
-//! - `test` / `ci`: formatting, clippy (host and wasm), native tests, the WASM boundary tests
-//!   in headless Chromium, build, and the browser end-to-end tests; stops at the first failure.
+//! - `test` / `ci`: formatting, the page's JS unit tests (`node --test web/tests/`), clippy (host
+//!   and wasm), native tests, the WASM boundary tests in headless Chromium, build, and the browser
+//!   end-to-end tests; stops at the first failure.
 //!
 //! Plain std: external tools (cargo, wasm-bindgen, node, openssl) are run as processes.
 
@@ -364,6 +365,10 @@ fn test() -> Outcome {
     run(
         "cargo fmt --check",
         cargo().args(["fmt", "--all", "--check"]),
+    )?;
+    run(
+        "node --test web/tests/ (the page's feedback logic)",
+        tool("node").args(["--test", "web/tests/"]),
     )?;
     run(
         "cargo clippy --workspace --all-targets -- -D warnings",

@@ -1,0 +1,60 @@
+/**
+ * The screen reader's channel: for VoiceOver and TalkBack users, what Sightline would say is
+ * written into `aria-live` regions and their screen reader says it, in its own voice and at
+ * its own rate; the app's voice stays silent, so two voices never talk over each other.
+ *
+ * Close warnings and failures go to the assertive region (the screen reader cuts in), the rest
+ * to the polite one. The same `SpeechQueue` rules decide what is worth writing (an identical
+ * warning is not repeated within the repeat interval); as the page cannot know when a screen
+ * reader has finished, each item counts as said once written.
+ */
+import { SpeechQueue, PRIORITY, REPEAT_DEFAULT_MS } from './speech.js';
+
+/** Appended to alternate writes of the same text, so the screen reader announces it again. */
+const NBSP = '\u00a0';
+
+export class LiveRegionChannel {
+  /**
+   * @param {{polite: HTMLElement, assertive: HTMLElement, repeatMs?: number, now?: () => number}} options
+   */
+  constructor({ polite, assertive, repeatMs = REPEAT_DEFAULT_MS, now = () => performance.now() }) {
+    this.polite = polite;
+    this.assertive = assertive;
+    this.now = now;
+    this.queue = new SpeechQueue({ repeatMs });
+  }
+
+  /** Sets the repeat interval (ms). */
+  set repeatMs(ms) {
+    this.queue.repeatMs = ms;
+  }
+
+  /**
+   * Writes `item` for the screen reader, unless the queue's rules drop it.
+   * @param {import('./speech.js').SpeechItem} item
+   */
+  say(item) {
+    const nowMs = this.now();
+    let actions = this.queue.offer(item, nowMs);
+    while (actions.length) {
+      const next = [];
+      for (const action of actions) {
+        if (action.type !== 'speak') continue;
+        this.write(action.item);
+        next.push(...this.queue.finished(action.item, nowMs));
+      }
+      actions = next;
+    }
+  }
+
+  /** Forgets what was waiting (stop-all audio); a screen reader's own speech is its user's. */
+  hush() {
+    this.queue.hush();
+  }
+
+  /** Puts the text into the region for its priority. */
+  write(item) {
+    const region = item.priority >= PRIORITY.alert ? this.assertive : this.polite;
+    region.textContent = region.textContent === item.text ? item.text + NBSP : item.text;
+  }
+}

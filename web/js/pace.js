@@ -1,0 +1,40 @@
+/**
+ * Battery: the camera frame rate follows what is near. With nothing within reach the engine
+ * looks 5 times a second (a walker covers under 0.3 m between looks); as soon as something is
+ * within `NEAR_FACTOR` × the warning distance it looks 15 times a second, and it stays fast
+ * for `SLOW_DOWN_AFTER_MS` after the last near report. Pure: it is told the time.
+ */
+
+/** Frame interval while something is near (ms): 15 frames a second. */
+export const FAST_FRAME_MS = 1000 / 15;
+/** Frame interval while nothing is near (ms): 5 frames a second, well inside the 1 s watchdog. */
+export const SLOW_FRAME_MS = 200;
+/** "Near" is within this multiple of the warning distance. */
+export const NEAR_FACTOR = 1.5;
+/** Stay fast this long after the last near report (ms). */
+export const SLOW_DOWN_AFTER_MS = 2000;
+
+export class FramePacer {
+  /** @param {{warnM: number}} options the warning distance (metres) */
+  constructor({ warnM }) {
+    this.nearM = warnM * NEAR_FACTOR;
+    this.lastNearMs = -Infinity;
+  }
+
+  /**
+   * A report arrived at `nowMs`.
+   * @param {{status: string, obstacles: {distance_m: number}[]}} report
+   */
+  observe(report, nowMs) {
+    const nearest = report.obstacles?.[0]?.distance_m ?? Infinity;
+    if (report.status === 'ok' && nearest <= this.nearM) this.lastNearMs = nowMs;
+  }
+
+  /**
+   * The interval to the next frame at `nowMs` (ms).
+   * @param {number} nowMs
+   */
+  periodMs(nowMs) {
+    return nowMs - this.lastNearMs < SLOW_DOWN_AFTER_MS ? FAST_FRAME_MS : SLOW_FRAME_MS;
+  }
+}

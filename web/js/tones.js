@@ -1,0 +1,79 @@
+/**
+ * Plays the sounds `earcons.js` decides on: WebAudio oscillators with a short envelope, panned
+ * with a `StereoPannerNode` where there is one, and the vibration pattern through
+ * `navigator.vibrate` where it exists (not on iOS Safari). Every sound played is passed to
+ * `onPlayed`, so the page (and the tests) know what was scheduled.
+ *
+ * Browsers start audio only after a tap: `unlock()` must run inside the Start tap.
+ */
+
+/** Attack and release of every note (seconds): no clicks. */
+const RAMP_S = 0.006;
+
+export class TonePlayer {
+  /**
+   * @param {{AudioContext?: typeof AudioContext, vibrate?: (pattern: number[]) => boolean,
+   *          onPlayed?: (sound: import('./earcons.js').Sound) => void}} [options]
+   */
+  constructor({
+    AudioContext = globalThis.AudioContext ?? globalThis.webkitAudioContext,
+    vibrate = globalThis.navigator?.vibrate?.bind(globalThis.navigator),
+    onPlayed = () => {},
+  } = {}) {
+    this.AudioContext = AudioContext;
+    this.vibrate = vibrate;
+    this.onPlayed = onPlayed;
+    this.context = null;
+  }
+
+  /** Creates or resumes the audio context; call it inside a tap. */
+  unlock() {
+    if (!this.AudioContext) return;
+    try {
+      this.context ??= new this.AudioContext();
+      if (this.context.state === 'suspended') this.context.resume().catch(() => {});
+    } catch {
+      this.context = null; // no audio output: vibration and the other channels remain
+    }
+  }
+
+  /**
+   * Plays `sound` now.
+   * @param {import('./earcons.js').Sound} sound
+   */
+  play(sound) {
+    this.onPlayed(sound);
+    if (sound.vibrate_ms.length && this.vibrate) {
+      try {
+        this.vibrate(sound.vibrate_ms);
+      } catch {
+        // Vibration refused (no recent tap, or disabled): the sound still plays.
+      }
+    }
+    const context = this.context;
+    if (!context || context.state !== 'running') return;
+    const start = context.currentTime + 0.01;
+    let output = context.destination;
+    if (context.createStereoPanner) {
+      const panner = context.createStereoPanner();
+      panner.pan.value = sound.pan;
+      panner.connect(output);
+      output = panner;
+    }
+    for (const { offset_ms, frequency_hz, duration_ms, wave, gain } of sound.notes) {
+      const t0 = start + offset_ms / 1000;
+      const t1 = t0 + duration_ms / 1000;
+      const oscillator = context.createOscillator();
+      oscillator.type = wave;
+      oscillator.frequency.value = frequency_hz;
+      const envelope = context.createGain();
+      envelope.gain.setValueAtTime(0, t0);
+      envelope.gain.linearRampToValueAtTime(gain, t0 + RAMP_S);
+      envelope.gain.setValueAtTime(gain, Math.max(t0 + RAMP_S, t1 - RAMP_S));
+      envelope.gain.linearRampToValueAtTime(0, t1);
+      oscillator.connect(envelope).connect(output);
+      oscillator.start(t0);
+      oscillator.stop(t1 + 0.02);
+    }
+  }
+}
