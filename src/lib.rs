@@ -23,5 +23,6 @@ pub use glam;
 pub mod detect;
 pub mod engine;
 pub mod record;
+pub mod track;
 pub mod vision;
 pub mod warn;

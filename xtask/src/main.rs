@@ -10,6 +10,8 @@
 //!
 //! Plain std: external tools (cargo, wasm-bindgen, node, openssl) are run as processes.
 
+mod model;
+
 use std::ffi::OsStr;
 use std::fmt::Write as _;
 use std::io::{BufRead, BufReader};
@@ -30,11 +32,12 @@ fn main() -> ExitCode {
     let args: Vec<String> = env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
         Some("build") => build(),
+        Some("model") => model::model(),
         Some("serve") => serve(&args[1..]),
         Some("test" | "ci") => test(),
         _ => {
             eprintln!(
-                "usage: cargo xtask build | serve [--port N] [--host H] [--https] | test | ci"
+                "usage: cargo xtask build | model | serve [--port N] [--host H] [--https] | test | ci"
             );
             return ExitCode::from(2);
         }
@@ -245,6 +248,7 @@ fn render_sample() -> Outcome {
 
 /// `cargo xtask build`.
 fn build() -> Outcome {
+    model::model()?;
     run(
         "cargo build --release --target wasm32-unknown-unknown -p sightline-web",
         cargo().args([
@@ -394,6 +398,8 @@ fn test() -> Outcome {
             "warnings",
         ]),
     )?;
+    // The learned detector's tests read the model file.
+    model::model()?;
     run(
         "cargo test --workspace",
         cargo().args(["test", "--workspace"]),

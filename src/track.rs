@@ -1,0 +1,347 @@
+//! Multi-object tracking over frames: each obstacle keeps an identity, a smoothed distance, a
+//! closing speed and a time to contact; a track speaks only once confirmed, so a single false
+//! detection never does.
+//!
+//! 1. Predict every track to the frame's time (constant velocity on the distance).
+//! 2. Associate observations to tracks, greedily by cost, inside a gate on distance (its
+//!    predicted uncertainty) and on image overlap or bearing.
+//! 3. Update matched tracks with a Kalman filter on `[distance, rate]`; start tentative tracks
+//!    for unmatched observations; count misses of unmatched tracks.
+//! 4. Confirm tracks after [`TrackParams::confirm_hits`] hits; drop them after
+//!    [`TrackParams::max_misses`] misses in a row (tentative ones after one).
+//!
+//! Everything lives in fixed-capacity vectors: an update allocates nothing.
+
+use serde::Serialize;
+
+use crate::detect::ssd::iou;
+use crate::detect::Obstacle;
+use crate::methods::Method;
+
+/// Most tracks kept at once.
+pub const MAX_TRACKS: usize = 32;
+
+/// Tuning of the tracker.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrackParams {
+    /// Hits before a track is confirmed (and may be warned about).
+    pub confirm_hits: u32,
+    /// Misses in a row before a confirmed track is dropped.
+    pub max_misses: u32,
+    /// SD of the distance's acceleration (m/s²): how fast a walker or an obstacle changes speed.
+    pub accel_sigma_mps2: f64,
+    /// Smallest distance gate (metres), added to three predicted SDs.
+    pub min_gate_m: f64,
+    /// Largest bearing difference (degrees) for a match without box overlap.
+    pub max_bearing_gap_deg: f64,
+    /// Closing speeds below this (m/s) give no time to contact.
+    pub min_closing_mps: f64,
+}
+
+impl Default for TrackParams {
+    fn default() -> Self {
+        Self {
+            confirm_hits: 3,
+            max_misses: 5,
+            accel_sigma_mps2: 1.5,
+            min_gate_m: 0.3,
+            max_bearing_gap_deg: 8.0,
+            min_closing_mps: 0.1,
+        }
+    }
+}
+
+/// One tracked obstacle.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Track {
+    /// Identity, stable while the track lives.
+    pub id: u32,
+    /// Smoothed distance (metres).
+    pub distance_m: f64,
+    /// SD of the smoothed distance (metres).
+    pub sigma_m: f64,
+    /// Speed at which the distance shrinks (m/s; negative when it grows).
+    pub closing_speed_mps: f64,
+    /// Seconds until contact at the current closing speed, when it closes.
+    pub time_to_contact_s: Option<f64>,
+    /// Bearing of its last observation (degrees, positive right).
+    pub bearing_deg: f64,
+    /// Its last box (pixels).
+    #[serde(rename = "box")]
+    pub box_px: [f64; 4],
+    /// The method of its last observation.
+    pub method: Method,
+    /// True once it has been seen often enough to warn about.
+    pub confirmed: bool,
+    #[serde(skip)]
+    hits: u32,
+    #[serde(skip)]
+    misses: u32,
+    #[serde(skip)]
+    t_ms: f64,
+    /// Covariance of `[distance, rate]` (m², m²/s, m²/s²).
+    #[serde(skip)]
+    cov: [[f64; 2]; 2],
+}
+
+impl Track {
+    fn new(id: u32, o: &Obstacle, t_ms: f64) -> Self {
+        let var = o.estimate.sigma_m.powi(2).max(1e-4);
+        Self {
+            id,
+            distance_m: o.estimate.distance_m,
+            sigma_m: var.sqrt(),
+            closing_speed_mps: 0.0,
+            time_to_contact_s: None,
+            bearing_deg: o.bearing_deg,
+            box_px: o.box_px,
+            method: o.estimate.method,
+            confirmed: false,
+            hits: 1,
+            misses: 0,
+            t_ms,
+            // Unknown rate: a walker's 1.5 m/s as one SD.
+            cov: [[var, 0.0], [0.0, 2.25]],
+        }
+    }
+
+    /// Step 1: the state predicted `t_ms` (distance, its variance), without changing the track.
+    fn predicted(&self, t_ms: f64, q: f64) -> (f64, [[f64; 2]; 2]) {
+        let dt = ((t_ms - self.t_ms) / 1000.0).max(0.0);
+        let rate = -self.closing_speed_mps;
+        let [[p00, p01], [p10, p11]] = self.cov;
+        // F = [[1, dt], [0, 1]]; Q from white acceleration noise of variance q.
+        let cov = [
+            [
+                p00 + dt * (p10 + p01) + dt * dt * p11 + q * dt.powi(4) / 4.0,
+                p01 + dt * p11 + q * dt.powi(3) / 2.0,
+            ],
+            [p10 + dt * p11 + q * dt.powi(3) / 2.0, p11 + q * dt * dt],
+        ];
+        (self.distance_m + rate * dt, cov)
+    }
+
+    /// Step 3: a Kalman update with observation `o` at `t_ms`.
+    fn update(&mut self, o: &Obstacle, t_ms: f64, params: &TrackParams) {
+        let q = params.accel_sigma_mps2.powi(2);
+        let (d, cov) = self.predicted(t_ms, q);
+        let r = o.estimate.sigma_m.powi(2).max(1e-4);
+        let s = cov[0][0] + r;
+        let (k0, k1) = (cov[0][0] / s, cov[1][0] / s);
+        let innovation = o.estimate.distance_m - d;
+        self.distance_m = d + k0 * innovation;
+        let rate = -self.closing_speed_mps + k1 * innovation;
+        self.cov = [
+            [(1.0 - k0) * cov[0][0], (1.0 - k0) * cov[0][1]],
+            [cov[1][0] - k1 * cov[0][0], cov[1][1] - k1 * cov[0][1]],
+        ];
+        self.sigma_m = self.cov[0][0].max(0.0).sqrt();
+        self.closing_speed_mps = -rate;
+        self.time_to_contact_s = (self.closing_speed_mps >= params.min_closing_mps)
+            .then(|| self.distance_m / self.closing_speed_mps);
+        self.bearing_deg = o.bearing_deg;
+        self.box_px = o.box_px;
+        self.method = o.estimate.method;
+        self.t_ms = t_ms;
+        self.hits += 1;
+        self.misses = 0;
+        self.confirmed |= self.hits >= params.confirm_hits;
+    }
+
+    /// Step 2's cost of matching `o` at `t_ms`, or `None` outside the gate.
+    fn cost(&self, o: &Obstacle, t_ms: f64, params: &TrackParams) -> Option<f64> {
+        let (d, cov) = self.predicted(t_ms, params.accel_sigma_mps2.powi(2));
+        let sigma = (cov[0][0] + o.estimate.sigma_m.powi(2)).sqrt();
+        let gap = (o.estimate.distance_m - d).abs();
+        let overlap = iou(&self.box_px, &o.box_px);
+        let bearing_gap = (o.bearing_deg - self.bearing_deg).abs();
+        let near = overlap > 0.1 || bearing_gap <= params.max_bearing_gap_deg;
+        (gap <= 3.0 * sigma + params.min_gate_m && near)
+            .then(|| gap / (sigma + params.min_gate_m) + (1.0 - overlap))
+    }
+}
+
+/// The tracker: live tracks, and scratch space for association.
+#[derive(Debug, Clone)]
+pub struct Tracker {
+    params: TrackParams,
+    tracks: Vec<Track>,
+    next_id: u32,
+    /// Candidate (cost, track index, observation index) triples of one update.
+    pairs: Vec<(f64, usize, usize)>,
+    /// Which observations of the current update are taken.
+    taken: Vec<bool>,
+    /// Which tracks were updated this frame.
+    updated: Vec<bool>,
+}
+
+impl Tracker {
+    /// A tracker with `params`, its buffers allocated for `max_observations` per frame.
+    #[must_use]
+    pub fn new(params: TrackParams, max_observations: usize) -> Self {
+        Self {
+            params,
+            tracks: Vec::with_capacity(MAX_TRACKS),
+            next_id: 1,
+            pairs: Vec::with_capacity(MAX_TRACKS * max_observations),
+            taken: Vec::with_capacity(max_observations),
+            updated: Vec::with_capacity(MAX_TRACKS),
+        }
+    }
+
+    /// The live tracks, confirmed or not.
+    #[must_use]
+    pub fn tracks(&self) -> &[Track] {
+        &self.tracks
+    }
+
+    /// The confirmed tracks.
+    pub fn confirmed(&self) -> impl Iterator<Item = &Track> {
+        self.tracks.iter().filter(|t| t.confirmed)
+    }
+
+    /// Forgets every track (e.g. when the pose was lost for long).
+    pub fn clear(&mut self) {
+        self.tracks.clear();
+    }
+
+    /// Steps 1–4 for the observations of the frame at `t_ms` (at most the capacity given to
+    /// [`Tracker::new`]; extra ones are ignored).
+    pub fn update(&mut self, t_ms: f64, observations: &[Obstacle]) {
+        let observations = &observations[..observations.len().min(self.taken.capacity())];
+        self.pairs.clear();
+        for (ti, track) in self.tracks.iter().enumerate() {
+            for (oi, o) in observations.iter().enumerate() {
+                if let Some(cost) = track.cost(o, t_ms, &self.params) {
+                    self.pairs.push((cost, ti, oi));
+                }
+            }
+        }
+        self.pairs.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+        self.taken.clear();
+        self.taken.resize(observations.len(), false);
+        self.updated.clear();
+        self.updated.resize(self.tracks.len(), false);
+        for &(_, ti, oi) in &self.pairs {
+            if !self.updated[ti] && !self.taken[oi] {
+                self.tracks[ti].update(&observations[oi], t_ms, &self.params);
+                self.updated[ti] = true;
+                self.taken[oi] = true;
+            }
+        }
+        self.age_unmatched();
+        for (o, taken) in observations.iter().zip(&self.taken) {
+            if !taken && self.tracks.len() < MAX_TRACKS {
+                self.tracks.push(Track::new(self.next_id, o, t_ms));
+                self.next_id = self.next_id.wrapping_add(1);
+            }
+        }
+    }
+
+    /// Step 4: counts a miss for every track not updated, dropping the spent ones.
+    fn age_unmatched(&mut self) {
+        let max_misses = self.params.max_misses;
+        let mut i = 0;
+        self.tracks.retain_mut(|t| {
+            let updated = self.updated.get(i).copied().unwrap_or(true);
+            i += 1;
+            if !updated {
+                t.misses += 1;
+            }
+            let limit = if t.confirmed { max_misses } else { 1 };
+            t.misses <= limit
+        });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::methods::Estimate;
+
+    fn obs(distance_m: f64, bearing_deg: f64, x: f64) -> Obstacle {
+        Obstacle {
+            estimate: Estimate {
+                distance_m,
+                sigma_m: 0.05 * distance_m,
+                method: Method::Tilt,
+            },
+            bearing_deg,
+            box_px: [x, 100.0, x + 40.0, 200.0],
+        }
+    }
+
+    #[test]
+    fn a_single_false_detection_never_confirms() {
+        let mut t = Tracker::new(TrackParams::default(), 8);
+        t.update(0.0, &[obs(2.0, 0.0, 100.0)]);
+        for i in 1..10 {
+            t.update(f64::from(i) * 100.0, &[]);
+        }
+        assert_eq!(t.confirmed().count(), 0);
+        assert!(t.tracks().is_empty());
+    }
+
+    #[test]
+    fn an_approach_gives_closing_speed_and_time_to_contact() {
+        let mut t = Tracker::new(TrackParams::default(), 8);
+        // Walking at 1 m/s towards an obstacle 4 m away, 10 frames a second.
+        for i in 0..20 {
+            let s = f64::from(i) * 0.1;
+            t.update(s * 1000.0, &[obs(4.0 - s, 0.0, 100.0 + s * 10.0)]);
+        }
+        let track = t.confirmed().next().unwrap();
+        assert_eq!(track.id, 1);
+        assert!(
+            (track.distance_m - 2.1).abs() < 0.05,
+            "{}",
+            track.distance_m
+        );
+        assert!(
+            (track.closing_speed_mps - 1.0).abs() < 0.15,
+            "{}",
+            track.closing_speed_mps
+        );
+        assert!((track.time_to_contact_s.unwrap() - 2.1).abs() < 0.4);
+    }
+
+    #[test]
+    fn two_obstacles_keep_their_identities() {
+        let mut t = Tracker::new(TrackParams::default(), 8);
+        for i in 0..6 {
+            let s = f64::from(i) * 0.1;
+            // Observations come in either order.
+            let (a, b) = (obs(3.0 - s, -20.0, 10.0), obs(5.0 - s, 15.0, 250.0));
+            let frame = if i % 2 == 0 { [a, b] } else { [b, a] };
+            t.update(s * 1000.0, &frame);
+        }
+        let mut ids: Vec<(u32, f64)> = t.confirmed().map(|t| (t.id, t.bearing_deg)).collect();
+        ids.sort_by_key(|p| p.0);
+        assert_eq!(ids, [(1, -20.0), (2, 15.0)]);
+    }
+
+    #[test]
+    fn a_confirmed_track_survives_a_few_misses_then_goes() {
+        let mut t = Tracker::new(TrackParams::default(), 8);
+        for i in 0..4 {
+            t.update(f64::from(i) * 100.0, &[obs(2.0, 0.0, 100.0)]);
+        }
+        for i in 4..9 {
+            t.update(f64::from(i) * 100.0, &[]);
+            assert_eq!(t.confirmed().count(), 1, "miss {}", i - 3);
+        }
+        t.update(900.0, &[]);
+        assert_eq!(t.tracks().len(), 0);
+    }
+
+    #[test]
+    fn a_jump_in_distance_is_another_object() {
+        let mut t = Tracker::new(TrackParams::default(), 8);
+        for i in 0..4 {
+            t.update(f64::from(i) * 100.0, &[obs(2.0, 0.0, 100.0)]);
+        }
+        t.update(400.0, &[obs(6.0, 0.0, 100.0)]);
+        assert_eq!(t.tracks().len(), 2);
+        assert!((t.tracks()[0].distance_m - 2.0).abs() < 0.05);
+    }
+}
