@@ -14,8 +14,42 @@ use sightline::methods::disnet::DisNet;
 use crate::datasets::read_text;
 use crate::flags::Flags;
 
-/// The shipped DisNet weights, built into the tool so that `eval` needs no model path.
+/// The shipped DisNet weights (trained without KITTI fold 0 and exit-sign places a, d), built
+/// into the tool so that `eval` needs no model path.
 const SHIPPED_DISNET: &str = include_str!("../../models/disnet.json");
+/// The same training without fold 1, then without fold 2: with the shipped model, every KITTI
+/// frame has a model that never saw it.
+const FOLD_DISNETS: [&str; 2] = [
+    include_str!("../../models/disnet_fold1.json"),
+    include_str!("../../models/disnet_fold2.json"),
+];
+
+/// The DisNet models an evaluation uses.
+pub struct Models {
+    /// The shipped model, or the one given with `--disnet`.
+    shipped: DisNet,
+    /// The models of folds 1 and 2 (none when a model was given).
+    folds: Vec<DisNet>,
+}
+
+impl Models {
+    /// The model for a KITTI object of fold `fold`: one that never saw its frame, unless a single
+    /// model was given.
+    pub fn for_fold(&mut self, fold: Option<u64>) -> &mut DisNet {
+        let index = fold
+            .and_then(|f| usize::try_from(f).ok())
+            .and_then(|f| f.checked_sub(1));
+        match index {
+            Some(i) if i < self.folds.len() => &mut self.folds[i],
+            _ => &mut self.shipped,
+        }
+    }
+
+    /// The shipped (or given) model.
+    pub fn shipped(&mut self) -> &mut DisNet {
+        &mut self.shipped
+    }
+}
 
 /// Runs the subcommand; returns the JSON document.
 pub fn run(args: &[String]) -> Result<String, String> {
@@ -26,12 +60,20 @@ pub fn run(args: &[String]) -> Result<String, String> {
     }
 }
 
-/// The DisNet of `--disnet FILE`, or the shipped one.
-fn disnet(flags: &Flags) -> Result<DisNet, String> {
+/// The DisNet of `--disnet FILE`, or the shipped ones.
+fn disnet(flags: &Flags) -> Result<Models, String> {
+    let load = |name: &str, json: &str| DisNet::from_json(json).map_err(|e| format!("{name}: {e}"));
     match flags.get::<String>("disnet")? {
-        Some(path) => {
-            DisNet::from_json(&read_text(Path::new(&path))?).map_err(|e| format!("{path}: {e}"))
-        }
-        None => DisNet::from_json(SHIPPED_DISNET).map_err(|e| format!("models/disnet.json: {e}")),
+        Some(path) => Ok(Models {
+            shipped: load(&path, &read_text(Path::new(&path))?)?,
+            folds: Vec::new(),
+        }),
+        None => Ok(Models {
+            shipped: load("models/disnet.json", SHIPPED_DISNET)?,
+            folds: FOLD_DISNETS
+                .iter()
+                .map(|json| load("models/disnet_fold*.json", json))
+                .collect::<Result<_, _>>()?,
+        }),
     }
 }

@@ -8,6 +8,7 @@ use std::path::Path;
 
 use serde::Serialize;
 use sightline::eval::exit_sign::CLASS as SIGN_CLASS;
+use sightline::eval::kitti::FOLDS;
 use sightline::methods::disnet::{
     features, DisNet, DisNetModel, Provenance, FEATURES, FORMAT, VERSION,
 };
@@ -18,7 +19,7 @@ use crate::flags::Flags;
 use mlp::{train, Example, Settings};
 
 /// The flags `train disnet` accepts.
-const FLAGS: &[&str] = &["data", "out", "seed", "epochs", "hidden"];
+const FLAGS: &[&str] = &["data", "out", "fold", "seed", "epochs", "hidden"];
 
 /// What the command prints.
 #[derive(Serialize)]
@@ -34,10 +35,14 @@ struct TrainOut {
 pub fn run(args: &[String]) -> Result<String, String> {
     let flags = Flags::parse(args, FLAGS)?;
     if flags.positional != ["disnet"] {
-        return Err("usage: sightline train disnet --data DIR --out FILE [--seed N] [--epochs N] [--hidden 16,16]".into());
+        return Err("usage: sightline train disnet --data DIR --out FILE [--fold K] [--seed N] [--epochs N] [--hidden 16,16]".into());
     }
     let data: String = flags.required("data")?;
     let out: String = flags.required("out")?;
+    let fold: u64 = flags.get("fold")?.unwrap_or(0);
+    if fold >= FOLDS {
+        return Err(format!("--fold {fold}: expected 0, 1 or 2"));
+    }
     let settings = Settings {
         hidden: parse_hidden(flags.get::<String>("hidden")?.as_deref().unwrap_or("16,16"))?,
         epochs: flags.get("epochs")?.unwrap_or(6000),
@@ -45,14 +50,14 @@ pub fn run(args: &[String]) -> Result<String, String> {
         weight_decay: 1e-5,
         seed: flags.get("seed")?.unwrap_or(1),
     };
-    let (kitti, signs) = examples(Path::new(&data))?;
+    let (kitti, signs) = examples(Path::new(&data), fold)?;
     let all: Vec<Example> = kitti.iter().chain(&signs).copied().collect();
     eprintln!(
         "training on {} KITTI objects and {} exit-sign photos",
         kitti.len(),
         signs.len()
     );
-    let model = train(&all, &settings, blank_model(&settings, &out));
+    let model = train(&all, &settings, blank_model(&settings, fold, &out));
     DisNet::new(model.clone()).map_err(|e| format!("trained model does not validate: {e}"))?;
     let json = serde_json::to_string_pretty(&model).map_err(|e| e.to_string())?;
     std::fs::write(&out, json + "\n").map_err(|e| format!("cannot write {out}: {e}"))?;
@@ -79,13 +84,13 @@ fn parse_hidden(text: &str) -> Result<Vec<usize>, String> {
         .ok_or_else(|| format!("--hidden {text:?} is not a list of widths 1–512 like 16,16"))
 }
 
-/// The training examples: KITTI's usable objects outside the held-out frames (truth: distance to
-/// the footprint's nearest point) and the exit-sign photos outside the held-out places (truth:
+/// The training examples: KITTI's usable objects outside the frames of `fold` (truth: distance
+/// to the footprint's nearest point) and the exit-sign photos outside the held-out places (truth:
 /// the nominal distance).
-fn examples(data: &Path) -> Result<(Vec<Example>, Vec<Example>), String> {
+fn examples(data: &Path, fold: u64) -> Result<(Vec<Example>, Vec<Example>), String> {
     let kitti = kitti_objects(&kitti_csv_in(data))?
         .iter()
-        .filter(|o| o.usable() && !o.held_out())
+        .filter(|o| o.usable() && o.fold().is_some_and(|f| f != fold))
         .filter_map(|o| {
             let prior = built_in(&o.class)?;
             let b = o.box_px;
@@ -115,7 +120,7 @@ fn example(features: [f64; FEATURES], distance_m: f64) -> Example {
 }
 
 /// An untrained model carrying the provenance the file records.
-fn blank_model(settings: &Settings, out: &str) -> DisNetModel {
+fn blank_model(settings: &Settings, fold: u64, out: &str) -> DisNetModel {
     DisNetModel {
         format: FORMAT.into(),
         version: VERSION,
@@ -126,13 +131,13 @@ fn blank_model(settings: &Settings, out: &str) -> DisNetModel {
         rel_sigma: 0.0,
         provenance: Provenance {
             command: format!(
-                "sightline train disnet --data ../shared/data --out {out} --seed {} --epochs {} --hidden {}",
+                "sightline train disnet --data ../shared/data --out {out} --fold {fold} --seed {} --epochs {} --hidden {}",
                 settings.seed,
                 settings.epochs,
                 settings.hidden.iter().map(ToString::to_string).collect::<Vec<_>>().join(",")
             ),
             data: vec![
-                "kitti_object_tiny/kitti_objects_gt.csv: usable objects (Car, Van, Truck, Pedestrian, Cyclist; truncation <= 0.3, occlusion <= 1) of the frames whose number is not a multiple of 3; truth = horizontal distance to the footprint's nearest point".into(),
+                format!("kitti_object_tiny/kitti_objects_gt.csv: usable objects (Car, Van, Truck, Pedestrian, Cyclist; truncation <= 0.3, occlusion <= 1) of the frames whose number modulo 3 is not {fold}; truth = horizontal distance to the footprint's nearest point"),
                 "exit_sign_iphone8/exit_sign_830_gt.csv: photos of locations b and c; truth = nominal distance".into(),
             ],
             licence: "CC BY-NC-SA 3.0 (inherited from KITTI; the exit-sign set is for research use): not for a commercial app bundle".into(),

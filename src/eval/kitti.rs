@@ -5,7 +5,7 @@
 //! with truncation ≤ 0.3 and occlusion ≤ 1; the camera is level at the rig's nominal 1.65 m with
 //! the horizon at `cy`; the truth is the horizontal distance from the camera (image_2's centre)
 //! to the nearest point of the object's footprint, and, for comparison, the depth `Z` of its
-//! centre. DisNet's split is by frame: frames whose number is a multiple of 3 are held out.
+//! centre. DisNet's split is by frame, in three folds by frame number modulo 3 ([`frame_fold`]).
 
 use crate::camera::CameraModel;
 use crate::eval::footprint::Footprint;
@@ -79,10 +79,16 @@ impl KittiObject {
         self.footprint.distance_from(-self.p2_tx_m, 0.0)
     }
 
-    /// True for objects of frames held out from DisNet's training.
+    /// True for objects of frames held out from the shipped DisNet's training (fold 0).
     #[must_use]
     pub fn held_out(&self) -> bool {
         held_out_frame(&self.frame)
+    }
+
+    /// The DisNet fold of the object's frame (see [`frame_fold`]).
+    #[must_use]
+    pub fn fold(&self) -> Option<u64> {
+        frame_fold(&self.frame)
     }
 
     /// The setup the methods use for this object's frame: level camera, nominal height.
@@ -172,11 +178,22 @@ pub fn summarise(
     }
 }
 
-/// True when frame `frame` (its number, as text) is held out from DisNet's training: every
-/// third frame (000000, 000003, …), 34 of the 101.
+/// Number of folds the frames are split into for DisNet.
+pub const FOLDS: u64 = 3;
+
+/// The fold of frame `frame` (its number, as text): the number modulo [`FOLDS`], or `None` for
+/// text that is not a frame number. Fold 0 (000000, 000003, …; 34 of the 101 frames) is held out
+/// from the shipped model's training; the models of folds 1 and 2, each trained without its
+/// fold, give every frame an estimate from a model that never saw it.
+#[must_use]
+pub fn frame_fold(frame: &str) -> Option<u64> {
+    frame.trim().parse::<u64>().ok().map(|n| n % FOLDS)
+}
+
+/// True when frame `frame` is held out from the shipped DisNet's training (fold 0).
 #[must_use]
 pub fn held_out_frame(frame: &str) -> bool {
-    frame.trim().parse::<u64>().is_ok_and(|n| n % 3 == 0)
+    frame_fold(frame) == Some(0)
 }
 
 /// Reads `kitti_objects_gt.csv`.
@@ -265,5 +282,7 @@ mod tests {
     fn split_by_frame() {
         assert!(held_out_frame("000000") && held_out_frame("000099"));
         assert!(!held_out_frame("000100") && !held_out_frame("x"));
+        assert_eq!(frame_fold("000100"), Some(1));
+        assert_eq!(frame_fold("x"), None);
     }
 }

@@ -144,6 +144,20 @@ fn extent_and_size(setup: &MonoSetup, b: &BoxPx, prior: &SizePrior) -> (f64, f64
     }
 }
 
+/// DisNet's estimate with its uncertainty widened to at least the class's size spread: it sees
+/// the class's mean size only, so it cannot know one object's distance better than the spread
+/// of that class's sizes allows (`σ = D·√(σ_model² + (σ_S/S)²)`, relative SDs).
+fn with_class_spread(setup: &MonoSetup, prior: &SizePrior, e: Estimate) -> Estimate {
+    let (size, size_sigma) = match setup.axis {
+        SizeAxis::Height => (prior.height_m, prior.height_sigma_m),
+        SizeAxis::Width => (prior.width_m, prior.width_sigma_m),
+    };
+    Estimate {
+        sigma_m: e.sigma_m.hypot(e.distance_m * size_sigma / size),
+        ..e
+    }
+}
+
 /// Rule of 57 on the box's angular extent.
 fn rule57_of_box(setup: &MonoSetup, b: &BoxPx, prior: &SizePrior) -> MethodResult {
     let (_, size, size_sigma) = extent_and_size(setup, b, prior);
@@ -189,7 +203,8 @@ pub fn estimate_box(
     let rule57 = sized(&|p| horizontal(setup, rule57_of_box(setup, b, p)?, u_foot, v_foot));
     let disnet = match (prior, disnet) {
         (Some(p), Some(net)) => features(b[2] - b[0], b[3] - b[1], setup.camera.focal_px, p)
-            .and_then(|v| net.estimate(&v)),
+            .and_then(|v| net.estimate(&v))
+            .map(|e| with_class_spread(setup, p, e)),
         (None, _) => Err(NotApplicable::NoKnownSize),
         (Some(_), None) => Err(NotApplicable::Unsupported),
     };

@@ -41,16 +41,16 @@ pub fn run(args: &[String]) -> Result<String, String> {
     }
     let data: String = flags.required("data")?;
     let data = Path::new(&data);
-    let mut net = disnet(&flags)?;
+    let mut models = disnet(&flags)?;
     eprintln!("KITTI …");
-    let (objects, estimates) = kitti_evaluate(data, &mut net)?;
+    let (objects, estimates) = kitti_evaluate(data, &mut models)?;
     let kitti = kitti_summary(&objects, &estimates);
     eprintln!("exit signs …");
     let photos = sign_photos(data)?;
     let sign_estimates = photos
         .iter()
         .map(|p| {
-            p.estimate(Some(&mut net))
+            p.estimate(Some(models.shipped()))
                 .map_err(|e| format!("{}: {e}", p.image_id))
         })
         .collect::<Result<Vec<BoxEstimates>, _>>()?;

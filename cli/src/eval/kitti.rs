@@ -6,9 +6,8 @@ use std::path::Path;
 use serde::Serialize;
 use sightline::eval::kitti::{summarise, KittiObject, KittiSummary};
 use sightline::eval::per_box::{BoxEstimates, EVAL_METHODS};
-use sightline::methods::disnet::DisNet;
 
-use super::{disnet, report};
+use super::{disnet, report, Models};
 use crate::datasets::{kitti_csv_in, kitti_objects};
 use crate::flags::Flags;
 
@@ -20,7 +19,8 @@ const FLAGS: &[&str] = &["boxes", "per-object", "disnet"];
 pub struct KittiOut {
     boxes: &'static str,
     objects: usize,
-    /// Every usable object (DisNet's figures include its training frames here).
+    /// Every usable object (DisNet from the model of each frame's fold, which never saw it,
+    /// unless one model was given with `--disnet`).
     pub usable: KittiSummary,
     /// The usable objects of the frames held out from DisNet's training.
     pub held_out_frames: KittiSummary,
@@ -40,8 +40,8 @@ pub fn run(args: &[String]) -> Result<String, String> {
         other => return Err(format!("--boxes {other:?}: expected truth or detector")),
     }
     let per_object: String = flags.required("per-object")?;
-    let mut net = disnet(&flags)?;
-    let (objects, estimates) = evaluate(Path::new(dir), &mut net)?;
+    let mut models = disnet(&flags)?;
+    let (objects, estimates) = evaluate(Path::new(dir), &mut models)?;
     std::fs::write(&per_object, per_object_csv(&objects, &estimates))
         .map_err(|e| format!("cannot write {per_object}: {e}"))?;
     let out = summary(&objects, &estimates);
@@ -50,13 +50,17 @@ pub fn run(args: &[String]) -> Result<String, String> {
     serde_json::to_string(&out).map_err(|e| e.to_string())
 }
 
-/// Every method on every labelled object of the KITTI folder (or data directory) `dir`.
+/// Every method on every labelled object of the KITTI folder (or data directory) `dir`, DisNet
+/// from the model of the object's fold.
 pub fn evaluate(
     dir: &Path,
-    net: &mut DisNet,
+    models: &mut Models,
 ) -> Result<(Vec<KittiObject>, Vec<BoxEstimates>), String> {
     let objects = kitti_objects(&kitti_csv_in(dir))?;
-    let estimates = objects.iter().map(|o| o.estimate(Some(net))).collect();
+    let estimates = objects
+        .iter()
+        .map(|o| o.estimate(Some(models.for_fold(o.fold()))))
+        .collect();
     Ok((objects, estimates))
 }
 

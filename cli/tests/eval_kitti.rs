@@ -1,0 +1,117 @@
+//! `sightline eval kitti` on truth boxes: the JSON and per-object CSV contract, the detector
+//! boxes' error, and a regression guard on the pinhole and fused figures (median abs error vs
+//! the nearest face, every usable object, DisNet out of fold).
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    reason = "integration tests fail loudly"
+)]
+
+#[path = "../../tests/shared_data/mod.rs"]
+mod shared_data;
+
+use std::process::Command;
+
+/// Median abs % error per band (0–10, 10–20, 20–30, 30–50 m) reached when the guard was set;
+/// the build fails when a figure gets worse by more than [`TOLERANCE_PCT`].
+const PINHOLE: [f64; 4] = [5.4, 4.8, 4.8, 5.8];
+const FUSED: [f64; 4] = [3.8, 4.1, 4.7, 6.4];
+const TOLERANCE_PCT: f64 = 0.3;
+
+fn run(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_sightline"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.success(),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+fn medians(json: &serde_json::Value, method: &str) -> Vec<f64> {
+    let table = json["usable"]["nearest_face"].as_array().unwrap();
+    let row = table.iter().find(|m| m["method"] == method).unwrap();
+    row["bands"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|b| b["median_abs_pct"].as_f64().unwrap())
+        .collect()
+}
+
+#[test]
+fn truth_boxes_contract_and_regression_guard() {
+    let kitti = shared_data::data_dir().join("kitti_object_tiny");
+    let csv = std::env::temp_dir().join(format!("sightline_eval_kitti_{}.csv", std::process::id()));
+    let (ok, stdout, stderr) = run(&[
+        "eval",
+        "kitti",
+        kitti.to_str().unwrap(),
+        "--boxes",
+        "truth",
+        "--per-object",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(ok, "{stderr}");
+    let json: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(json["objects"], 439);
+    assert_eq!(json["usable"]["objects"], 307);
+    // One row per (labelled object, method), in the contract's header.
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let _ = std::fs::remove_file(&csv);
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next(),
+        Some("frame,obj_index,method,distance_m,sigma_m")
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 439 * 5);
+    for method in ["tilt", "rule57", "pinhole", "disnet", "fused"] {
+        assert_eq!(
+            rows.iter().filter(|r| r[2] == method).count(),
+            439,
+            "{method}"
+        );
+    }
+    assert!(
+        rows.iter().any(|r| r[3].is_empty()),
+        "Misc objects have no size prior"
+    );
+    for (method, reached) in [("pinhole", PINHOLE), ("fused", FUSED)] {
+        let got = medians(&json, method);
+        eprintln!("{method:<8} {got:.1?} (guard {reached:?} + {TOLERANCE_PCT})");
+        for (g, r) in got.iter().zip(reached) {
+            assert!(
+                *g <= r + TOLERANCE_PCT,
+                "{method}: {got:?} worse than {reached:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn detector_boxes_are_not_available_yet() {
+    let (ok, stdout, stderr) = run(&[
+        "eval",
+        "kitti",
+        "anywhere",
+        "--boxes",
+        "detector",
+        "--per-object",
+        "x.csv",
+    ]);
+    assert!(!ok && stdout.is_empty());
+    assert_eq!(stderr.trim(), "sightline: detector boxes not available yet");
+    let (ok, _, stderr) = run(&[
+        "eval",
+        "kitti",
+        "anywhere",
+        "--boxes",
+        "lidar",
+        "--per-object",
+        "x.csv",
+    ]);
+    assert!(!ok && stderr.contains("lidar"));
+}
