@@ -7,12 +7,15 @@ use serde::{Deserialize, Serialize, Serializer};
 
 use crate::camera::{CameraIntrinsics, CameraModel};
 use crate::detect::ground::{GroundParams, GroundPlaneDetector, Scene};
+use crate::detect::ssd::Detection;
 use crate::detect::{Obstacle, MAX_OBSTACLES};
 use crate::error::{check_range, SightlineError};
 use crate::methods::tilt::TiltNoise;
+use crate::observe::{merge_detections, Detections, FrameSetup};
 use crate::pose::{OrientationSample, PoseTrack, SampleOutcome};
+use crate::track::{Track, TrackParams, Tracker, MAX_TRACKS};
 use crate::vision::check_len;
-use crate::warn::{WarnPolicy, WarnSettings, Warning, EN};
+use crate::warn::{most_urgent, WarnPolicy, WarnSettings, Warning, EN};
 
 /// Everything the engine is configured with; crosses from JS once, as JSON.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -131,8 +134,10 @@ pub struct FrameReport {
     pub camera_calibrated: bool,
     /// The pose used, if any.
     pub pose: Option<PoseSummary>,
-    /// Obstacles, nearest first.
-    pub obstacles: Vec<Obstacle>,
+    /// Confirmed tracked obstacles, the most urgent first.
+    pub obstacles: Vec<Track>,
+    /// How many obstacles were observed in this frame (before tracking).
+    pub observed: usize,
     has_warning: bool,
     warning_slot: Warning,
 }
@@ -153,7 +158,8 @@ impl Serialize for FrameReport {
             status: FrameStatus,
             camera_calibrated: bool,
             pose: Option<PoseSummary>,
-            obstacles: &'a [Obstacle],
+            obstacles: &'a [Track],
+            observed: usize,
             warning: Option<&'a Warning>,
         }
         View {
@@ -162,6 +168,7 @@ impl Serialize for FrameReport {
             camera_calibrated: self.camera_calibrated,
             pose: self.pose,
             obstacles: &self.obstacles,
+            observed: self.observed,
             warning: self.warning(),
         }
         .serialize(serializer)
@@ -177,6 +184,9 @@ pub struct Engine {
     poses: PoseTrack,
     input: Vec<u8>,
     detector: GroundPlaneDetector,
+    observations: Vec<Obstacle>,
+    detections: Detections,
+    tracker: Tracker,
     policy: WarnPolicy,
     report: FrameReport,
 }
@@ -198,13 +208,17 @@ impl Engine {
             poses: PoseTrack::default(),
             input: vec![0; w * h * 4],
             detector: GroundPlaneDetector::new(w, h, GroundParams::default()),
+            observations: Vec::with_capacity(MAX_OBSTACLES),
+            detections: Detections::default(),
+            tracker: Tracker::new(TrackParams::default(), MAX_OBSTACLES),
             policy: WarnPolicy::new(config.warn, EN)?,
             report: FrameReport {
                 t_ms: 0.0,
                 status: FrameStatus::NoPose,
                 camera_calibrated: camera.calibrated,
                 pose: None,
-                obstacles: Vec::with_capacity(MAX_OBSTACLES),
+                obstacles: Vec::with_capacity(MAX_TRACKS),
+                observed: 0,
                 has_warning: false,
                 warning_slot: Warning::default(),
             },
@@ -238,6 +252,18 @@ impl Engine {
         check_len(rgba.len(), self.input.len())?;
         self.input.copy_from_slice(rgba);
         Ok(())
+    }
+
+    /// Gives the learned detector's latest detections, found in the frame taken at `t_ms`, in
+    /// pixels of the working frame; they are used for frames up to
+    /// [`crate::observe::DETECTIONS_STALE_MS`] away. Boxes that are not finite or lie outside the
+    /// frame are dropped.
+    pub fn push_detections(&mut self, t_ms: f64, detections: &[Detection]) {
+        let (w, h) = (
+            f64::from(self.camera.width_px),
+            f64::from(self.camera.height_px),
+        );
+        self.detections.set(t_ms, detections, w, h);
     }
 
     /// Adds an orientation sample; null, invalid and out-of-order samples are ignored.
@@ -277,10 +303,32 @@ impl Engine {
             noise: &self.noise,
         };
         self.detector
-            .detect(&self.input, &scene, &mut report.obstacles)?;
-        report.has_warning =
-            self.policy
-                .decide(t_ms, report.obstacles.first(), &mut report.warning_slot);
+            .detect(&self.input, &scene, &mut self.observations)?;
+        let setup = FrameSetup {
+            camera: &self.camera,
+            pose: &pose,
+            camera_height_m: self.config.camera_height_m,
+            noise: &self.noise,
+        };
+        merge_detections(&mut self.observations, &self.detections, t_ms, &setup);
+        report.observed = self.observations.len();
+        self.tracker.update(t_ms, &self.observations);
+        report.obstacles.extend(self.tracker.confirmed().copied());
+        let urgent = most_urgent(
+            report.obstacles.iter().map(Track::hazard),
+            &self.config.warn,
+        );
+        report.has_warning = self
+            .policy
+            .decide(t_ms, urgent.as_ref(), &mut report.warning_slot);
+        // The most urgent first, then by distance.
+        report
+            .obstacles
+            .sort_unstable_by(|a, b| a.distance_m.total_cmp(&b.distance_m));
+        if let Some(i) = urgent.and_then(|u| report.obstacles.iter().position(|t| t.hazard() == u))
+        {
+            report.obstacles[..=i].rotate_right(1);
+        }
         Ok(&self.report)
     }
 }

@@ -17,6 +17,7 @@ use serde::Serialize;
 use crate::detect::ssd::iou;
 use crate::detect::Obstacle;
 use crate::methods::Method;
+use crate::warn::Hazard;
 
 /// Most tracks kept at once.
 pub const MAX_TRACKS: usize = 32;
@@ -71,6 +72,10 @@ pub struct Track {
     pub box_px: [f64; 4],
     /// The method of its last observation.
     pub method: Method,
+    /// Sideways offsets of its edges from the walker's heading at its last observation (metres).
+    pub lateral_m: [f64; 2],
+    /// The detector's class label, once any observation had one.
+    pub label: Option<&'static str>,
     /// True once it has been seen often enough to warn about.
     pub confirmed: bool,
     #[serde(skip)]
@@ -85,6 +90,19 @@ pub struct Track {
 }
 
 impl Track {
+    /// What the warning policy needs of it.
+    #[must_use]
+    pub fn hazard(&self) -> Hazard {
+        Hazard {
+            distance_m: self.distance_m,
+            bearing_deg: self.bearing_deg,
+            lateral_m: self.lateral_m,
+            time_to_contact_s: self.time_to_contact_s,
+            method: self.method,
+            label: self.label,
+        }
+    }
+
     fn new(id: u32, o: &Obstacle, t_ms: f64) -> Self {
         let var = o.estimate.sigma_m.powi(2).max(1e-4);
         Self {
@@ -96,6 +114,8 @@ impl Track {
             bearing_deg: o.bearing_deg,
             box_px: o.box_px,
             method: o.estimate.method,
+            lateral_m: o.lateral_m,
+            label: o.label,
             confirmed: false,
             hits: 1,
             misses: 0,
@@ -142,6 +162,8 @@ impl Track {
         self.bearing_deg = o.bearing_deg;
         self.box_px = o.box_px;
         self.method = o.estimate.method;
+        self.lateral_m = o.lateral_m;
+        self.label = o.label.or(self.label);
         self.t_ms = t_ms;
         self.hits += 1;
         self.misses = 0;
@@ -267,7 +289,9 @@ mod tests {
                 method: Method::Tilt,
             },
             bearing_deg,
+            lateral_m: [0.0; 2],
             box_px: [x, 100.0, x + 40.0, 200.0],
+            label: None,
         }
     }
 

@@ -1,7 +1,9 @@
-//! Warning policy: from the obstacles of a frame to at most one warning, and its words.
+//! Warning policy: from the tracked obstacles of a frame to at most one warning, and its words.
 //!
 //! Rules, in order:
-//! 1. Only the nearest obstacle within the warning distance is worth a warning.
+//! 1. Only obstacles within the warning distance are worth a warning; of those, the most urgent
+//!    ([`most_urgent`]): in the walker's path first, then the soonest time to contact, then the
+//!    nearest.
 //! 2. The first one is said at once.
 //! 3. Within the repeat interval after a warning, another is said only when something is closer:
 //!    a higher urgency, or a spoken distance at least one step (0.5 m) shorter, and then only
@@ -14,7 +16,6 @@ use std::fmt::Write as _;
 
 use serde::{Deserialize, Serialize};
 
-use crate::detect::Obstacle;
 use crate::error::{check_range, SightlineError};
 use crate::methods::Method;
 
@@ -34,6 +35,8 @@ pub struct WarnSettings {
     pub close_distance_m: f64,
     /// An identical warning is not repeated sooner than this (milliseconds, 1000–60000).
     pub repeat_interval_ms: f64,
+    /// Width of the walker's path: obstacles overlapping it come first (metres, 0.3–3).
+    pub path_width_m: f64,
 }
 
 impl Default for WarnSettings {
@@ -42,6 +45,7 @@ impl Default for WarnSettings {
             warn_distance_m: 2.5,
             close_distance_m: 1.0,
             repeat_interval_ms: 4000.0,
+            path_width_m: 1.0,
         }
     }
 }
@@ -67,6 +71,13 @@ impl WarnSettings {
             "0.3 m up to the warning distance",
         )?;
         check_range(
+            "warn.path_width_m",
+            self.path_width_m,
+            0.3,
+            3.0,
+            "0.3–3 metres",
+        )?;
+        check_range(
             "warn.repeat_interval_ms",
             self.repeat_interval_ms,
             1000.0,
@@ -75,6 +86,58 @@ impl WarnSettings {
         )?;
         Ok(())
     }
+}
+
+/// What the policy needs to know of one tracked obstacle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Hazard {
+    /// Distance (metres).
+    pub distance_m: f64,
+    /// Bearing (degrees, positive right).
+    pub bearing_deg: f64,
+    /// Sideways offsets of its left and right edges from the walker's heading (metres).
+    pub lateral_m: [f64; 2],
+    /// Seconds to contact at the current closing speed, when closing.
+    pub time_to_contact_s: Option<f64>,
+    /// The method behind the distance.
+    pub method: Method,
+    /// The detector's class label, if known.
+    pub label: Option<&'static str>,
+}
+
+impl Hazard {
+    /// True when it overlaps the walker's path of `path_width_m` (metres) centred on the heading.
+    #[must_use]
+    pub fn in_path(&self, path_width_m: f64) -> bool {
+        let half = path_width_m / 2.0;
+        self.lateral_m[0].min(self.lateral_m[1]) <= half
+            && self.lateral_m[0].max(self.lateral_m[1]) >= -half
+    }
+}
+
+/// The most urgent hazard within the warning distance: in the path before beside it, then the
+/// soonest contact (hazards not closing count as never), then the nearest.
+#[must_use]
+pub fn most_urgent(
+    hazards: impl IntoIterator<Item = Hazard>,
+    settings: &WarnSettings,
+) -> Option<Hazard> {
+    let key = |h: &Hazard| {
+        (
+            !h.in_path(settings.path_width_m),
+            h.time_to_contact_s.unwrap_or(f64::INFINITY),
+            h.distance_m,
+        )
+    };
+    hazards
+        .into_iter()
+        .filter(|h| h.distance_m <= settings.warn_distance_m)
+        .min_by(|a, b| {
+            let (ka, kb) = (key(a), key(b));
+            ka.0.cmp(&kb.0)
+                .then(ka.1.total_cmp(&kb.1))
+                .then(ka.2.total_cmp(&kb.2))
+        })
 }
 
 /// Where the obstacle is, in words.
@@ -190,14 +253,28 @@ pub const EN: Locale = Locale {
 };
 
 impl Locale {
-    /// Writes "Obstacle, 2.5 metres, ahead" for a spoken distance and a direction into `out`
-    /// (cleared first).
-    pub fn write_phrase(&self, out: &mut String, spoken_m: f64, direction: Direction) {
+    /// The word for an obstacle of class `label` (the detector's English label), or the generic
+    /// word for an obstacle of unknown class.
+    #[must_use]
+    pub fn object_name<'a>(&'a self, label: Option<&'a str>) -> &'a str {
+        label.unwrap_or(self.obstacle)
+    }
+
+    /// Writes "Obstacle, 2.5 metres, ahead" (or "Person, …" for a known class) for a spoken
+    /// distance and a direction into `out` (cleared first).
+    pub fn write_phrase(
+        &self,
+        out: &mut String,
+        label: Option<&str>,
+        spoken_m: f64,
+        direction: Direction,
+    ) {
         out.clear();
         let dir = self.directions[direction as usize];
+        let name = self.object_name(label);
         // A String never fails to take a write.
         let _ = if spoken_m == 0.0 {
-            write!(out, "{}, {}, {dir}", self.obstacle, self.under_one_metre)
+            write!(out, "{name}, {}, {dir}", self.under_one_metre)
         } else {
             let whole = spoken_m.trunc() as u32;
             let unit = if spoken_m == 1.0 {
@@ -206,13 +283,9 @@ impl Locale {
                 self.metres
             };
             if spoken_m.fract() == 0.0 {
-                write!(out, "{}, {whole} {unit}, {dir}", self.obstacle)
+                write!(out, "{name}, {whole} {unit}, {dir}")
             } else {
-                write!(
-                    out,
-                    "{}, {whole}{}5 {unit}, {dir}",
-                    self.obstacle, self.decimal
-                )
+                write!(out, "{name}, {whole}{}5 {unit}, {dir}", self.decimal)
             }
         };
     }
@@ -248,15 +321,14 @@ impl WarnPolicy {
         })
     }
 
-    /// Decides whether to warn at `t_ms` about the `nearest` obstacle; when it does, fills `out`
-    /// and returns true.
-    pub fn decide(&mut self, t_ms: f64, nearest: Option<&Obstacle>, out: &mut Warning) -> bool {
-        let Some(obstacle) =
-            nearest.filter(|o| o.estimate.distance_m <= self.settings.warn_distance_m)
+    /// Decides whether to warn at `t_ms` about `hazard` (the most urgent one, from
+    /// [`most_urgent`]); when it does, fills `out` and returns true.
+    pub fn decide(&mut self, t_ms: f64, hazard: Option<&Hazard>, out: &mut Warning) -> bool {
+        let Some(obstacle) = hazard.filter(|h| h.distance_m <= self.settings.warn_distance_m)
         else {
             return false;
         };
-        let distance = obstacle.estimate.distance_m;
+        let distance = obstacle.distance_m;
         let spoken = spoken_distance_m(distance);
         let urgency = if distance <= self.settings.close_distance_m {
             Urgency::Close
@@ -278,12 +350,13 @@ impl WarnPolicy {
             }
         };
         let direction = Direction::from_bearing_deg(obstacle.bearing_deg);
-        self.locale.write_phrase(&mut out.phrase, spoken, direction);
+        self.locale
+            .write_phrase(&mut out.phrase, obstacle.label, spoken, direction);
         out.distance_m = distance;
         out.bearing_deg = obstacle.bearing_deg;
         out.direction = direction;
         out.urgency = urgency;
-        out.method = obstacle.estimate.method;
+        out.method = obstacle.method;
         out.interrupt = interrupt;
         self.last = Some(Said {
             t_ms,
@@ -297,21 +370,20 @@ impl WarnPolicy {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::methods::Estimate;
 
-    fn obstacle(distance_m: f64, bearing_deg: f64) -> Obstacle {
-        Obstacle {
-            estimate: Estimate {
-                distance_m,
-                sigma_m: 0.1,
-                method: Method::Tilt,
-            },
+    fn obstacle(distance_m: f64, bearing_deg: f64) -> Hazard {
+        let lateral = distance_m * bearing_deg.to_radians().sin();
+        Hazard {
+            distance_m,
             bearing_deg,
-            box_px: [0.0; 4],
+            lateral_m: [lateral - 0.2, lateral + 0.2],
+            time_to_contact_s: None,
+            method: Method::Tilt,
+            label: None,
         }
     }
 
-    fn said(policy: &mut WarnPolicy, t_ms: f64, o: Option<Obstacle>) -> Option<(String, bool)> {
+    fn said(policy: &mut WarnPolicy, t_ms: f64, o: Option<Hazard>) -> Option<(String, bool)> {
         let mut w = Warning::default();
         policy
             .decide(t_ms, o.as_ref(), &mut w)
@@ -325,14 +397,14 @@ mod tests {
     #[test]
     fn phrases() {
         let mut s = String::new();
-        EN.write_phrase(&mut s, 2.5, Direction::Ahead);
+        EN.write_phrase(&mut s, None, 2.5, Direction::Ahead);
         assert_eq!(s, "Obstacle, 2.5 metres, ahead");
-        EN.write_phrase(&mut s, 1.0, Direction::Left);
+        EN.write_phrase(&mut s, None, 1.0, Direction::Left);
         assert_eq!(s, "Obstacle, 1 metre, left");
-        EN.write_phrase(&mut s, 0.0, Direction::Right);
-        assert_eq!(s, "Obstacle, under 1 metre, right");
-        EN.write_phrase(&mut s, 7.0, Direction::Ahead);
-        assert_eq!(s, "Obstacle, 7 metres, ahead");
+        EN.write_phrase(&mut s, Some("Person"), 0.0, Direction::Right);
+        assert_eq!(s, "Person, under 1 metre, right");
+        EN.write_phrase(&mut s, Some("Car"), 7.0, Direction::Ahead);
+        assert_eq!(s, "Car, 7 metres, ahead");
         assert_eq!(spoken_distance_m(2.26), 2.5);
         assert_eq!(spoken_distance_m(2.24), 2.0);
         assert_eq!(spoken_distance_m(0.7), 0.0);
@@ -396,6 +468,34 @@ mod tests {
     }
 
     #[test]
+    fn the_path_comes_first_then_time_to_contact_then_distance() {
+        let s = WarnSettings {
+            warn_distance_m: 5.0,
+            ..WarnSettings::default()
+        };
+        let beside = obstacle(1.5, -40.0);
+        let in_path = obstacle(3.0, 2.0);
+        assert_eq!(most_urgent([beside, in_path], &s), Some(in_path));
+        let soon = Hazard {
+            time_to_contact_s: Some(2.0),
+            ..obstacle(3.5, 0.0)
+        };
+        assert_eq!(most_urgent([in_path, soon], &s), Some(soon));
+        assert_eq!(
+            most_urgent([obstacle(2.0, 40.0), obstacle(1.8, -40.0)], &s).map(|h| h.distance_m),
+            Some(1.8)
+        );
+        assert_eq!(most_urgent([obstacle(6.0, 0.0)], &s), None);
+        // A wide obstacle whose centre is off the path but whose edge is in it counts as in it.
+        let wall = Hazard {
+            lateral_m: [-0.3, 4.0],
+            ..obstacle(2.5, 30.0)
+        };
+        assert!(wall.in_path(1.0));
+        assert_eq!(most_urgent([obstacle(2.0, 40.0), wall], &s), Some(wall));
+    }
+
+    #[test]
     fn settings_are_validated() {
         let bad = |s: WarnSettings| WarnPolicy::new(s, EN).is_err();
         let d = WarnSettings::default();
@@ -413,6 +513,10 @@ mod tests {
         }));
         assert!(bad(WarnSettings {
             repeat_interval_ms: 10.0,
+            ..d
+        }));
+        assert!(bad(WarnSettings {
+            path_width_m: 0.0,
             ..d
         }));
         assert!(!bad(d));

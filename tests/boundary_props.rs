@@ -65,6 +65,7 @@ fn config() -> impl Strategy<Value = EngineConfig> {
                 warn_distance_m: if warn.is_nan() { 2.5 } else { warn },
                 close_distance_m: if close.is_nan() { 1.0 } else { close },
                 repeat_interval_ms: if repeat.is_nan() { 4000.0 } else { repeat },
+                ..WarnSettings::default()
             },
             ..EngineConfig::new(w, h)
         })

@@ -66,7 +66,7 @@ fn run(boxes: Vec<BoxObstacle>, pitch_deg: f64) -> (f64, f64, Option<Direction>)
         "obstacles: {}",
         serde_json::to_string(&report.obstacles).unwrap()
     );
-    (nearest.estimate.distance_m, nearest.bearing_deg, direction)
+    (nearest.distance_m, nearest.bearing_deg, direction)
 }
 
 #[test]
@@ -94,16 +94,16 @@ fn box_four_metres_left() {
 }
 
 #[test]
-fn nearest_of_two_boxes_and_its_side() {
-    let near = BoxObstacle::standard(1.0, 2.5);
-    let far = BoxObstacle::standard(-0.8, 4.5);
-    let (d, bearing, dir) = run(vec![near, far], 25.0);
-    assert!(
-        (d - near.nearest_distance_m()).abs() / near.nearest_distance_m() < 0.05,
-        "{d}"
-    );
-    assert!(bearing > 10.0);
-    assert_eq!(dir, Some(Direction::Right));
+fn the_box_in_the_path_comes_before_a_nearer_one_beside_it() {
+    // 2.5 m ahead but 0.7–1.3 m to the right: beside a 1 m wide path. 4.5 m ahead, its right
+    // edge 0.5 m left of the heading: in it.
+    let beside = BoxObstacle::standard(1.0, 2.5);
+    let in_path = BoxObstacle::standard(-0.8, 4.5);
+    let (d, bearing, dir) = run(vec![beside, in_path], 25.0);
+    let truth = in_path.nearest_distance_m();
+    assert!((d - truth).abs() / truth < 0.05, "{d} vs {truth}");
+    assert!(bearing < -5.0, "{bearing}");
+    assert_eq!(dir, Some(Direction::Left));
 }
 
 #[test]

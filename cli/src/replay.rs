@@ -61,7 +61,7 @@ pub fn run(args: &[String]) -> Result<String, String> {
             let nearest = report.obstacles.first();
             frames_out.push(FrameOut {
                 t_ms: report.t_ms,
-                nearest_m: nearest.map(|o| o.estimate.distance_m),
+                nearest_m: nearest.map(|o| o.distance_m),
                 bearing_deg: nearest.map(|o| o.bearing_deg),
                 truth_m: recording
                     .truth

@@ -364,19 +364,13 @@ impl GroundPlaneDetector {
         let k = n / 5;
         let (_, nearest, _) = self.distances.select_nth_unstable_by(k, f64::total_cmp);
         let distance_m = *nearest;
-        let centre = (start + end) as f64 / 2.0;
-        let centre_row = self.columns[(start + end) / 2].map_or(foot, |c| c.foot_row) as f64 + 1.0;
-        let bearing = scene.pose.bearing_rad(scene.camera.ray(centre, centre_row));
         let estimate = crate::methods::Estimate {
             distance_m,
             sigma_m: sigma / n as f64,
             method: crate::methods::Method::Tilt,
         };
-        bearing.is_finite().then_some(Obstacle {
-            estimate,
-            bearing_deg: bearing.to_degrees(),
-            box_px: [start as f64, top as f64, end as f64, foot as f64 + 1.0],
-        })
+        let box_px = [start as f64, top as f64, end as f64, foot as f64 + 1.0];
+        Obstacle::from_box(estimate, box_px, scene.camera, scene.pose, None)
     }
 }
 

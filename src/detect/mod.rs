@@ -2,7 +2,9 @@
 
 use serde::Serialize;
 
+use crate::camera::CameraModel;
 use crate::methods::Estimate;
+use crate::pose::Pose;
 
 pub mod ground;
 pub mod ssd;
@@ -16,9 +18,42 @@ pub struct Obstacle {
     /// Its distance (horizontal, to its nearest point) with uncertainty and method.
     #[serde(flatten)]
     pub estimate: Estimate,
-    /// Horizontal bearing of its centre relative to where the camera faces (degrees, positive right).
+    /// Horizontal bearing of its foot's centre relative to where the camera faces (degrees,
+    /// positive right).
     pub bearing_deg: f64,
+    /// Sideways offsets of its left and right edges from the line the camera faces along, at
+    /// its distance (metres, positive right): what says whether it is in the walker's path.
+    pub lateral_m: [f64; 2],
     /// Its box in the frame, `[x1, y1, x2, y2]` (pixels of the working frame, `y2` the foot).
     #[serde(rename = "box")]
     pub box_px: [f64; 4],
+    /// The detector's class label, when a learned detector saw it.
+    pub label: Option<&'static str>,
+}
+
+impl Obstacle {
+    /// An obstacle at `estimate`'s distance seen in `box_px`: bearing from the centre of the
+    /// box's bottom edge, lateral offsets from its bottom corners, through the camera and pose.
+    /// `None` when a bearing is not finite.
+    #[must_use]
+    pub fn from_box(
+        estimate: Estimate,
+        box_px: [f64; 4],
+        camera: &CameraModel,
+        pose: &Pose,
+        label: Option<&'static str>,
+    ) -> Option<Self> {
+        let bearing_at = |x: f64| pose.bearing_rad(camera.ray(x, box_px[3]));
+        let centre = bearing_at((box_px[0] + box_px[2]) / 2.0);
+        let (left, right) = (bearing_at(box_px[0]), bearing_at(box_px[2]));
+        let d = estimate.distance_m;
+        let lateral_m = [d * left.sin(), d * right.sin()];
+        (centre.is_finite() && lateral_m.iter().all(|l| l.is_finite())).then_some(Self {
+            estimate,
+            bearing_deg: centre.to_degrees(),
+            lateral_m,
+            box_px,
+            label,
+        })
+    }
 }
