@@ -14,6 +14,7 @@ pub mod error;
 pub mod eval;
 pub mod fuse;
 pub mod methods;
+pub mod observe;
 pub mod pose;
 pub mod priors;
 
