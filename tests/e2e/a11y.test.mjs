@@ -1,20 +1,10 @@
-/** Accessibility: axe-core finds no violations on the start screen nor on the running screen. */
-import { test, before, after } from 'node:test';
+/** Accessibility: axe-core finds no violations on any screen; the controls are large touch targets. */
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import AxeBuilder from '@axe-core/playwright';
-import { requireBuild, serveRoot, launch, spiedContext, reports, waitFor } from './helpers.mjs';
+import { setUp, spiedContext, openPage, reports, waitFor } from './helpers.mjs';
 
-let server;
-let browser;
-before(async () => {
-  requireBuild();
-  server = await serveRoot();
-  browser = await launch();
-});
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
+const env = setUp();
 
 /** Runs axe and fails with every violation listed. */
 async function assertNoViolations(page, where) {
@@ -24,16 +14,24 @@ async function assertNoViolations(page, where) {
   assert.deepEqual(listed, [], `axe violations on the ${where}`);
 }
 
-test('the start screen and the running screen have no axe violations', async () => {
-  const context = await spiedContext(browser, { serviceWorkers: 'block' });
-  const page = await context.newPage();
-  await page.goto(`${server.url}?source=sample`);
-  await page.waitForFunction(() => document.getElementById('state').textContent.startsWith('Ready'));
+test('the first-run, start, settings and running screens have no axe violations; the controls are big', async () => {
+  const context = await spiedContext(env.browser, { serviceWorkers: 'block' });
+  const { page } = await openPage(context, `${env.server.url}?source=sample`, { firstRun: true });
+  assert.equal(await page.isVisible('#first-run'), true);
+  await assertNoViolations(page, 'first-run screen');
+  await page.click('button[data-output="voice"]');
   await assertNoViolations(page, 'start screen');
-  // The button is the first control, labelled, and big.
+  // The button is labelled, and big; the other controls are large touch targets too.
   const box = await page.locator('#start').boundingBox();
   const viewport = page.viewportSize();
   assert.ok(box.height * box.width > 0.3 * viewport.height * viewport.width, 'Start fills much of the screen');
+  for (const id of ['repeat', 'ahead', 'hush']) {
+    const control = await page.locator(`#${id}`).boundingBox();
+    assert.ok(control.height >= 64 && control.width >= 64, `${id}: ${control.width} × ${control.height} px`);
+  }
+  await page.click('#settings summary');
+  await assertNoViolations(page, 'settings');
+  await page.click('#settings summary');
   await page.click('#start');
   assert.ok(await waitFor(async () => (await reports(page)).length > 0, 15000), 'running');
   assert.equal(await page.textContent('#start'), 'Stop');

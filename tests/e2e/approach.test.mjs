@@ -7,10 +7,10 @@
  * that start inside the warning distance, quicken as it closes, turn into the close tone
  * inside 1 m, and a camera frame rate that rises when something is near.
  */
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
-  requireBuild, serveRoot, launch, spiedContext, openPage, spokenTimed, reports, tones, live, queuedBehind,
+  setUp, launch, spiedContext, openPage, spokenTimed, reports, tones, live, queuedBehind,
   holdOrientation, waitFor, parseWarning, writeClip, boxAt,
 } from './helpers.mjs';
 
@@ -23,12 +23,7 @@ const CLEAR = 'Path clear.';
 /** The box's distance over the clip (m). */
 const distanceAt = (t) => (t < 4000 ? 5 : t < 12000 ? 5 - (4.1 * (t - 4000)) / 8000 : 0.9);
 
-let server;
-before(async () => {
-  requireBuild();
-  server = await serveRoot();
-});
-after(() => server?.close());
+const env = setUp({ browser: false });
 
 /** The median of numbers. */
 const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
@@ -43,7 +38,7 @@ test('an approach is heard as closer and closer warnings, quickening pulses, the
   const browser = await launch({ clip: path });
   const context = await spiedContext(browser, { serviceWorkers: 'block' });
   try {
-    const { page, errors } = await openPage(context, `${server.url}?height=${CAMERA.height_m}&hfov=${CAMERA.hfov_deg}`);
+    const { page, errors } = await openPage(context, `${env.server.url}?height=${CAMERA.height_m}&hfov=${CAMERA.hfov_deg}`);
     const release = await holdOrientation(page, { beta: 90 - CAMERA.pitch_deg });
     await page.click('#start');
     const clickMs = await page.evaluate(() => performance.now());

@@ -3,22 +3,17 @@
  * is played as the camera (`.y4m`), the orientation comes from CDP, and the test listens to
  * what the page says. Two scenes: a box 2 m ahead, and a box 4 m away on the left.
  */
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
-  requireBuild, serveRoot, launch, spiedContext, openPage, spoken, reports, tones, holdOrientation, waitFor,
+  setUp, launch, spiedContext, openPage, spoken, reports, tones, holdOrientation, waitFor,
   parseWarning, directionOf, writeClip, boxAt,
 } from './helpers.mjs';
 
 const CAMERA = { height_m: 1.4, pitch_deg: 35, hfov_deg: 65 };
 const QUERY = `?height=${CAMERA.height_m}&hfov=${CAMERA.hfov_deg}&warn=5`;
 
-let server;
-before(async () => {
-  requireBuild();
-  server = await serveRoot();
-});
-after(() => server?.close());
+const env = setUp({ browser: false });
 
 /**
  * Plays `scene` as the camera and returns what was said (all phrases, warnings parsed) within
@@ -29,7 +24,7 @@ async function listen(name, scene, listenMs = 9000, query = QUERY) {
   const browser = await launch({ clip: path });
   try {
     const context = await spiedContext(browser, { serviceWorkers: 'block' });
-    const { page, errors } = await openPage(context, server.url + query);
+    const { page, errors } = await openPage(context, env.server.url + query);
     const release = await holdOrientation(page, { beta: 90 - CAMERA.pitch_deg });
     await page.click('#start');
     const first = await waitFor(async () => (await reports(page)).length > 0, 10000);

@@ -7,6 +7,7 @@
 import { mkdirSync, writeFileSync, existsSync, readdirSync, unlinkSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { before, after } from 'node:test';
 import { chromium } from 'playwright-core';
 import { startServer } from '../../web/tools/serve.mjs';
 import { renderFrame, encodeY4m, truthOf, pixelCamera } from '../../web/sample/render.mjs';
@@ -26,6 +27,26 @@ export function requireBuild() {
 /** Serves the repo root on 127.0.0.1 at a free port. */
 export function serveRoot() {
   return startServer({ root: ROOT, port: 0, host: '127.0.0.1' });
+}
+
+/**
+ * The set-up most test files share, as `before`/`after` hooks of the file: checks the build,
+ * serves the repo root and, unless `browser` is false, launches one Chromium without a camera.
+ * @returns {{server: object|null, browser: import('playwright-core').Browser|null}} filled in
+ *   before the first test; a test may close the server and set it to null
+ */
+export function setUp({ browser = true } = {}) {
+  const env = { server: null, browser: null };
+  before(async () => {
+    requireBuild();
+    env.server = await serveRoot();
+    if (browser) env.browser = await launch();
+  });
+  after(async () => {
+    await env.browser?.close();
+    await env.server?.close();
+  });
+  return env;
 }
 
 /**
@@ -120,10 +141,11 @@ function pageSpy({ speech = 'spy', motion = null, wakeLock = null, msPerChar }) 
   document.addEventListener('DOMContentLoaded', () => {
     for (const id of ['live-polite', 'live-assertive']) {
       const region = document.getElementById(id);
-      new MutationObserver(() => {
-        const text = region.textContent.trim();
-        if (text) window.__live.push({ region: id, text, at_ms: performance.now() });
-      }).observe(region, { childList: true, characterData: true, subtree: true });
+      new MutationObserver((mutations) => {
+        for (const added of mutations.flatMap((m) => [...m.addedNodes])) {
+          window.__live.push({ region: id, text: added.textContent, at_ms: performance.now() });
+        }
+      }).observe(region, { childList: true });
     }
   });
 }
@@ -207,12 +229,20 @@ export async function waitFor(probe, timeoutMs, everyMs = 200) {
   }
 }
 
-/** The distance (metres) and direction in a warning phrase, or null for other phrases. */
+/**
+ * The distance (metres) and direction in a warning phrase, or null for other phrases. Reads
+ * today's phrases ("Obstacle, 2.5 metres, left") and those the requested core change will say
+ * ("Obstacle, about 2 and a half metres, 11 o'clock").
+ */
 export function parseWarning(text) {
-  const match = /^Obstacle, (under 1|[\d.]+) metres?, (left|ahead|right)/.exec(text);
+  const match = /^Obstacle, (?:about )?(under 1|[\d.]+)( and a half)? metres?, (left|ahead|right|(\d+) o'clock)/.exec(text);
   if (!match) return null;
-  return { distance_m: match[1] === 'under 1' ? 0.5 : Number(match[1]), direction: match[2] };
+  const distance_m = match[1] === 'under 1' ? 0.5 : Number(match[1]) + (match[2] ? 0.5 : 0);
+  return { distance_m, direction: match[4] ? directionOfHour(Number(match[4])) : match[3] };
 }
+
+/** The side of a clock-face direction: 12 is ahead, 10 and 11 left, 1 and 2 right. */
+const directionOfHour = (hour) => (hour === 12 ? 'ahead' : hour >= 9 ? 'left' : 'right');
 
 /** The direction word the core uses for a bearing (±10° is ahead). */
 export const directionOf = (bearingDeg) => (bearingDeg < -10 ? 'left' : bearingDeg > 10 ? 'right' : 'ahead');

@@ -2,26 +2,16 @@
  * Offline: after one visit the service worker has precached every file, so with the network
  * off a reload still loads the page and the WASM, and the engine runs (on the sample).
  */
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { requireBuild, serveRoot, launch, spiedContext, reports, spoken, waitFor } from './helpers.mjs';
+import { setUp, spiedContext, reports, spoken, waitFor } from './helpers.mjs';
 
-let server;
-let browser;
-before(async () => {
-  requireBuild();
-  server = await serveRoot();
-  browser = await launch();
-});
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
+const env = setUp();
 
 test('reload with the network off is served by the service worker and still runs', async () => {
-  const context = await spiedContext(browser, { serviceWorkers: 'allow' });
+  const context = await spiedContext(env.browser, { serviceWorkers: 'allow' });
   const page = await context.newPage();
-  await page.goto(`${server.url}?source=sample`);
+  await page.goto(`${env.server.url}?source=sample`);
   const cached = await page.evaluate(async () => {
     const registration = await navigator.serviceWorker.ready;
     const names = await caches.keys();
@@ -36,8 +26,8 @@ test('reload with the network off is served by the service worker and still runs
 
   await context.setOffline(true);
   // The server is stopped too: nothing can come from the network now.
-  await server.close();
-  server = null;
+  await env.server.close();
+  env.server = null;
   await page.reload();
   assert.equal(await page.textContent('#start'), 'Start');
   const controlled = await page.evaluate(() => Boolean(navigator.serviceWorker.controller));

@@ -2,23 +2,13 @@
  * No camera: the page says so and plays the bundled sample recording through the real engine,
  * and speaks its warnings. Checked against the recording's own truth.
  */
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { ROOT, requireBuild, serveRoot, launch, spiedContext, spoken, reports, waitFor, parseWarning, directionOf } from './helpers.mjs';
+import { ROOT, setUp, spiedContext, spoken, reports, waitFor, parseWarning, directionOf } from './helpers.mjs';
 
-let server;
-let browser;
-before(async () => {
-  requireBuild();
-  server = await serveRoot();
-  browser = await launch(); // no fake camera: getUserMedia finds no device
-});
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
+const env = setUp();
 
 const recording = () => JSON.parse(readFileSync(join(ROOT, 'web/sample/walk/recording.json'), 'utf8'));
 
@@ -31,9 +21,9 @@ function truthAt(rec, t_ms) {
 }
 
 test('without a camera the sample recording plays and its warnings are spoken', async () => {
-  const context = await spiedContext(browser, { serviceWorkers: 'block' });
+  const context = await spiedContext(env.browser, { serviceWorkers: 'block' });
   const page = await context.newPage();
-  await page.goto(server.url);
+  await page.goto(env.server.url);
   await page.click('#start');
   const heard = await waitFor(async () => (await spoken(page)).some((text) => parseWarning(text)), 20000);
   // Keep listening for most of a loop, to print what a newcomer hears.

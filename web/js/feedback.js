@@ -183,7 +183,8 @@ export class Feedback {
   channelOf(item) {
     const output = this.speechFailed && this.output !== 'reader' ? 'reader' : this.output;
     if (output !== 'tones') return output;
-    if (item.priority >= PRIORITY.alert || item.kind === 'asked') return this.speechFailed ? 'reader' : 'voice';
+    const failure = item.kind === 'message' && item.priority >= PRIORITY.alert;
+    if (failure || item.kind === 'asked') return this.speechFailed ? 'reader' : 'voice';
     return 'none';
   }
 

@@ -4,14 +4,17 @@
  * its own rate; the app's voice stays silent, so two voices never talk over each other.
  *
  * Close warnings and failures go to the assertive region (the screen reader cuts in), the rest
- * to the polite one. The same `SpeechQueue` rules decide what is worth writing (an identical
- * warning is not repeated within the repeat interval); as the page cannot know when a screen
- * reader has finished, each item counts as said once written.
+ * to the polite one. Each text is a new line added to its region (a log: `aria-relevant`
+ * additions), so texts written in quick succession are each announced rather than the last one
+ * replacing the others, and a repeated text is announced again; only the last `LIVE_KEEP` lines
+ * are kept. The same `SpeechQueue` rules decide what is worth writing (an identical warning is
+ * not repeated within the repeat interval); as the page cannot know when a screen reader has
+ * finished, each item counts as said once written.
  */
 import { SpeechQueue, PRIORITY, REPEAT_DEFAULT_MS } from './speech.js';
 
-/** Appended to alternate writes of the same text, so the screen reader announces it again. */
-const NBSP = '\u00a0';
+/** Lines kept in each region. */
+export const LIVE_KEEP = 3;
 
 export class LiveRegionChannel {
   /**
@@ -52,9 +55,12 @@ export class LiveRegionChannel {
     this.queue.hush();
   }
 
-  /** Puts the text into the region for its priority. */
+  /** Adds the text as a line of the region for its priority. */
   write(item) {
     const region = item.priority >= PRIORITY.alert ? this.assertive : this.polite;
-    region.textContent = region.textContent === item.text ? item.text + NBSP : item.text;
+    const line = region.ownerDocument.createElement('p');
+    line.textContent = item.text;
+    region.append(line);
+    while (region.childElementCount > LIVE_KEEP) region.firstElementChild.remove();
   }
 }

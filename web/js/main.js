@@ -36,7 +36,7 @@ const SAY = {
   crashed: 'Obstacle detection stopped after an error. Restarting.',
   gaveUp: 'Obstacle detection failed and has stopped: there are no warnings now. Tap Start to try again.',
   stopped: 'Sightline stopped.',
-  hidden: 'Sightline paused: it cannot see while the screen is off or another app is in front. No warnings until you come back.',
+  hidden: 'Sightline paused: no warnings while the screen is off or another app is in front.',
   visible: 'Sightline running again.',
   noWakeLock: 'This phone may turn the screen off, and that pauses Sightline: set a longer screen timeout.',
   sampleFailed: 'The sample recording could not be loaded, so there is nothing to play.',
@@ -233,7 +233,7 @@ async function keepScreenOn(current) {
   } catch {
     if (session !== current || toldNoWakeLock) return;
     toldNoWakeLock = true;
-    feedback.say(SAY.noWakeLock);
+    feedback.say(SAY.noWakeLock, 'alert');
   }
 }
 
@@ -253,11 +253,15 @@ function run(current, config) {
   current.stops.push(() => current.wakeLock?.release().catch(() => {}));
 }
 
-/** One report from the engine: the one-time notes, the sensors' state, then the feedback. */
+/**
+ * One report from the engine: the one-time notes, the sensors' state, then the feedback. A
+ * report that arrives after the page was hidden is about a frame from before: not said.
+ */
 function onReport(current, report) {
   if (session !== current) return;
   const now = performance.now();
   watchdog.report(now);
+  if (document.visibilityState !== 'visible') return;
   current.pacer.observe(report, now);
   window.dispatchEvent(new CustomEvent('sightline:report', { detail: { source: current.source, report } }));
   if (current.source === 'camera' && report.camera_calibrated === false && !toldUncalibrated) {
@@ -342,7 +346,7 @@ document.addEventListener('visibilitychange', () => {
   if (document.visibilityState === 'visible') {
     watchdog.arm(performance.now());
     keepScreenOn(session);
-    feedback.say(SAY.visible);
+    feedback.say(SAY.visible, 'asked');
     setState(session.source === 'sample' ? 'Running on the sample recording (not your camera).' : 'Running on the camera.', true);
   } else {
     watchdog.disarm();

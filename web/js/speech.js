@@ -9,16 +9,17 @@
  * Rules of the queue:
  * 1. Priorities (`PRIORITY`): a more urgent item cancels a less urgent one being spoken; a
  *    warning the core marks `interrupt` (something got closer) cancels one of equal priority.
- *    A warning that only repeats the last one (the same words, after the repeat interval) brings
- *    no news: it waits for a message or request being said instead of cutting in, unless it is
- *    a close warning.
+ *    A message being said is cut off only by news: not by a warning that repeats the last one
+ *    (the same words, after the repeat interval), and, once it has been cut off and resumed,
+ *    only by a close warning.
  * 2. Only the newest warning is worth saying: a warning replaces any warning still waiting,
  *    and a warning that waited longer than `STALE_WARNING_MS` is dropped (the core will say the
  *    current one again). Likewise a user request replaces an earlier one still waiting.
  * 3. An identical warning is not repeated within the repeat interval (`repeatMs`, the user's
  *    setting, 2–30 s) unless `force` (the user asked for it again).
  * 4. Messages (start, failures, notes) are never dropped: they wait their turn by priority, and
- *    one cut off by something more urgent is said again, whole, after it.
+ *    one cut off by something more urgent is said again, whole, after it (rule 1 makes sure it
+ *    gets through).
  * 5. A browser that loses an utterance's `end` event does not block the queue: an utterance
  *    is taken as finished after `maxSpeakMs(text)`.
  */
@@ -75,14 +76,14 @@ export function maxSpeakMs(text) {
 }
 
 /**
- * Rule 1: whether `item` cuts off `current`; `repeat` when it repeats the last warning.
+ * Rule 1: whether `item` cuts off what is being said.
  * @param {SpeechItem} item
- * @param {SpeechItem} current
- * @param {boolean} repeat
+ * @param {{item: SpeechItem, resumed: boolean}} current
+ * @param {boolean} repeat `item` repeats the last warning
  */
-function cutsIn(item, current, repeat) {
-  if (repeat && current.kind !== 'warning' && item.priority < PRIORITY.close) return false;
-  return item.priority > current.priority || (Boolean(item.interrupt) && item.priority === current.priority);
+function cutsIn(item, { item: said, resumed }, repeat) {
+  if (said.kind === 'message' && (repeat || (resumed && item.priority < PRIORITY.close))) return false;
+  return item.priority > said.priority || (Boolean(item.interrupt) && item.priority === said.priority);
 }
 
 /** The speech policy. Pure: every method is told the time (ms, any monotonic clock). */
@@ -90,9 +91,9 @@ export class SpeechQueue {
   /** @param {{repeatMs?: number}} [options] */
   constructor({ repeatMs = REPEAT_DEFAULT_MS } = {}) {
     this.repeatMs = repeatMs;
-    /** The item being spoken, with `startedMs`, or null. */
+    /** The item being spoken: `{item, startedMs, resumed}`, or null. */
     this.current = null;
-    /** Items waiting, most urgent first (first come first within a priority). */
+    /** Items waiting, `{item, offeredMs, resumed}`, most urgent first (first come first within a priority). */
     this.waiting = [];
     /** Warning text → when it was last accepted (ms), for rule 3. */
     this.lastWarned = new Map();
@@ -124,18 +125,16 @@ export class SpeechQueue {
     }
     // 2. Rule 2: a warning or request replaces one of its kind still waiting.
     if (item.kind !== 'message') this.waiting = this.waiting.filter((w) => w.item.kind !== item.kind);
-    const entry = { item, offeredMs: nowMs };
-    const at = this.waiting.findIndex((w) => w.item.priority < item.priority);
-    this.waiting.splice(at < 0 ? this.waiting.length : at, 0, entry);
+    this.enqueue({ item, offeredMs: nowMs, resumed: false }, (w) => w.item.priority < item.priority);
     // 3. Rule 1: cut in on something less urgent.
-    const actions = [];
-    const current = this.current?.item;
-    if (current && cutsIn(item, current, repeat)) {
-      actions.push({ type: 'cancel' });
-      this.current = null;
-      if (current.kind === 'message') this.putBack(current, nowMs);
+    const current = this.current;
+    if (!current || !cutsIn(item, current, repeat)) return this.next(nowMs);
+    this.current = null;
+    // Rule 4: a message cut off is said again, first among its priority.
+    if (current.item.kind === 'message') {
+      this.enqueue({ item: current.item, offeredMs: nowMs, resumed: true }, (w) => w.item.priority <= current.item.priority);
     }
-    return actions.concat(this.next(nowMs));
+    return [{ type: 'cancel' }, ...this.next(nowMs)];
   }
 
   /**
@@ -170,19 +169,19 @@ export class SpeechQueue {
     return actions;
   }
 
-  /** Puts a cut-off message back, first among the items of its priority. */
-  putBack(item, nowMs) {
-    const at = this.waiting.findIndex((w) => w.item.priority <= item.priority);
-    this.waiting.splice(at < 0 ? this.waiting.length : at, 0, { item, offeredMs: nowMs });
+  /** Inserts a waiting entry before the first one `before` picks (else last). */
+  enqueue(entry, before) {
+    const at = this.waiting.findIndex(before);
+    this.waiting.splice(at < 0 ? this.waiting.length : at, 0, entry);
   }
 
   /** Starts the next item that is still worth saying, if nothing is being said. */
   next(nowMs) {
     if (this.current) return [];
     while (this.waiting.length) {
-      const { item, offeredMs } = this.waiting.shift();
+      const { item, offeredMs, resumed } = this.waiting.shift();
       if (item.kind === 'warning' && nowMs - offeredMs > STALE_WARNING_MS) continue;
-      this.current = { item, startedMs: nowMs };
+      this.current = { item, startedMs: nowMs, resumed };
       return [{ type: 'speak', item }];
     }
     return [];

@@ -6,6 +6,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { Feedback, FEEDBACK_SAY } from '../js/feedback.js';
+import { LIVE_KEEP } from '../js/live.js';
 
 const WARN = { warn_distance_m: 2.5, close_distance_m: 1.0 };
 
@@ -26,24 +27,32 @@ function rig(output, { tones = 'on', speechWorks = true } = {}) {
       this.text = text;
     }
   }
-  const polite = { textContent: '' };
-  const assertive = { textContent: '' };
   const live = [];
-  const region = (name, el) => ({
-    get textContent() {
-      return el.textContent;
-    },
-    set textContent(text) {
-      el.textContent = text;
-      live.push(`${name}: ${text.trim()}`);
-    },
-  });
+  /** A region with the few DOM calls the live channel makes; logs each line added. */
+  const region = (name) => {
+    const lines = [];
+    return {
+      ownerDocument: { createElement: () => ({ textContent: '' }) },
+      append(line) {
+        lines.push(line);
+        live.push(`${name}: ${line.textContent}`);
+      },
+      get childElementCount() {
+        return lines.length;
+      },
+      get firstElementChild() {
+        return { remove: () => lines.shift() };
+      },
+      lines,
+    };
+  };
   const sounds = [];
   const player = { unlock() {}, play: (sound) => sounds.push(sound.kind) };
   const shown = [];
+  const regions = { polite: region('polite'), assertive: region('assertive') };
   const feedback = new Feedback({
     settings: { output, tones, repeat: 4 },
-    regions: { polite: region('polite', polite), assertive: region('assertive', assertive) },
+    regions,
     player,
     show: (text) => shown.push(text),
     speech: { synth, Utterance },
@@ -54,7 +63,7 @@ function rig(output, { tones = 'on', speechWorks = true } = {}) {
     const u = feedback.voice.utterance;
     if (u) u.dispatchEvent(new Event('end'));
   };
-  return { feedback, spoken, live, sounds, shown, end, at: (ms) => (t = ms) };
+  return { feedback, spoken, live, regions, sounds, shown, end, at: (ms) => (t = ms) };
 }
 
 const warningReport = (phrase, distance_m, urgency = 'warning') => ({
@@ -98,6 +107,7 @@ test('screen-reader channel: the live regions get the text and speechSynthesis i
     'polite: Obstacle detection stopped. Restarting.',
     'polite: Sightline stopped.',
   ]);
+  assert.equal(r.regions.polite.lines.length, LIVE_KEEP, 'each text a new line; only the last few kept');
 });
 
 test('tones channel: warnings only toned; failures and answers spoken', () => {
@@ -108,11 +118,14 @@ test('tones channel: warnings only toned; failures and answers spoken', () => {
   r.feedback.say('Running. Hold the phone upright, camera facing ahead.');
   r.feedback.report(warningReport('Obstacle, 2 metres, ahead', 2));
   r.feedback.tick();
+  r.at(2000);
+  r.feedback.report(warningReport('Obstacle, under 1 metre, ahead', 0.6, 'close'));
+  r.at(2200);
   r.feedback.say('Obstacle detection stopped. Restarting.', 'alert');
   r.end();
   r.feedback.ahead();
   r.feedback.stop('Sightline stopped.');
-  assert.deepEqual(r.spoken, ['Starting Sightline.', 'Obstacle detection stopped. Restarting.', 'Obstacle, 2 metres, ahead.', 'Sightline stopped.']);
+  assert.deepEqual(r.spoken, ['Starting Sightline.', 'Obstacle detection stopped. Restarting.', 'Obstacle, under 1 metre, ahead.', 'Sightline stopped.']);
   assert.deepEqual(r.sounds, ['pulse', 'failure'], 'tones always play in this channel');
   assert.deepEqual(r.live, []);
   assert.ok(r.shown.includes('Obstacle, 2 metres, ahead'), 'the warning is still shown');

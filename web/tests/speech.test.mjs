@@ -28,16 +28,16 @@ test('priorities: a more urgent item cuts in on a less urgent one being said', (
   assert.deepEqual(show(q.finished(q.speaking, 2000)), []);
 });
 
-test('a message cut off twice is still said once the urgent ones are done, before later messages', () => {
+test('a message cut off is resumed before later messages, and then before the warning that waited', () => {
   const q = new SpeechQueue();
   q.offer(message('Distances use a default camera setting.'), 0);
   q.offer(message('A later note.'), 10);
   q.offer(warning('Obstacle, 2 metres, ahead'), 100);
   q.finished(q.speaking, 1000);
   assert.equal(q.speaking.text, 'Distances use a default camera setting.');
-  q.offer(warning('Obstacle, 1.5 metres, ahead', { interrupt: true }), 1500);
-  assert.deepEqual(show(q.finished(q.speaking, 2500)), ['speak Distances use a default camera setting.']);
-  assert.deepEqual(show(q.finished(q.speaking, 4000)), ['speak A later note.']);
+  assert.deepEqual(show(q.offer(warning('Obstacle, 1.5 metres, ahead', { interrupt: true }), 1500)), []);
+  assert.deepEqual(show(q.finished(q.speaking, 2500)), ['speak Obstacle, 1.5 metres, ahead']);
+  assert.deepEqual(show(q.finished(q.speaking, 3500)), ['speak A later note.']);
 });
 
 test('an equal priority waits unless the core marks it "interrupt" (closer)', () => {
@@ -64,7 +64,16 @@ test('a warning that only repeats the last one waits for a message instead of cu
   q.offer(close('Obstacle, 1 metre, ahead'), 9000);
   q.finished(q.speaking, 9500);
   q.offer(message('Another note.'), 9600);
-  assert.deepEqual(show(q.offer(close('Obstacle, 1 metre, ahead'), 13000)), ['cancel', 'speak Obstacle, 1 metre, ahead'], 'a close repeat always cuts in');
+  assert.deepEqual(show(q.offer(close('Obstacle, 1 metre, ahead'), 13000)), [], 'not even a close repeat: the close tone goes on');
+});
+
+test('a resumed message gets through: only close news cuts it again', () => {
+  const q = new SpeechQueue();
+  q.offer(message('Playing the sample recording: its warnings are not about your surroundings.'), 0);
+  q.offer(warning('Obstacle, 1.5 metres, left'), 500);
+  assert.deepEqual(show(q.finished(q.speaking, 1900)), ['speak Playing the sample recording: its warnings are not about your surroundings.']);
+  assert.deepEqual(show(q.offer(warning('Obstacle, 1.5 metres, right'), 3400)), [], 'news, but it waits now');
+  assert.deepEqual(show(q.offer(close('Obstacle, under 1 metre, ahead'), 3500)), ['cancel', 'speak Obstacle, under 1 metre, ahead']);
 });
 
 test('only the newest warning waits; messages all wait, most urgent first', () => {
