@@ -3,7 +3,9 @@
 
 use serde::Serialize;
 
+pub mod anchor;
 pub mod disnet;
+pub mod optical;
 pub mod pinhole;
 pub mod rule57;
 pub mod stereo;
