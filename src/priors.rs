@@ -166,32 +166,8 @@ mod tests {
             "Tram",
         ];
         // MediaPipe's OpenImages-v4 label map, less its "???" background.
-        let ssd = [
-            "Bicycle",
-            "Boot",
-            "Laptop",
-            "Person",
-            "Chair",
-            "Cattle",
-            "Desk",
-            "Cat",
-            "Computer mouse",
-            "Computer monitor",
-            "Box",
-            "Mug",
-            "Coffee cup",
-            "Stationary bicycle",
-            "Table",
-            "Bottle",
-            "High heels",
-            "Vehicle",
-            "Footwear",
-            "Dog",
-            "Book",
-            "Camera",
-            "Car",
-        ];
-        for label in kitti.iter().chain(&ssd) {
+        let ssd = &crate::detect::ssd::LABELS[1..];
+        for label in kitti.iter().chain(ssd) {
             let p = built_in(label).unwrap_or_else(|| panic!("{label}"));
             for (v, s) in [
                 (p.height_m, p.height_sigma_m),

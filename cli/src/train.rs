@@ -9,14 +9,12 @@ use std::path::Path;
 use serde::Serialize;
 use sightline::eval::exit_sign::CLASS as SIGN_CLASS;
 use sightline::eval::kitti::FOLDS;
-use sightline::methods::disnet::{
-    features, DisNet, DisNetModel, Provenance, FEATURES, FORMAT, VERSION,
-};
+use sightline::methods::disnet::{features, DisNet, DisNetModel, Provenance, FEATURES};
 use sightline::priors::built_in;
 
 use crate::datasets::{kitti_csv_in, kitti_objects, sign_photos};
 use crate::flags::Flags;
-use mlp::{train, Example, Settings};
+use mlp::{blank_model, train, Example, Settings};
 
 /// The flags `train disnet` accepts.
 const FLAGS: &[&str] = &["data", "out", "fold", "seed", "epochs", "hidden"];
@@ -57,7 +55,7 @@ pub fn run(args: &[String]) -> Result<String, String> {
         kitti.len(),
         signs.len()
     );
-    let model = train(&all, &settings, blank_model(&settings, fold, &out));
+    let model = train(&all, &settings, blank(&settings, fold, &out));
     DisNet::new(model.clone()).map_err(|e| format!("trained model does not validate: {e}"))?;
     let json = serde_json::to_string_pretty(&model).map_err(|e| e.to_string())?;
     std::fs::write(&out, json + "\n").map_err(|e| format!("cannot write {out}: {e}"))?;
@@ -120,16 +118,8 @@ fn example(features: [f64; FEATURES], distance_m: f64) -> Example {
 }
 
 /// An untrained model carrying the provenance the file records.
-fn blank_model(settings: &Settings, fold: u64, out: &str) -> DisNetModel {
-    DisNetModel {
-        format: FORMAT.into(),
-        version: VERSION,
-        input_mean: [0.0; FEATURES],
-        input_sd: [1.0; FEATURES],
-        layers: Vec::new(),
-        output_scale_m: 1.0,
-        rel_sigma: 0.0,
-        provenance: Provenance {
+fn blank(settings: &Settings, fold: u64, out: &str) -> DisNetModel {
+    blank_model(Provenance {
             command: format!(
                 "sightline train disnet --data ../shared/data --out {out} --fold {fold} --seed {} --epochs {} --hidden {}",
                 settings.seed,
@@ -145,6 +135,5 @@ fn blank_model(settings: &Settings, fold: u64, out: &str) -> DisNetModel {
                 "features [1/Bh, 1/Bw, 1/Bd, Ch, Cw, Cb] with box sides over the focal length; tanh hidden layers {:?}; full-batch Adam, lr {} with cosine decay to a tenth, weight decay {}, {} epochs, SplitMix64 seed {}; loss mean(((D_hat - D)/D)^2); rel_sigma = RMS relative training residual",
                 settings.hidden, settings.learning_rate, settings.weight_decay, settings.epochs, settings.seed
             ),
-        },
-    }
+        })
 }

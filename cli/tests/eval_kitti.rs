@@ -7,28 +7,17 @@
     reason = "integration tests fail loudly"
 )]
 
+mod run_cli;
 #[path = "../../tests/shared_data/mod.rs"]
 mod shared_data;
 
-use std::process::Command;
+use run_cli::sightline;
 
 /// Median abs % error per band (0–10, 10–20, 20–30, 30–50 m) reached when the guard was set;
 /// the build fails when a figure gets worse by more than [`TOLERANCE_PCT`].
 const PINHOLE: [f64; 4] = [5.4, 4.8, 4.8, 5.8];
 const FUSED: [f64; 4] = [3.8, 4.1, 4.7, 6.4];
 const TOLERANCE_PCT: f64 = 0.3;
-
-fn run(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_sightline"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.success(),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
 
 fn medians(json: &serde_json::Value, method: &str) -> Vec<f64> {
     let table = json["usable"]["nearest_face"].as_array().unwrap();
@@ -45,7 +34,7 @@ fn medians(json: &serde_json::Value, method: &str) -> Vec<f64> {
 fn truth_boxes_contract_and_regression_guard() {
     let kitti = shared_data::data_dir().join("kitti_object_tiny");
     let csv = std::env::temp_dir().join(format!("sightline_eval_kitti_{}.csv", std::process::id()));
-    let (ok, stdout, stderr) = run(&[
+    let (ok, stdout, stderr) = sightline(&[
         "eval",
         "kitti",
         kitti.to_str().unwrap(),
@@ -93,7 +82,7 @@ fn truth_boxes_contract_and_regression_guard() {
 
 #[test]
 fn detector_boxes_are_not_available_yet() {
-    let (ok, stdout, stderr) = run(&[
+    let (ok, stdout, stderr) = sightline(&[
         "eval",
         "kitti",
         "anywhere",
@@ -104,7 +93,7 @@ fn detector_boxes_are_not_available_yet() {
     ]);
     assert!(!ok && stdout.is_empty());
     assert_eq!(stderr.trim(), "sightline: detector boxes not available yet");
-    let (ok, _, stderr) = run(&[
+    let (ok, _, stderr) = sightline(&[
         "eval",
         "kitti",
         "anywhere",

@@ -6,26 +6,16 @@
     reason = "integration tests fail loudly"
 )]
 
+mod run_cli;
 #[path = "../../tests/shared_data/mod.rs"]
 mod shared_data;
 
+use run_cli::sightline;
+
 use std::path::Path;
-use std::process::Command;
 
 use sightline::eval::stats::median;
 use sightline::eval::table::Table;
-
-fn sightline(args: &[String]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_sightline"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.success(),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
 
 fn table(path: &Path) -> Table {
     Table::parse(&std::fs::read_to_string(path).unwrap()).unwrap()

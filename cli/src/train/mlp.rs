@@ -2,7 +2,9 @@
 //! relative squared error, Adam. Deterministic: the same seed and data give the same weights
 //! bit for bit (every sum runs in a fixed order).
 
-use sightline::methods::disnet::{Activation, DisNetModel, Layer, FEATURES};
+use sightline::methods::disnet::{
+    Activation, DisNetModel, Layer, Provenance, FEATURES, FORMAT, VERSION,
+};
 
 /// One training example: features and the true distance (metres).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -39,6 +41,20 @@ impl SplitMix64 {
         z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
         z ^= z >> 31;
         (z >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// An untrained model carrying `provenance`, to be given to [`train`].
+pub fn blank_model(provenance: Provenance) -> DisNetModel {
+    DisNetModel {
+        format: FORMAT.into(),
+        version: VERSION,
+        input_mean: [0.0; FEATURES],
+        input_sd: [1.0; FEATURES],
+        layers: Vec::new(),
+        output_scale_m: 1.0,
+        rel_sigma: 0.0,
+        provenance,
     }
 }
 
@@ -249,19 +265,10 @@ pub fn train(examples: &[Example], settings: &Settings, mut model: DisNetModel) 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use sightline::methods::disnet::{DisNet, Provenance, FORMAT, VERSION};
+    use sightline::methods::disnet::DisNet;
 
     fn blank() -> DisNetModel {
-        DisNetModel {
-            format: FORMAT.into(),
-            version: VERSION,
-            input_mean: [0.0; FEATURES],
-            input_sd: [1.0; FEATURES],
-            layers: Vec::new(),
-            output_scale_m: 1.0,
-            rel_sigma: 0.0,
-            provenance: Provenance::default(),
-        }
+        blank_model(Provenance::default())
     }
 
     /// Distances that follow the pinhole law `D = 1.5 / Bh` for two classes.
