@@ -6,7 +6,7 @@
  */
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { setUp, spiedContext, openPage, spoken, reports, tones, live, waitFor } from './helpers.mjs';
+import { setUp, spiedContext, openPage, spoken, reports, tones, live, waitFor, parseWarning } from './helpers.mjs';
 
 const env = setUp();
 
@@ -26,7 +26,7 @@ async function print(name, page) {
 test('screen-reader channel: the live regions get every text, speechSynthesis is never called', async () => {
   const { context, page } = await fresh('?output=reader&source=sample');
   await page.click('#start');
-  const warned = await waitFor(async () => (await live(page)).some((l) => l.text.startsWith('Obstacle,')), 20000);
+  const warned = await waitFor(async () => (await live(page)).some((l) => parseWarning(l.text)), 20000);
   await page.waitForTimeout(3000);
   await print('reader', page);
   const written = await live(page);
@@ -36,9 +36,10 @@ test('screen-reader channel: the live regions get every text, speechSynthesis is
     'Starting Sightline.',
     'Playing the sample recording, as the link asks: its warnings are not about your surroundings.',
   ]);
-  const closeOnes = written.filter((l) => /^Obstacle, (under )?1 metre/.test(l.text));
+  const warnings = written.filter((l) => parseWarning(l.text));
+  const closeOnes = warnings.filter((l) => parseWarning(l.text).distance_m <= 1);
   assert.ok(closeOnes.every((l) => l.region === 'live-assertive'), 'close warnings are assertive');
-  assert.ok(written.filter((l) => l.text.startsWith('Obstacle,') && !closeOnes.includes(l)).every((l) => l.region === 'live-polite'));
+  assert.ok(warnings.filter((l) => !closeOnes.includes(l)).every((l) => l.region === 'live-polite'), 'the others polite');
   assert.ok((await tones(page)).some((s) => s.kind === 'pulse' || s.kind === 'close'), 'tones with speech are on by default');
   await context.close();
 });
@@ -52,7 +53,7 @@ test('tones channel: warnings are tones only; failures and answers are still spo
   await print('tones', page);
   const said = await spoken(page);
   assert.ok(pulsed, 'pulses play');
-  assert.ok(!said.some((t) => t.startsWith('Obstacle,') && !t.endsWith('.')), 'no warning is spoken');
+  assert.ok(!said.some((t) => parseWarning(t)), 'no warning is spoken');
   assert.equal(said[0], 'Starting Sightline.', 'the answer to Start is spoken');
   assert.ok(said.length >= 2, `"what's ahead?" is answered aloud: ${JSON.stringify(said)}`);
   assert.deepEqual(await live(page), []);
@@ -86,7 +87,8 @@ test('controls: keys and buttons for repeat, what is ahead and quiet; focus is n
   assert.ok(await waitFor(async () => (await reports(page)).some((r) => r.obstacles.length), 20000), 'started by the key');
   assert.equal(await page.textContent('#start'), 'Stop');
   // What's ahead? (Enter on the focused button), answered in sentences: "Obstacle, 2 metres, ahead. …"
-  const isAnswer = (t) => /^(Obstacle, .*\.|Nothing detected in view\.)$/.test(t);
+  const isAnswer = (t) =>
+    /^([A-Z][\w ]*, (under 1 metre|[\d.]+ metres?), (left|ahead|right)\. ?)+(And \d+ more\.)?$/.test(t) || t === 'Nothing detected in view.';
   await page.keyboard.press('Enter');
   assert.ok(await waitFor(async () => (await spoken(page)).find(isAnswer), 4000, 100), `"what's ahead?" answered: ${JSON.stringify(await spoken(page))}`);
   // Repeat (the key): the last thing said, said again. Read and pressed in one go, so that no

@@ -6,7 +6,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
-  setUp, launch, spiedContext, openPage, spoken, reports, tones, live, waitFor, writeClip, boxAt,
+  setUp, launch, spiedContext, openPage, spoken, reports, tones, live, waitFor, writeClip, boxAt, parseWarning,
 } from './helpers.mjs';
 
 const CAMERA = { height_m: 1.4, pitch_deg: 35, hfov_deg: 65 };
@@ -76,7 +76,7 @@ test('no orientation (a desktop): said once after a grace period; no warning and
       assert.ok(said, 'the missing sensors are spoken');
       const all = await spoken(page);
       assert.equal(all.filter((t) => t === SAY.noPose).length, 1, 'once');
-      assert.ok(!all.some((t) => t.startsWith('Obstacle,') || t === 'Path clear.'), 'no distances, and never "clear"');
+      assert.ok(!all.some((t) => parseWarning(t) || t === 'Path clear.'), 'no distances, and never "clear"');
       assert.ok((await reports(page)).every((r) => r.status === 'no_pose'));
     });
   } finally {
@@ -162,7 +162,7 @@ test('no voice: the failure goes to the screen reader and is toned; then everyth
     '?source=sample',
     async (page) => {
       await page.click('#start');
-      const written = await waitFor(async () => (await live(page)).some((l) => l.text.startsWith('Obstacle,')), 20000);
+      const written = await waitFor(async () => (await live(page)).some((l) => parseWarning(l.text)), 20000);
       await print('no voice', page);
       const regions = await live(page);
       assert.equal(regions.find((l) => l.region === 'live-assertive')?.text, SAY.speechFailed, 'the failure, urgently');

@@ -231,11 +231,12 @@ export async function waitFor(probe, timeoutMs, everyMs = 200) {
 
 /**
  * The distance (metres) and direction in a warning phrase, or null for other phrases. Reads
- * today's phrases ("Obstacle, 2.5 metres, left") and those the requested core change will say
- * ("Obstacle, about 2 and a half metres, 11 o'clock").
+ * today's phrases ("Obstacle, 2.5 metres, left", "Person, 1 metre, ahead") and those the
+ * requested core change will say ("Obstacle, about 2 and a half metres, 11 o'clock"). Answers
+ * to "what's ahead?" end with a full stop and are not warnings.
  */
 export function parseWarning(text) {
-  const match = /^Obstacle, (?:about )?(under 1|[\d.]+)( and a half)? metres?, (left|ahead|right|(\d+) o'clock)/.exec(text);
+  const match = /^[A-Z][\w ]*, (?:about )?(under 1|[\d.]+)( and a half)? metres?, (left|ahead|right|(\d+) o'clock)$/.exec(text);
   if (!match) return null;
   const distance_m = match[1] === 'under 1' ? 0.5 : Number(match[1]) + (match[2] ? 0.5 : 0);
   return { distance_m, direction: match[4] ? directionOfHour(Number(match[4])) : match[3] };

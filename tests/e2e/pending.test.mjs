@@ -8,7 +8,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
-  setUp, launch, spiedContext, openPage, spoken, reports, holdOrientation, waitFor, writeClip, boxAt,
+  setUp, launch, spiedContext, openPage, spoken, reports, holdOrientation, waitFor, writeClip, boxAt, parseWarning,
 } from './helpers.mjs';
 
 const CAMERA = { height_m: 1.4, pitch_deg: 35, hfov_deg: 65 };
@@ -25,7 +25,7 @@ async function listen(name, scene, query) {
     const { page } = await openPage(context, `${env.server.url}?height=${CAMERA.height_m}&hfov=${CAMERA.hfov_deg}&warn=5&${query}`);
     const release = await holdOrientation(page, { beta: 90 - CAMERA.pitch_deg });
     await page.click('#start');
-    await waitFor(async () => (await spoken(page)).some((t) => t.startsWith('Obstacle,')), 10000);
+    await waitFor(async () => (await spoken(page)).some((t) => parseWarning(t)), 10000);
     const said = await spoken(page);
     const all = await reports(page);
     await release();

@@ -130,6 +130,8 @@ test('phrases parse as the e2e tests read them', () => {
   assert.deepEqual(parseWarning('Obstacle, 2.5 metres, ahead'), { distance_m: 2.5, direction: 'ahead' });
   assert.deepEqual(parseWarning('Obstacle, 1 metre, left'), { distance_m: 1, direction: 'left' });
   assert.equal(parseWarning('Starting Sightline.'), null);
+  assert.deepEqual(parseWarning('Person, 1 metre, right'), { distance_m: 1, direction: 'right' });
+  assert.equal(parseWarning('Obstacle, 2 metres, ahead.'), null, "an answer to \"what's ahead?\"");
   assert.deepEqual(parseWarning('Obstacle, about 2 and a half metres, 11 o\'clock'), { distance_m: 2.5, direction: 'left' });
   assert.deepEqual(parseWarning('Obstacle, under 1 metre, 12 o\'clock'), { distance_m: 0.5, direction: 'ahead' });
   assert.deepEqual(parseWarning('Obstacle, about 3 metres, 2 o\'clock'), { distance_m: 3, direction: 'right' });

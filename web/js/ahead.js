@@ -1,7 +1,7 @@
 /**
- * "What's ahead?": the current nearest obstacles, by direction, from the latest report — or,
- * when there is no fresh report to speak of, why not. It never says "clear": "nothing
- * detected" is all a camera can honestly claim. Pure.
+ * "What's ahead?": the current obstacles, most urgent first (the core's order), by direction,
+ * from the latest report — or, when there is no fresh report to speak of, why not. It never
+ * says "clear": "nothing detected" is all a camera can honestly claim. Pure.
  */
 
 /** Obstacles named at most. */
@@ -12,11 +12,11 @@ export const AHEAD_FRESH_MS = 1000;
 const AHEAD_HALF_WIDTH_DEG = 10;
 
 /**
- * Interim words for one obstacle, "Obstacle, 2.5 metres, left", used only while the core's
- * reports carry no `phrase` per obstacle (see the core change requested in issue 5); the
- * rounding is the core's `spoken_distance_m` (under 1 below 0.75 m, half metres to 5 m,
- * whole metres beyond).
- * @param {{distance_m: number, bearing_deg: number, phrase?: string}} obstacle
+ * Interim words for one obstacle, "Obstacle, 2.5 metres, left" ("Person, …" when the detector
+ * knows its class), used only while the core's reports carry no `phrase` per obstacle (see the
+ * core change requested in issue 5); the rounding is the core's `spoken_distance_m` (under 1
+ * below 0.75 m, half metres to 5 m, whole metres beyond).
+ * @param {import('./report.js').TrackedObstacle} obstacle
  */
 export function obstaclePhrase(obstacle) {
   if (obstacle.phrase) return obstacle.phrase;
@@ -25,13 +25,13 @@ export function obstaclePhrase(obstacle) {
   const distance = spoken === 0 ? 'under 1 metre' : `${spoken} ${spoken === 1 ? 'metre' : 'metres'}`;
   const b = obstacle.bearing_deg;
   const direction = b < -AHEAD_HALF_WIDTH_DEG ? 'left' : b > AHEAD_HALF_WIDTH_DEG ? 'right' : 'ahead';
-  return `Obstacle, ${distance}, ${direction}`;
+  return `${obstacle.label ?? 'Obstacle'}, ${distance}, ${direction}`;
 }
 
 /**
  * What to answer "what's ahead?" with.
- * @param {{running: boolean, report: object|null, ageMs: number}} state whether Sightline is
- *   running, the latest report and how long ago it arrived (ms)
+ * @param {{running: boolean, report: import('./report.js').FrameReport|null, ageMs: number}} state
+ *   whether Sightline is running, the latest report and how long ago it arrived (ms)
  * @returns {string}
  */
 export function describeAhead({ running, report, ageMs }) {

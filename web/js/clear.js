@@ -13,6 +13,7 @@
  * Interim: the core will decide this (a `clear` event with its phrase from the locale table);
  * until then the page decides it here from the reports. Pure: it is told the time.
  */
+import { nearestM } from './report.js';
 
 /** How long the path must stay clear before "clear" is said (ms). */
 export const CLEAR_HOLD_MS = 3000;
@@ -43,7 +44,7 @@ export class ClearWatch {
 
   /**
    * One report arrived at `nowMs`.
-   * @param {{status: string, obstacles: {distance_m: number}[], warning: object|null}} report
+   * @param {import('./report.js').FrameReport} report
    * @param {number} nowMs
    * @returns {boolean} true when "clear" should be said now
    */
@@ -51,8 +52,7 @@ export class ClearWatch {
     const gap = this.lastReportMs === null ? Infinity : nowMs - this.lastReportMs;
     this.lastReportMs = nowMs;
     if (report.warning) this.owed = true;
-    const nearest = report.obstacles?.[0]?.distance_m ?? Infinity;
-    const clear = report.status === 'ok' && !report.warning && nearest > this.clearBeyondM;
+    const clear = report.status === 'ok' && !report.warning && nearestM(report) > this.clearBeyondM;
     if (!clear || gap > this.maxGapMs) {
       this.clearSinceMs = clear ? nowMs : null;
       this.clearReports = clear ? 1 : 0;

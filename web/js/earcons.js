@@ -2,8 +2,10 @@
  * Earcons and haptics, decided without a browser: which sound to play when. `tones.js` plays
  * them (WebAudio, `navigator.vibrate`).
  *
- * While the nearest obstacle is within the warning distance a short pulse repeats, faster as
- * it gets closer (`pulseIntervalMs`), panned toward its side (`panOf`); within the
+ * While the most urgent obstacle (the report's first: in the walker's path before beside it,
+ * then the soonest contact, then the nearest — the one the warnings are about) is within the
+ * warning distance a short pulse repeats, faster as it gets closer (`pulseIntervalMs`), panned
+ * toward its side (`panOf`); within the
  * close-warning distance the pulse becomes a distinct, higher and harsher tone at the fastest
  * rate. One-shot cues mark "path clear" and failures. Every sound is data (`Sound`), so tests
  * check what was scheduled.
@@ -110,9 +112,9 @@ export class EarconScheduler {
   }
 
   /**
-   * A report arrived at `nowMs`: its nearest obstacle within the warning distance becomes the
-   * target. A report without a pose, or nothing near, ends the pulses.
-   * @param {{status: string, obstacles: {distance_m: number, bearing_deg: number}[]}} report
+   * A report arrived at `nowMs`: its most urgent obstacle, when within the warning distance,
+   * becomes the target. A report without a pose, or nothing near, ends the pulses.
+   * @param {import('./report.js').FrameReport} report
    */
   observe(report, nowMs) {
     const nearest = report.status === 'ok' ? report.obstacles?.[0] : undefined;

@@ -4,6 +4,7 @@
  * within `NEAR_FACTOR` × the warning distance it looks 15 times a second, and it stays fast
  * for `SLOW_DOWN_AFTER_MS` after the last near report. Pure: it is told the time.
  */
+import { nearestM } from './report.js';
 
 /** Frame interval while something is near (ms): 15 frames a second. */
 export const FAST_FRAME_MS = 1000 / 15;
@@ -23,11 +24,10 @@ export class FramePacer {
 
   /**
    * A report arrived at `nowMs`.
-   * @param {{status: string, obstacles: {distance_m: number}[]}} report
+   * @param {import('./report.js').FrameReport} report
    */
   observe(report, nowMs) {
-    const nearest = report.obstacles?.[0]?.distance_m ?? Infinity;
-    if (report.status === 'ok' && nearest <= this.nearM) this.lastNearMs = nowMs;
+    if (report.status === 'ok' && nearestM(report) <= this.nearM) this.lastNearMs = nowMs;
   }
 
   /**

@@ -27,7 +27,10 @@ test('an obstacle at the edge of the warning distance keeps the path from being 
   const w = new ClearWatch({ warnM: 2.5 });
   w.observe(ok(2, WARNING), 0);
   assert.deepEqual(feed(w, 100, 10000, () => ok(2.5 + CLEAR_MARGIN_M)), []);
-  assert.deepEqual(feed(w, 10000, 15000, () => ok(2.5 + CLEAR_MARGIN_M + 0.1)), [10000 + CLEAR_HOLD_MS], 'far obstacles do not');
+  // The most urgent obstacle comes first in a report; a nearer one behind it counts as well.
+  const both = { status: 'ok', obstacles: [{ distance_m: 6 }, { distance_m: 2 }], warning: null };
+  assert.deepEqual(feed(w, 10000, 15000, () => both), []);
+  assert.deepEqual(feed(w, 15000, 20000, () => ok(2.5 + CLEAR_MARGIN_M + 0.1)), [15000 + CLEAR_HOLD_MS], 'far obstacles do not');
 });
 
 test('never while the pose is missing: a no-pose report restarts the wait', () => {

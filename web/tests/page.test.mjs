@@ -29,6 +29,7 @@ test("obstacle words round as the core's phrases do, and the core's own phrase w
   assert.equal(words(2.26), 'Obstacle, 2.5 metres, ahead');
   assert.equal(words(2.24, 11), 'Obstacle, 2 metres, right');
   assert.equal(words(6.4, -10.5), 'Obstacle, 6 metres, left');
+  assert.equal(obstaclePhrase({ distance_m: 1.2, bearing_deg: 0, label: 'Person' }), 'Person, 1 metre, ahead', "the detector's class");
   assert.equal(obstaclePhrase({ distance_m: 2, bearing_deg: 0, phrase: "Obstacle, 2 metres, 12 o'clock" }), "Obstacle, 2 metres, 12 o'clock");
 });
 
@@ -42,8 +43,10 @@ test('frame pacing: slow with nothing near, fast at once when something is, slow
   pacer.observe(ok(), 300);
   assert.equal(pacer.periodMs(200 + SLOW_DOWN_AFTER_MS - 1), FAST_FRAME_MS);
   assert.equal(pacer.periodMs(200 + SLOW_DOWN_AFTER_MS), SLOW_FRAME_MS);
-  pacer.observe({ status: 'no_pose', obstacles: [{ distance_m: 1, bearing_deg: 0 }] }, 5000);
-  assert.equal(pacer.periodMs(5000), SLOW_FRAME_MS, 'no pose: nothing is measured as near');
+  pacer.observe(ok({ distance_m: 6, bearing_deg: 0 }, { distance_m: 3, bearing_deg: 30 }), 3000);
+  assert.equal(pacer.periodMs(3000), FAST_FRAME_MS, 'the nearest counts, not only the most urgent (first)');
+  pacer.observe({ status: 'no_pose', obstacles: [{ distance_m: 1, bearing_deg: 0 }] }, 5000 + SLOW_DOWN_AFTER_MS);
+  assert.equal(pacer.periodMs(5000 + SLOW_DOWN_AFTER_MS), SLOW_FRAME_MS, 'no pose: nothing is measured as near');
   assert.ok(SLOW_FRAME_MS < 1000 / 2, 'even slow, reports come well inside the 1 s watchdog');
 });
 
