@@ -104,3 +104,22 @@ fn detector_boxes_are_not_available_yet() {
     ]);
     assert!(!ok && stderr.contains("lidar"));
 }
+
+#[test]
+fn eval_all_gives_every_data_set_its_table() {
+    let data = shared_data::data_dir();
+    let (ok, stdout, stderr) = sightline(&["eval", "all", "--data", data.to_str().unwrap()]);
+    assert!(ok, "{stderr}");
+    let json: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(json["kitti"]["usable"]["objects"], 307);
+    let signs = json["exit_sign"]["held_out_places"].as_array().unwrap();
+    let disnet = signs.iter().find(|m| m["method"] == "disnet").unwrap();
+    assert_eq!(disnet["bands"].as_array().unwrap().len(), 8, "2…9 m");
+    let scenes = json["middlebury"].as_array().unwrap();
+    assert_eq!(scenes.len(), 6, "five scenes and all");
+    let all = &scenes[5];
+    assert_eq!(all["scene"], "all");
+    assert!(all["median_abs_pct_failures_as_inf"].as_f64().unwrap() <= 3.0);
+    // The tables for people go to stderr, in seed 002's Table 1 layout.
+    assert!(stderr.contains("Exit signs, held-out places") && stderr.contains("Middlebury"));
+}
