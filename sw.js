@@ -5,6 +5,8 @@
  *   `self.SIGHTLINE_PRECACHE = { version, files }`, the version being a hash of every file's
  *   content), into a cache named by that version.
  * - On activate, deletes every other Sightline cache.
+ * - The learned detector's files (`lazy`: megabytes) are not precached: they are cached the
+ *   first time the page loads them, into the same versioned cache.
  * - Serves cache-first (query strings ignored: `/?height=1.2` is the cached page).
  * - Never calls `skipWaiting()` by itself: a new version waits until every Sightline page is
  *   closed, so the app never switches versions in the middle of a walk (STYLE.md #16). A page
@@ -13,7 +15,8 @@
 /* global self, caches, importScripts */
 importScripts('./web/pkg/precache.js');
 
-const { version, files } = self.SIGHTLINE_PRECACHE;
+const { version, files, lazy = [] } = self.SIGHTLINE_PRECACHE;
+const LAZY = new Set(lazy.map((file) => new URL(file, self.location).href));
 const PREFIX = 'sightline-';
 const CACHE = `${PREFIX}${version}`;
 
@@ -47,7 +50,11 @@ self.addEventListener('fetch', (event) => {
       const cached = await cache.match(request, { ignoreSearch: true });
       if (cached) return cached;
       try {
-        return await fetch(request);
+        const response = await fetch(request);
+        if (response.ok && LAZY.has(new URL(request.url).href.split('?')[0])) {
+          await cache.put(request, response.clone());
+        }
+        return response;
       } catch (error) {
         // Offline and not precached: a navigation still gets the app's page.
         if (request.mode === 'navigate') {

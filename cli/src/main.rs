@@ -2,6 +2,7 @@
 //! human-readable text on stderr, and exits non-zero with a one-line reason on bad input
 //! (the contract in DESIGN.md).
 
+mod bench_ssd;
 mod calibrate;
 mod datasets;
 mod detect;
@@ -16,6 +17,7 @@ use std::process::ExitCode;
 
 const USAGE: &str = "usage: sightline replay RECORDING   (a recording directory or its recording.json)
        sightline detect [--model M] [--min-score S] [--horizon-row PX] IMAGE…
+       sightline bench-ssd [--iters N] [--model M]
        sightline recall kitti DIR [--model M] [--min-score S] [--iou T] [--min-height PX]
        sightline stereo --left L --right R --fx PX --baseline-m B [--doffs PX] [--max-disparity PX] --region x0,y0,x1,y1 [--region …]
        sightline eval kitti DIR [--boxes truth|detector] --per-object OUT.csv [--disnet FILE]
@@ -31,6 +33,7 @@ fn main() -> ExitCode {
         Some("replay") => replay::run(&args[1..]),
         Some("calibrate") => calibrate::run(&args[1..]),
         Some("detect") => detect::run(&args[1..]),
+        Some("bench-ssd") => bench_ssd::run(&args[1..]),
         Some("recall") => recall::run(&args[1..]),
         Some("stereo") => stereo::run(&args[1..]),
         Some("train") => train::run(&args[1..]),

@@ -72,6 +72,51 @@ pub struct Detection {
     pub box_px: [f64; 4],
 }
 
+impl Detection {
+    /// Values per detection in a flat array: class index, score, x1, y1, x2, y2.
+    pub const FLAT_LEN: usize = 6;
+
+    /// A detection of class index `class` (into [`LABELS`]), or `None` for the background class,
+    /// an index out of range, or a score outside 0–1.
+    #[must_use]
+    pub fn from_class(class: usize, score: f32, box_px: [f64; 4]) -> Option<Self> {
+        let valid = (1..NUM_CLASSES).contains(&class) && (0.0..=1.0).contains(&score);
+        valid.then(|| Self {
+            label: LABELS[class],
+            class,
+            score,
+            box_px,
+        })
+    }
+
+    /// Reads detections from a flat array of [`Detection::FLAT_LEN`] values each, scaling the
+    /// boxes by `scale` (e.g. from the detector's frame to the working frame); invalid entries
+    /// are skipped. Calls `each` per detection, so that nothing is allocated.
+    pub fn each_from_flat(flat: &[f64], scale: f64, mut each: impl FnMut(Self)) {
+        for chunk in flat.chunks_exact(Self::FLAT_LEN) {
+            let class = chunk[0];
+            if !(class.is_finite() && class >= 0.0 && class.fract() == 0.0) {
+                continue;
+            }
+            let box_px = [
+                chunk[2] * scale,
+                chunk[3] * scale,
+                chunk[4] * scale,
+                chunk[5] * scale,
+            ];
+            if let Some(d) = Self::from_class(class as usize, chunk[1] as f32, box_px) {
+                each(d);
+            }
+        }
+    }
+
+    /// This detection as [`Detection::FLAT_LEN`] values, appended to `out`.
+    pub fn push_flat(&self, out: &mut Vec<f64>) {
+        out.extend([self.class as f64, f64::from(self.score)]);
+        out.extend(self.box_px);
+    }
+}
+
 /// A square crop of the frame: origin and side (pixels).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Tile {
@@ -419,6 +464,25 @@ mod tests {
         let kept: Vec<(usize, f32)> = d.iter().map(|d| (d.class, d.score)).collect();
         assert_eq!(kept, [(4, 0.9), (4, 0.8), (23, 0.7)]);
         assert!((iou(&[0.0, 0.0, 2.0, 2.0], &[1.0, 1.0, 3.0, 3.0]) - 1.0 / 7.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn flat_round_trip_skips_what_is_not_a_detection() {
+        let d = Detection::from_class(4, 0.8, [1.0, 2.0, 3.0, 4.0]).unwrap();
+        let mut flat = vec![];
+        d.push_flat(&mut flat);
+        flat.extend([0.0, 0.9, 0.0, 0.0, 1.0, 1.0]); // background
+        flat.extend([99.0, 0.9, 0.0, 0.0, 1.0, 1.0]); // no such class
+        flat.extend([2.5, 0.9, 0.0, 0.0, 1.0, 1.0]); // not an index
+        flat.extend([f64::NAN, 0.9, 0.0, 0.0, 1.0, 1.0]);
+        flat.extend([23.0, 7.0, 0.0, 0.0, 1.0, 1.0]); // not a score
+        let mut back = vec![];
+        Detection::each_from_flat(&flat, 2.0, |d| back.push(d));
+        assert_eq!(back.len(), 1);
+        assert_eq!(
+            (back[0].label, back[0].box_px),
+            ("Person", [2.0, 4.0, 6.0, 8.0])
+        );
     }
 
     #[test]

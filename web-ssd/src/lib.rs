@@ -10,7 +10,6 @@
 
 use std::sync::Once;
 
-use serde::Serialize as _;
 use sightline::detect::ssd::{Detection, TilePlan};
 use sightline_ssd::{SsdDetector, SsdError};
 use wasm_bindgen::prelude::*;
@@ -31,7 +30,6 @@ pub struct Detector {
     width: usize,
     height: usize,
     out: Vec<Detection>,
-    serializer: serde_wasm_bindgen::Serializer,
 }
 
 #[wasm_bindgen]
@@ -59,7 +57,6 @@ impl Detector {
             width,
             height,
             out: Vec::with_capacity(64),
-            serializer: serde_wasm_bindgen::Serializer::json_compatible(),
         })
     }
 
@@ -76,12 +73,17 @@ impl Detector {
     }
 
     /// Detects objects in the input frame: square tiles over the frame, plus tiles of half the
-    /// side along the horizon when `horizon_row` (pixels) is given. Returns
-    /// `[{ label, score, box: [x1, y1, x2, y2] }]` in pixels of the input frame.
+    /// side along the horizon when `horizon_row` (pixels) is given. Returns a flat
+    /// `Float64Array` of `[class, score, x1, y1, x2, y2]` per detection, in pixels of the input
+    /// frame — what the engine's `push_detections` takes.
     ///
     /// # Errors
     /// A JS `Error` named `ModelError` when the network fails.
-    pub fn detect(&mut self, horizon_row: Option<f64>, min_score: f32) -> Result<JsValue, JsValue> {
+    pub fn detect(
+        &mut self,
+        horizon_row: Option<f64>,
+        min_score: f32,
+    ) -> Result<Vec<f64>, JsValue> {
         let plan = TilePlan::new(self.width, self.height, horizon_row, horizon_row.is_some());
         self.inner
             .detect(
@@ -93,8 +95,10 @@ impl Detector {
                 &mut self.out,
             )
             .map_err(|e| js_error(&e))?;
-        self.out
-            .serialize(&self.serializer)
-            .map_err(|e| JsValue::from(js_sys::Error::new(&e.to_string())))
+        let mut flat = Vec::with_capacity(self.out.len() * Detection::FLAT_LEN);
+        for d in &self.out {
+            d.push_flat(&mut flat);
+        }
+        Ok(flat)
     }
 }

@@ -62,6 +62,15 @@ export class EngineHandle {
   }
 
   /**
+   * Gives the learned detector's detections of the frame taken at `t_ms`.
+   * @param {Float64Array} flat `[class, score, x1, y1, x2, y2]` per detection, detector pixels
+   * @param {number} scale detector pixels → working-frame pixels
+   */
+  pushDetections(t_ms, flat, scale) {
+    this.engine.push_detections(t_ms, flat, scale);
+  }
+
+  /**
    * Processes the frame in the input buffer, taken at `t_ms` (ms, the samples' clock).
    * @returns {object} the core's `FrameReport`
    * @throws {Error} named `InvalidTime` for a time that is not finite

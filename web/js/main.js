@@ -15,6 +15,7 @@ import { openCamera, grabFrame, classifyCameraError } from './camera.js';
 import { requestOrientationPermission, listenOrientation } from './orientation.js';
 import { RecordingPlayer, loadRecording } from './sample.js';
 import { EngineWorker } from './pipeline.js';
+import { DetectorLink } from './detector-link.js';
 import { Watchdog } from './watchdog.js';
 import { FramePacer } from './pace.js';
 import { bindControls } from './controls.js';
@@ -178,6 +179,7 @@ async function pumpCamera(current, size) {
     if (session !== current) return bitmap.close();
     showPreview(bitmap);
     current.engine.frame(bitmap, t_ms, ui.preview);
+    current.detector.offer((width, height) => grabFrame(ui.video, width, height), t_ms);
   } catch {
     // No frame yet (the video is still starting): the watchdog speaks if this persists.
   } finally {
@@ -209,6 +211,7 @@ async function startSample(current) {
       if (session !== current) return bitmap.close();
       showPreview(bitmap);
       current.engine.frame(bitmap, frame.t_ms, ui.preview);
+      current.detector.offer(() => createImageBitmap(loaded.blobs[frame.index]), frame.t_ms);
     } finally {
       current.grabbing = false;
     }
@@ -245,6 +248,9 @@ function run(current, config) {
     onError: (error) => onEngineError(current, error),
   });
   current.stops.push(() => current.engine.stop());
+  // The learned detector loads after the first report and helps when it can; never required.
+  current.detector = new DetectorLink(config, current.engine, (state) => console.info(`Sightline detector: ${state}`));
+  current.stops.push(() => current.detector.stop());
   feedback.start(config.warn);
   watchdog.arm(performance.now());
   const timer = setInterval(() => checkWatchdog(current), 250);
@@ -263,6 +269,7 @@ function onReport(current, report) {
   watchdog.report(now);
   if (document.visibilityState !== 'visible') return;
   current.pacer.observe(report, now);
+  current.detector.observe(report);
   window.dispatchEvent(new CustomEvent('sightline:report', { detail: { source: current.source, report } }));
   if (current.source === 'camera' && report.camera_calibrated === false && !toldUncalibrated) {
     toldUncalibrated = true;

@@ -66,6 +66,11 @@ export class EngineWorker {
     return this.ready && !this.busy;
   }
 
+  /** Sends the learned detector's detections of the frame at `t_ms` (dropped until ready). */
+  detections(t_ms, flat, scale) {
+    if (this.ready) this.worker.postMessage({ type: 'detections', t_ms, flat, scale }, [flat.buffer]);
+  }
+
   /** Sends one orientation sample (dropped until the engine is ready). */
   sample(sample) {
     if (this.ready) this.worker.postMessage({ type: 'sample', sample });

@@ -4,6 +4,8 @@
  * Messages in:
  * - `{type: 'init', config}` → `{type: 'ready', accepts: 'bitmap' | 'pixels'}`
  * - `{type: 'sample', sample}` (the core's `OrientationSample` JSON)
+ * - `{type: 'detections', t_ms, flat, scale}` (the learned detector's output, see
+ *   `detector-worker.js`; boxes × `scale` give working-frame pixels)
  * - `{type: 'frame', t_ms, bitmap}` (an `ImageBitmap` or `VideoFrame`, transferred) or
  *   `{type: 'frame', t_ms, pixels}` (an RGBA `ArrayBuffer` of the working size, transferred)
  *   → `{type: 'report', report}`
@@ -64,11 +66,13 @@ let queue = Promise.resolve();
 
 self.onmessage = (event) => {
   const message = event.data;
-  if (message.type === 'sample') {
+  if (message.type === 'sample' || message.type === 'detections') {
     // Samples are cheap and frequent: handled at once, outside the queue (a sample newer than a
     // queued frame only helps its interpolation). Before `init` has finished they are dropped.
+    // Detections likewise: they carry their own frame's time.
     try {
-      if (engine) engine.pushSample(message.sample);
+      if (engine && message.type === 'sample') engine.pushSample(message.sample);
+      if (engine && message.type === 'detections') engine.pushDetections(message.t_ms, message.flat, message.scale);
     } catch (error) {
       engine = null;
       self.postMessage({ type: 'error', name: error?.name ?? 'Error', message: String(error?.message ?? error) });

@@ -12,7 +12,9 @@
 
 use std::sync::Once;
 
+use sightline::detect::ssd::Detection;
 use sightline::engine::{Engine as CoreEngine, EngineConfig};
+use sightline::observe::MAX_DETECTIONS;
 use sightline::pose::{OrientationSample, Reading, SampleOutcome};
 use sightline::SightlineError;
 use wasm_bindgen::prelude::*;
@@ -49,6 +51,8 @@ pub struct Engine {
     inner: CoreEngine,
     /// The serializer for reports: JSON-like plain objects rather than `Map`s.
     serializer: serde_wasm_bindgen::Serializer,
+    /// Scratch for decoding detections (capacity [`MAX_DETECTIONS`]).
+    detections: Vec<Detection>,
 }
 
 #[wasm_bindgen]
@@ -69,6 +73,7 @@ impl Engine {
             inner,
             serializer: serde_wasm_bindgen::Serializer::json_compatible()
                 .serialize_maps_as_objects(true),
+            detections: Vec::with_capacity(MAX_DETECTIONS),
         })
     }
 
@@ -116,6 +121,20 @@ impl Engine {
                 gamma_deg: gamma,
             },
         })
+    }
+
+    /// Gives the learned detector's detections of the frame taken at `t_ms`: a flat array of
+    /// `[class, score, x1, y1, x2, y2]` per detection (what the detector module returns), boxes
+    /// in pixels of the detector's frame, multiplied by `scale` to reach the working frame.
+    /// Entries that are not detections are skipped.
+    pub fn push_detections(&mut self, t_ms: f64, flat: &[f64], scale: f64) {
+        self.detections.clear();
+        Detection::each_from_flat(flat, scale, |d| {
+            if self.detections.len() < MAX_DETECTIONS {
+                self.detections.push(d);
+            }
+        });
+        self.inner.push_detections(t_ms, &self.detections);
     }
 
     /// Pushes a gravity reading (`accelerationIncludingGravity`, m/s², device frame) taken at

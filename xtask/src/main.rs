@@ -166,6 +166,25 @@ fn app_files() -> Result<Vec<String>, Failure> {
     Ok(files)
 }
 
+/// The learned detector's files: not precached at install (megabytes the first start must not
+/// wait for), cached by the service worker when the page first loads them.
+fn lazy_files() -> Result<Vec<String>, Failure> {
+    let files = [
+        "web/pkg-ssd/sightline_web_ssd.js",
+        "web/pkg-ssd/sightline_web_ssd_bg.wasm",
+        model::MODEL_OUT,
+    ];
+    for file in files {
+        if !root().join(file).is_file() {
+            return Err(Failure {
+                step: "precache".into(),
+                reason: format!("{file} is missing"),
+            });
+        }
+    }
+    Ok(files.map(String::from).to_vec())
+}
+
 /// Files directly in `dir` (relative to the root) ending in `.ext`, sorted.
 fn list(dir: &str, ext: &str) -> Result<Vec<String>, Failure> {
     let entries = fs::read_dir(root().join(dir)).map_err(|err| Failure {
@@ -193,9 +212,10 @@ fn fnv1a(hash: u64, bytes: &[u8]) -> u64 {
 fn write_precache() -> Outcome {
     banner("precache list for the service worker");
     let files = app_files()?;
+    let lazy = lazy_files()?;
     let root = root();
     let mut hash = 0xcbf2_9ce4_8422_2325;
-    for file in &files {
+    for file in files.iter().chain(&lazy) {
         let bytes = fs::read(root.join(file)).map_err(|err| Failure {
             step: "precache".into(),
             reason: format!("{file}: {err}"),
@@ -213,6 +233,10 @@ fn write_precache() -> Outcome {
         "self.SIGHTLINE_PRECACHE = {{\n  version: '{hash:016x}',\n  files: [\n    './',"
     );
     for file in &files {
+        let _ = writeln!(js, "    './{file}',");
+    }
+    js.push_str("  ],\n  lazy: [\n");
+    for file in &lazy {
         let _ = writeln!(js, "    './{file}',");
     }
     js.push_str("  ],\n};\n");
@@ -246,40 +270,52 @@ fn render_sample() -> Outcome {
     )
 }
 
-/// `cargo xtask build`.
-fn build() -> Outcome {
-    model::model()?;
+/// Builds one wasm-bindgen crate in release and writes its ES module + `.wasm` into `out_dir`
+/// (no `wasm-opt`: Debian's corrupts wasm-bindgen output, see TOOLCHAIN.md).
+fn wasm_module(package: &str, artifact: &str, out_dir: &str) -> Outcome {
     run(
-        "cargo build --release --target wasm32-unknown-unknown -p sightline-web",
+        &format!("cargo build --release --target wasm32-unknown-unknown -p {package}"),
         cargo().args([
             "build",
             "--release",
             "--target",
             "wasm32-unknown-unknown",
             "-p",
-            "sightline-web",
+            package,
         ]),
     )?;
+    let wasm = format!("target/wasm32-unknown-unknown/release/{artifact}.wasm");
     run(
-        "wasm-bindgen --target web → web/pkg",
+        &format!("wasm-bindgen --target web → {out_dir}"),
         tool("wasm-bindgen").args([
             "--target",
             "web",
             "--remove-name-section",
             "--remove-producers-section",
             "--out-dir",
-            "web/pkg",
-            "target/wasm32-unknown-unknown/release/sightline_web.wasm",
+            out_dir,
+            &wasm,
         ]),
-    )?;
+    )
+}
+
+/// `cargo xtask build`.
+fn build() -> Outcome {
+    model::model()?;
+    wasm_module("sightline-web", "sightline_web", "web/pkg")?;
+    // The learned detector: a second module, loaded lazily by the page (tract is megabytes).
+    wasm_module("sightline-web-ssd", "sightline_web_ssd", "web/pkg-ssd")?;
     render_sample()?;
     write_precache()?;
     let mut sizes = tool("node");
     sizes.args([
         "web/tools/sizes.mjs",
         "web/pkg/sightline_web_bg.wasm",
+        "web/pkg-ssd/sightline_web_ssd_bg.wasm",
+        crate::model::MODEL_OUT,
         "--",
         "web/pkg/sightline_web.js",
+        "web/pkg-ssd/sightline_web_ssd.js",
     ]);
     sizes.args(list("web/js", "js")?);
     sizes.args(["sw.js", "web/pkg/precache.js"]);

@@ -1,0 +1,112 @@
+/**
+ * The page's side of the learned detector: started once the engine has produced its first
+ * report (so the classical path warns before the big module loads), fed a frame whenever it is
+ * idle (it runs slower than the camera), its detections forwarded to the engine worker, boxes
+ * scaled to the engine's working frame. If it cannot load, the app goes on with the classical
+ * detectors only, and says so once in the status text.
+ */
+
+/** Long side of the frames given to the detector (pixels): twice the engine's working size. */
+export const DETECTOR_LONG_SIDE = 640;
+/** Detections scoring below this are dropped. */
+const MIN_SCORE = 0.4;
+
+/** The detector frame size for a working size, keeping its aspect. */
+export function detectorSize(width, height) {
+  const scale = DETECTOR_LONG_SIDE / Math.max(width, height);
+  return { width: Math.round(width * scale), height: Math.round(height * scale) };
+}
+
+export class DetectorLink {
+  /**
+   * @param {{width_px: number, height_px: number}} config the engine's configuration
+   * @param {{detections: (t_ms: number, flat: Float64Array, scale: number) => void}} engine
+   * @param {(state: string) => void} onState told 'loading', 'ready' or 'unavailable: …'
+   */
+  constructor(config, engine, onState = () => {}) {
+    this.working = { width: config.width_px, height: config.height_px };
+    this.size = detectorSize(config.width_px, config.height_px);
+    this.engine = engine;
+    this.onState = onState;
+    this.worker = null;
+    this.state = 'idle';
+    this.busy = false;
+    this.horizonRow = null;
+    /** Inference times (ms) of the last runs, for the status text. */
+    this.lastMs = null;
+  }
+
+  /** Called with every engine report: starts the detector after the first, keeps the horizon. */
+  observe(report) {
+    const row = report?.pose?.horizon_row;
+    this.horizonRow = Number.isFinite(row) ? (row * this.size.height) / this.working.height : null;
+    if (this.state === 'idle') this.start();
+  }
+
+  /** Loads the detector's worker, module and model. */
+  start() {
+    if (typeof OffscreenCanvas === 'undefined' || typeof WebAssembly !== 'object') {
+      this.fail('this browser cannot run it off the page');
+      return;
+    }
+    this.state = 'loading';
+    this.onState('loading');
+    const worker = new Worker(new URL('./detector-worker.js', import.meta.url), { type: 'module', name: 'sightline-detector' });
+    worker.onmessage = (event) => {
+      const message = event.data;
+      if (message.type === 'ready') {
+        this.state = 'ready';
+        this.onState('ready');
+      } else if (message.type === 'detections') {
+        this.busy = false;
+        this.lastMs = message.ms;
+        this.engine.detections(message.t_ms, message.flat, this.working.width / this.size.width);
+      } else if (message.type === 'error') {
+        this.fail(`${message.name}: ${message.message}`);
+      }
+    };
+    worker.onerror = (event) => {
+      event.preventDefault?.();
+      this.fail(event.message || 'its worker failed to load');
+    };
+    worker.postMessage({ type: 'init', ...this.size, minScore: MIN_SCORE });
+    this.worker = worker;
+  }
+
+  /** Gives up on the detector for this session. */
+  fail(reason) {
+    this.worker?.terminate();
+    this.worker = null;
+    this.state = 'unavailable';
+    this.onState(`unavailable: ${reason}`);
+  }
+
+  /** True when it can take a frame now. */
+  get idle() {
+    return this.state === 'ready' && !this.busy;
+  }
+
+  /**
+   * Offers a frame taken at `t_ms`: when idle, `grab(width, height)` is called for an
+   * `ImageBitmap` of the detector's size, which is transferred to the worker.
+   * @param {(width: number, height: number) => Promise<ImageBitmap>} grab
+   */
+  async offer(grab, t_ms) {
+    if (!this.idle) return;
+    this.busy = true;
+    try {
+      const bitmap = await grab(this.size.width, this.size.height);
+      if (!this.worker) return bitmap.close();
+      this.worker.postMessage({ type: 'frame', t_ms, bitmap, horizonRow: this.horizonRow }, [bitmap]);
+    } catch {
+      this.busy = false;
+    }
+  }
+
+  /** Stops for good. */
+  stop() {
+    this.worker?.terminate();
+    this.worker = null;
+    this.state = 'stopped';
+  }
+}
