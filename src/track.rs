@@ -94,6 +94,7 @@ impl Track {
     #[must_use]
     pub fn hazard(&self) -> Hazard {
         Hazard {
+            track: self.id,
             distance_m: self.distance_m,
             bearing_deg: self.bearing_deg,
             lateral_m: self.lateral_m,

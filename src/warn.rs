@@ -5,10 +5,14 @@
 //!    ([`most_urgent`]): in the walker's path first, then the soonest time to contact, then the
 //!    nearest.
 //! 2. The first one is said at once.
-//! 3. Within the repeat interval after a warning, another is said only when something is closer:
-//!    a higher urgency, or a spoken distance at least one step (0.5 m) shorter, and then only
-//!    [`MIN_INTERRUPT_GAP_MS`] after the last; it interrupts whatever is being said.
-//! 4. After the repeat interval, the current nearest obstacle is said again.
+//! 3. Per obstacle (track): within the repeat interval after its warning, it is said again only
+//!    when it is closer — a higher urgency, or a spoken distance at least one step (0.5 m)
+//!    shorter — and then it interrupts whatever is being said. After the repeat interval it is
+//!    said again.
+//! 4. An obstacle not yet announced is said as soon as it is the most urgent one, interrupting
+//!    only when it is more urgent than the last warning.
+//! 5. Whatever the obstacle, two warnings are at least [`MIN_INTERRUPT_GAP_MS`] apart, so that
+//!    each can be heard.
 //!
 //! The engine never says "clear": with no pose, or nothing detected, it stays silent.
 
@@ -91,6 +95,8 @@ impl WarnSettings {
 /// What the policy needs to know of one tracked obstacle.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Hazard {
+    /// The obstacle's track identity: warnings are rate-limited per obstacle.
+    pub track: u32,
     /// Distance (metres).
     pub distance_m: f64,
     /// Bearing (degrees, positive right).
@@ -291,20 +297,27 @@ impl Locale {
     }
 }
 
-/// What was last said.
+/// What was last said about one tracked obstacle.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Said {
+    track: u32,
     t_ms: f64,
     spoken_m: f64,
     urgency: Urgency,
 }
 
-/// The warning policy's state: what was last said and when.
+/// Obstacles whose last warning is remembered; the oldest is forgotten first.
+const REMEMBERED: usize = 16;
+
+/// The warning policy's state: what was last said, when, and about which obstacle.
 #[derive(Debug, Clone)]
 pub struct WarnPolicy {
     settings: WarnSettings,
     locale: Locale,
+    /// The last warning of any obstacle (for the gap between two warnings).
     last: Option<Said>,
+    /// The last warning of each recently warned obstacle (fixed capacity, no allocation).
+    said: Vec<Said>,
 }
 
 impl WarnPolicy {
@@ -318,7 +331,49 @@ impl WarnPolicy {
             settings,
             locale,
             last: None,
+            said: Vec::with_capacity(REMEMBERED),
         })
+    }
+
+    /// Rules 2–4 for `track` at `t_ms`: `None` to stay silent, else whether to interrupt.
+    fn may_say(&self, t_ms: f64, track: u32, spoken: f64, urgency: Urgency) -> Option<bool> {
+        let Some(last) = self.last else {
+            return Some(false);
+        };
+        let since_any = t_ms - last.t_ms;
+        if since_any < 0.0 {
+            return Some(false);
+        }
+        let Some(mine) = self.said.iter().find(|s| s.track == track) else {
+            // An obstacle not yet announced: after the gap, without cutting off the last phrase
+            // unless it is urgent.
+            return (since_any >= MIN_INTERRUPT_GAP_MS).then_some(urgency > last.urgency);
+        };
+        let elapsed = t_ms - mine.t_ms;
+        let closer = urgency > mine.urgency || spoken <= mine.spoken_m - 0.5;
+        if elapsed >= self.settings.repeat_interval_ms && since_any >= MIN_INTERRUPT_GAP_MS {
+            Some(false)
+        } else if closer && since_any >= MIN_INTERRUPT_GAP_MS {
+            Some(true)
+        } else {
+            None
+        }
+    }
+
+    /// Notes a warning as said, forgetting the oldest remembered obstacle when full.
+    fn remember(&mut self, said: Said) {
+        self.last = Some(said);
+        if let Some(slot) = self.said.iter_mut().find(|s| s.track == said.track) {
+            *slot = said;
+        } else if self.said.len() < REMEMBERED {
+            self.said.push(said);
+        } else if let Some(oldest) = self
+            .said
+            .iter_mut()
+            .min_by(|a, b| a.t_ms.total_cmp(&b.t_ms))
+        {
+            *oldest = said;
+        }
     }
 
     /// Decides whether to warn at `t_ms` about `hazard` (the most urgent one, from
@@ -335,19 +390,8 @@ impl WarnPolicy {
         } else {
             Urgency::Warning
         };
-        let interrupt = match self.last {
-            None => false,
-            Some(last) => {
-                let elapsed = t_ms - last.t_ms;
-                let closer = urgency > last.urgency || spoken <= last.spoken_m - 0.5;
-                if elapsed >= self.settings.repeat_interval_ms || elapsed < 0.0 {
-                    false
-                } else if closer && elapsed >= MIN_INTERRUPT_GAP_MS {
-                    true
-                } else {
-                    return false;
-                }
-            }
+        let Some(interrupt) = self.may_say(t_ms, obstacle.track, spoken, urgency) else {
+            return false;
         };
         let direction = Direction::from_bearing_deg(obstacle.bearing_deg);
         self.locale
@@ -358,7 +402,8 @@ impl WarnPolicy {
         out.urgency = urgency;
         out.method = obstacle.method;
         out.interrupt = interrupt;
-        self.last = Some(Said {
+        self.remember(Said {
+            track: obstacle.track,
             t_ms,
             spoken_m: spoken,
             urgency,
@@ -374,6 +419,7 @@ mod tests {
     fn obstacle(distance_m: f64, bearing_deg: f64) -> Hazard {
         let lateral = distance_m * bearing_deg.to_radians().sin();
         Hazard {
+            track: 1,
             distance_m,
             bearing_deg,
             lateral_m: [lateral - 0.2, lateral + 0.2],
@@ -493,6 +539,37 @@ mod tests {
         };
         assert!(wall.in_path(1.0));
         assert_eq!(most_urgent([obstacle(2.0, 40.0), wall], &s), Some(wall));
+    }
+
+    #[test]
+    fn a_new_obstacle_is_announced_after_the_gap_without_waiting_for_the_repeat() {
+        let mut p = policy();
+        assert!(said(&mut p, 0.0, Some(obstacle(1.5, 0.0))).is_some());
+        let other = Hazard {
+            track: 2,
+            ..obstacle(2.5, 20.0)
+        };
+        assert_eq!(
+            said(&mut p, 1000.0, Some(other)),
+            None,
+            "too soon after the last"
+        );
+        assert_eq!(
+            said(&mut p, 1500.0, Some(other)),
+            Some(("Obstacle, 2.5 metres, right".into(), false))
+        );
+        // Then it follows its own repeat interval.
+        assert_eq!(said(&mut p, 4000.0, Some(other)), None);
+        assert!(said(&mut p, 5500.0, Some(other)).is_some());
+        // A new obstacle within the close distance cuts off what is being said.
+        let close = Hazard {
+            track: 3,
+            ..obstacle(0.9, 0.0)
+        };
+        assert_eq!(
+            said(&mut p, 7000.0, Some(close)),
+            Some(("Obstacle, 1 metre, ahead".into(), true))
+        );
     }
 
     #[test]

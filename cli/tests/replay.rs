@@ -19,7 +19,9 @@ use sightline::pose::{OrientationSample, Pose, Reading};
 use sightline::record::{FrameEntry, Recording, TruthEntry, FORMAT, VERSION};
 use sightline::warn::WarnSettings;
 
-fn write_approach(dir: &PathBuf) -> Recording {
+/// Writes a recording of a walk at 0.5 m/s, 5 frames a second, `steps` frames, the boxes of each
+/// frame given by `boxes(walked_m)`; the truth is the first box's distance.
+fn write_walk(dir: &PathBuf, steps: u32, boxes: impl Fn(f64) -> Vec<BoxObstacle>) -> Recording {
     std::fs::create_dir_all(dir).unwrap();
     let config = EngineConfig {
         camera: CameraIntrinsics::from_long_side_fov_deg(60.0, true).unwrap(),
@@ -32,13 +34,12 @@ fn write_approach(dir: &PathBuf) -> Recording {
     let camera = CameraModel::new(&config.camera, 160, 120).unwrap();
     let pose = Pose::from_pitch_roll(25f64.to_radians(), 0.0);
     let (mut frames, mut orientation, mut truth) = (vec![], vec![], vec![]);
-    // 0.5 m/s towards a box from 4 m to 1 m, 5 frames a second.
-    for i in 0..31 {
+    for i in 0..steps {
         let t_ms = f64::from(i) * 200.0;
-        let b = BoxObstacle::standard(0.0, 4.0 - f64::from(i) * 0.1);
+        let seen = boxes(f64::from(i) * 0.1);
         let rgba = Scene {
             camera_height_m: 1.4,
-            boxes: vec![b],
+            boxes: seen.clone(),
             wall_y_m: 10.0,
         }
         .render(&camera, &pose);
@@ -59,14 +60,14 @@ fn write_approach(dir: &PathBuf) -> Recording {
         });
         truth.push(TruthEntry {
             t_ms,
-            distance_m: b.nearest_distance_m(),
-            bearing_deg: 0.0,
+            distance_m: seen[0].nearest_distance_m(),
+            bearing_deg: seen[0].bearing_deg(),
         });
     }
     let recording = Recording {
         format: FORMAT.into(),
         version: VERSION,
-        description: "box approached at 0.5 m/s".into(),
+        description: "a walk at 0.5 m/s".into(),
         config,
         frames,
         orientation,
@@ -74,6 +75,13 @@ fn write_approach(dir: &PathBuf) -> Recording {
     };
     std::fs::write(dir.join("recording.json"), recording.to_json()).unwrap();
     recording
+}
+
+/// A walk from 4 m to 1 m towards one box straight ahead.
+fn write_approach(dir: &PathBuf) -> Recording {
+    write_walk(dir, 31, |walked| {
+        vec![BoxObstacle::standard(0.0, 4.0 - walked)]
+    })
 }
 
 fn sightline(args: &[&str]) -> std::process::Output {
@@ -133,6 +141,61 @@ fn replay_prints_the_warnings_of_an_approach() {
     // The same run through recording.json.
     let again = sightline(&["replay", dir.join("recording.json").to_str().unwrap()]);
     assert_eq!(again.stdout, out.stdout);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn two_obstacles_are_tracked_and_warned_about_in_turn() {
+    // A box 2.4 m ahead, a little left, and another 4.2 m ahead, a little right: both in the
+    // path. The near one is warned of first; once it has passed below the view, the far one.
+    let dir = std::env::temp_dir().join(format!("sightline-two-{}", std::process::id()));
+    let near = |walked: f64| BoxObstacle::standard(-0.35, 2.4 - walked);
+    let far = |walked: f64| BoxObstacle::standard(0.45, 4.2 - walked);
+    write_walk(&dir, 30, |walked| vec![near(walked), far(walked)]);
+    let out = sightline(&["replay", dir.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let warnings = json["warnings"].as_array().unwrap();
+    let side = |w: &serde_json::Value| w["bearing_deg"].as_f64().unwrap().signum();
+    let first_right = warnings
+        .iter()
+        .position(|w| side(w) > 0.0)
+        .expect("the far box is warned of");
+    assert!(first_right > 0, "{json}");
+    for w in &warnings[..first_right] {
+        let (t, d) = (
+            w["t_ms"].as_f64().unwrap(),
+            w["distance_m"].as_f64().unwrap(),
+        );
+        let truth = near(t / 2000.0).nearest_distance_m();
+        assert!(
+            (d - truth).abs() / truth < 0.1,
+            "near box: {d} vs {truth} at {t} ms"
+        );
+    }
+    for w in &warnings[first_right..] {
+        let (t, d) = (
+            w["t_ms"].as_f64().unwrap(),
+            w["distance_m"].as_f64().unwrap(),
+        );
+        let truth = far(t / 2000.0).nearest_distance_m();
+        assert!(
+            side(w) > 0.0,
+            "after the near box is passed only the far one: {json}"
+        );
+        assert!(
+            (d - truth).abs() / truth < 0.1,
+            "far box: {d} vs {truth} at {t} ms"
+        );
+    }
+    eprintln!(
+        "{}",
+        serde_json::to_string_pretty(&json["warnings"]).unwrap()
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 
