@@ -136,6 +136,13 @@ fn horizontal(setup: &MonoSetup, e: Estimate, u_px: f64, v_px: f64) -> MethodRes
     crate::methods::estimate(e.distance_m * factor, e.sigma_m * factor, e.method)
 }
 
+/// Fills the unused slots of the fixed-size list handed to the fusion (never read).
+const PLACEHOLDER: Estimate = Estimate {
+    distance_m: f64::NAN,
+    sigma_m: f64::NAN,
+    method: Method::Fused,
+};
+
 /// The box's extent along the prior's axis (pixels) and the prior's size and SD (metres).
 fn extent_and_size(setup: &MonoSetup, b: &BoxPx, prior: &SizePrior) -> (f64, f64, f64) {
     match setup.axis {
@@ -208,13 +215,17 @@ pub fn estimate_box(
         (None, _) => Err(NotApplicable::NoKnownSize),
         (Some(_), None) => Err(NotApplicable::Unsupported),
     };
-    let applied: Vec<Estimate> = [tilt, pinhole, disnet].into_iter().flatten().collect();
+    // The estimates that applied, gathered without allocating.
+    let mut applied = [tilt, pinhole, disnet].map(|r| r.ok());
+    applied.sort_by_key(Option::is_none);
+    let count = applied.iter().flatten().count();
+    let estimates = applied.map(|e| e.unwrap_or(PLACEHOLDER));
     BoxEstimates {
         tilt,
         rule57,
         pinhole,
         disnet,
-        fused: fuse(&applied),
+        fused: fuse(&estimates[..count]),
     }
 }
 

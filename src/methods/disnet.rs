@@ -177,6 +177,9 @@ impl DisNetModel {
     /// Runs the network on a feature vector, writing each layer's outputs into `activations`
     /// (one buffer per layer, resized here; no allocation once they have their sizes), and
     /// returns the output (before `output_scale_m`). The model must be valid.
+    ///
+    /// # Panics
+    /// When `activations` has fewer buffers than the model has layers.
     pub fn forward_into(&self, features: &[f64; FEATURES], activations: &mut [Vec<f64>]) -> f64 {
         let mut input = [0.0; FEATURES];
         for (i, x) in input.iter_mut().enumerate() {
