@@ -38,33 +38,76 @@ impl HsvRange {
     }
 }
 
-/// OpenCV's 8-bit HSV of one RGB colour: `V = max`, `S = 255·(V − min)/V`, `H` in degrees / 2.
-#[must_use]
-pub fn hsv_from_rgb(r: u8, g: u8, b: u8) -> (u8, u8, u8) {
-    let (rf, gf, bf) = (f32::from(r), f32::from(g), f32::from(b));
-    let v = rf.max(gf).max(bf);
-    let min = rf.min(gf).min(bf);
-    let chroma = v - min;
-    if chroma <= 0.0 {
-        return (0, 0, v as u8);
+/// Fixed-point shift of OpenCV's 8-bit HSV conversion (bits).
+const HSV_SHIFT: u32 = 12;
+/// `round(255·2¹² / v)` and `round(180·2¹² / (6·d))` for 1–255 (0 at 0): OpenCV's `sdiv_table`
+/// and `hdiv_table180`. Neither quotient is ever exactly half-way, so rounding is unambiguous.
+const SAT_DIV: [i32; 256] = div_table(255 << HSV_SHIFT, 1);
+const HUE_DIV: [i32; 256] = div_table(180 << HSV_SHIFT, 6);
+
+/// `round(num / (den·i))` for `i` in 1–255, 0 at 0.
+const fn div_table(num: i32, den: i32) -> [i32; 256] {
+    let mut t = [0; 256];
+    let mut i = 1;
+    while i < 256 {
+        let d = den * i as i32;
+        t[i] = (2 * num + d) / (2 * d);
+        i += 1;
     }
-    let s = 255.0 * chroma / v;
-    let h_deg = if v == rf {
-        60.0 * (gf - bf) / chroma
-    } else if v == gf {
-        120.0 + 60.0 * (bf - rf) / chroma
-    } else {
-        240.0 + 60.0 * (rf - gf) / chroma
-    };
-    let h_deg = if h_deg < 0.0 { h_deg + 360.0 } else { h_deg };
-    (
-        ((h_deg / 2.0).round() as u32 % 180) as u8,
-        s.round() as u8,
-        v as u8,
-    )
+    t
 }
 
-/// Writes 255 into `mask` where the RGBA pixel's colour lies in `range`, 0 elsewhere.
+/// OpenCV's 8-bit HSV of one RGB colour, bit-exact with `cvtColor(…, COLOR_RGB2HSV)`:
+/// `V = max`, `S = 255·(V − min)/V`, `H` in degrees / 2 (0–179), in 12-bit fixed point.
+#[must_use]
+pub fn hsv_from_rgb(r: u8, g: u8, b: u8) -> (u8, u8, u8) {
+    let (r, g, b) = (i32::from(r), i32::from(g), i32::from(b));
+    let v = r.max(g).max(b);
+    let diff = v - r.min(g).min(b);
+    let round = 1 << (HSV_SHIFT - 1);
+    let s = (diff * SAT_DIV[v as usize] + round) >> HSV_SHIFT;
+    let h = if v == r {
+        g - b
+    } else if v == g {
+        b - r + 2 * diff
+    } else {
+        r - g + 4 * diff
+    };
+    let h = (h * HUE_DIV[diff as usize] + round) >> HSV_SHIFT;
+    let h = if h < 0 { h + 180 } else { h };
+    (h as u8, s as u8, v as u8)
+}
+
+/// Writes the HSV of each RGBA pixel (alpha ignored) into `hsv`, three bytes a pixel (OpenCV's
+/// `cvtColor(rgba, hsv, COLOR_RGB2HSV)` on 4-channel input).
+///
+/// # Errors
+/// [`SightlineError::FrameSizeMismatch`] when `hsv` does not have 3 bytes per RGBA pixel.
+pub fn hsv_from_rgba(rgba: &[u8], hsv: &mut [u8]) -> Result<(), SightlineError> {
+    check_len(rgba.len(), rgba.len() / 4 * 4)?;
+    check_len(hsv.len(), rgba.len() / 4 * 3)?;
+    for (px, out) in rgba.chunks_exact(4).zip(hsv.chunks_exact_mut(3)) {
+        let (h, s, v) = hsv_from_rgb(px[0], px[1], px[2]);
+        out.copy_from_slice(&[h, s, v]);
+    }
+    Ok(())
+}
+
+/// Writes 255 into `mask` where the HSV pixel (three bytes) lies in `range`, 0 elsewhere (both
+/// `inRange`s of a range through red and their `bitwise_or`, in one pass).
+///
+/// # Errors
+/// [`SightlineError::FrameSizeMismatch`] when `hsv` is not `3 × width × height` bytes of the mask.
+pub fn mask_from_hsv(hsv: &[u8], range: &HsvRange, mask: &mut Plane) -> Result<(), SightlineError> {
+    check_len(hsv.len(), mask.data().len() * 3)?;
+    for (px, out) in hsv.chunks_exact(3).zip(mask.data_mut()) {
+        *out = 0u8.wrapping_sub(u8::from(range.contains((px[0], px[1], px[2]))));
+    }
+    Ok(())
+}
+
+/// Writes 255 into `mask` where the RGBA pixel's colour lies in `range`, 0 elsewhere: the same
+/// mask as [`hsv_from_rgba`] then [`mask_from_hsv`], without the HSV image.
 ///
 /// # Errors
 /// [`SightlineError::FrameSizeMismatch`] when `rgba` is not `4 × width × height` bytes of the mask.
@@ -75,11 +118,9 @@ pub fn mask_from_rgba(
 ) -> Result<(), SightlineError> {
     check_len(rgba.len(), mask.data().len() * 4)?;
     for (px, out) in rgba.chunks_exact(4).zip(mask.data_mut()) {
-        *out = if range.contains(hsv_from_rgb(px[0], px[1], px[2])) {
-            255
-        } else {
-            0
-        };
+        let keep = px[0].max(px[1]).max(px[2]) >= range.val_lo
+            && range.contains(hsv_from_rgb(px[0], px[1], px[2]));
+        *out = 0u8.wrapping_sub(u8::from(keep));
     }
     Ok(())
 }
@@ -97,6 +138,72 @@ mod tests {
         assert_eq!(hsv_from_rgb(255, 255, 255), (0, 0, 255));
         assert_eq!(hsv_from_rgb(200, 30, 60), (175, 217, 200));
         assert_eq!(hsv_from_rgb(128, 64, 0), (15, 255, 128));
+    }
+
+    #[test]
+    fn integer_hsv_matches_the_floating_point_formulas() {
+        // OpenCV's definition in floating point; the fixed-point result is within one level.
+        for r in (0..=255).step_by(5) {
+            for g in (0..=255).step_by(7) {
+                for b in (0..=255).step_by(3) {
+                    let (h, s, v) = hsv_from_rgb(r, g, b);
+                    let (rf, gf, bf) = (f64::from(r), f64::from(g), f64::from(b));
+                    let (max, min) = (rf.max(gf).max(bf), rf.min(gf).min(bf));
+                    assert_eq!(f64::from(v), max);
+                    let sat = if max > 0.0 {
+                        255.0 * (max - min) / max
+                    } else {
+                        0.0
+                    };
+                    assert!(
+                        (f64::from(s) - sat).abs() <= 1.0,
+                        "{r},{g},{b}: s {s} vs {sat}"
+                    );
+                    if max > min {
+                        let deg = if max == rf {
+                            60.0 * (gf - bf) / (max - min)
+                        } else if max == gf {
+                            120.0 + 60.0 * (bf - rf) / (max - min)
+                        } else {
+                            240.0 + 60.0 * (rf - gf) / (max - min)
+                        };
+                        let want = deg.rem_euclid(360.0) / 2.0;
+                        let d = (f64::from(h) - want).abs();
+                        assert!(d.min(180.0 - d) <= 1.0, "{r},{g},{b}: h {h} vs {want}");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_fused_mask_equals_hsv_then_in_range() {
+        let range = HsvRange {
+            hue_lo: 170,
+            hue_hi: 10,
+            sat_lo: 100,
+            val_lo: 80,
+        };
+        let rgba: Vec<u8> = (0..64 * 64 * 64u32)
+            .flat_map(|i| {
+                [
+                    (i >> 12) as u8 * 4 + 3,
+                    ((i >> 6) & 63) as u8 * 4,
+                    (i & 63) as u8 * 4 + 1,
+                    255,
+                ]
+            })
+            .collect();
+        let n = rgba.len() / 4;
+        let mut hsv = vec![0; n * 3];
+        hsv_from_rgba(&rgba, &mut hsv).unwrap();
+        let (mut a, mut b) = (Plane::new(n, 1), Plane::new(n, 1));
+        mask_from_hsv(&hsv, &range, &mut a).unwrap();
+        mask_from_rgba(&rgba, &range, &mut b).unwrap();
+        assert_eq!(a, b);
+        assert!(a.data().contains(&255));
+        assert!(hsv_from_rgba(&rgba, &mut hsv[3..]).is_err());
+        assert!(mask_from_hsv(&hsv[3..], &range, &mut a).is_err());
     }
 
     #[test]

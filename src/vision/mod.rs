@@ -6,10 +6,15 @@
 //! path must not do. The kernels here are small and are checked against `imageproc` in tests.
 
 pub mod blur;
+pub mod canny;
 pub mod color;
+pub mod contours;
+pub mod gray;
 pub mod hsv;
 pub mod moments;
 pub mod morph;
+pub mod polygon;
+pub mod resize;
 pub mod stereo_match;
 
 use crate::error::SightlineError;

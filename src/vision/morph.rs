@@ -4,15 +4,17 @@
 use super::Plane;
 use crate::error::SightlineError;
 
-/// Minimum or maximum over each pixel's 3×3 neighbourhood.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Rank {
-    Min,
-    Max,
-}
+/// Columns per strip of the single-pass 3×3 filter (a stack buffer, so nothing is allocated).
+const STRIP: usize = 256;
 
-/// Applies `rank` over 3×3 neighbourhoods of `src` into `dst` (same size).
-fn rank3(src: &Plane, dst: &mut Plane, rank: Rank) -> Result<(), SightlineError> {
+/// Applies `pick` (min or max) over 3×3 neighbourhoods of `src` into `dst` (same size): per
+/// output row and strip of columns, 1. the vertical pick of three rows, 2. the horizontal pick
+/// of three columns of that. Plain loops over slices, which LLVM vectorises.
+fn rank3(
+    src: &Plane,
+    dst: &mut Plane,
+    pick: impl Fn(u8, u8) -> u8 + Copy,
+) -> Result<(), SightlineError> {
     if !src.same_size(dst) {
         return Err(SightlineError::FrameSizeMismatch {
             expected: src.data().len(),
@@ -20,18 +22,36 @@ fn rank3(src: &Plane, dst: &mut Plane, rank: Rank) -> Result<(), SightlineError>
         });
     }
     let (w, h) = (src.width(), src.height());
-    for y in 0..h {
-        let rows = [y.saturating_sub(1), y, (y + 1).min(h - 1)];
-        for x in 0..w {
-            let cols = [x.saturating_sub(1), x, (x + 1).min(w - 1)];
-            let values = rows
-                .iter()
-                .flat_map(|&yy| cols.iter().map(move |&xx| src.get(xx, yy)));
-            let v = match rank {
-                Rank::Min => values.min(),
-                Rank::Max => values.max(),
-            };
-            dst.data_mut()[y * w + x] = v.unwrap_or(0);
+    let row = |y: usize| &src.data()[y * w..(y + 1) * w];
+    let mut column = [0u8; STRIP + 2];
+    for (y, out) in dst.data_mut().chunks_exact_mut(w.max(1)).enumerate() {
+        let (above, here, below) = (row(y.saturating_sub(1)), row(y), row((y + 1).min(h - 1)));
+        for x0 in (0..w).step_by(STRIP) {
+            let x1 = (x0 + STRIP).min(w);
+            let n = x1 - x0;
+            // 1. Columns x0 − 1 ..= x1 (replicated outside): column[i] is column x0 − 1 + i.
+            let (a, b) = (x0.saturating_sub(1), (x1 + 1).min(w));
+            let first = usize::from(x0 == 0);
+            let v = &mut column[first..first + (b - a)];
+            for (((o, &p), &q), &r) in v
+                .iter_mut()
+                .zip(&above[a..b])
+                .zip(&here[a..b])
+                .zip(&below[a..b])
+            {
+                *o = pick(pick(p, q), r);
+            }
+            if x0 == 0 {
+                column[0] = column[1];
+            }
+            if x1 == w {
+                column[n + 1] = column[n];
+            }
+            // 2. Horizontal pick of three neighbouring columns.
+            let (l, c, r) = (&column[..n], &column[1..n + 1], &column[2..n + 2]);
+            for (i, o) in out[x0..x1].iter_mut().enumerate() {
+                *o = pick(pick(l[i], c[i]), r[i]);
+            }
         }
     }
     Ok(())
@@ -42,7 +62,7 @@ fn rank3(src: &Plane, dst: &mut Plane, rank: Rank) -> Result<(), SightlineError>
 /// # Errors
 /// [`SightlineError::FrameSizeMismatch`] when the planes differ in size.
 pub fn erode3(src: &Plane, dst: &mut Plane) -> Result<(), SightlineError> {
-    rank3(src, dst, Rank::Min)
+    rank3(src, dst, u8::min)
 }
 
 /// Dilation: each pixel of `dst` becomes the maximum of its 3×3 neighbourhood in `src`.
@@ -50,7 +70,7 @@ pub fn erode3(src: &Plane, dst: &mut Plane) -> Result<(), SightlineError> {
 /// # Errors
 /// [`SightlineError::FrameSizeMismatch`] when the planes differ in size.
 pub fn dilate3(src: &Plane, dst: &mut Plane) -> Result<(), SightlineError> {
-    rank3(src, dst, Rank::Max)
+    rank3(src, dst, u8::max)
 }
 
 /// Seed 003's clean-up, in place: erosion then dilation (`iterations` times each), using
@@ -105,6 +125,37 @@ mod tests {
         let mut scratch = Plane::new(8, 8);
         open_in_place(&mut mask, &mut scratch, 1).unwrap();
         assert_eq!(mask, want);
+    }
+
+    /// 3×3 minimum or maximum written for clarity, borders replicated.
+    fn naive(src: &Plane, max: bool) -> Vec<u8> {
+        let (w, h) = (src.width() as isize, src.height() as isize);
+        let mut out = Vec::new();
+        for y in 0..h {
+            for x in 0..w {
+                let values = (-1..=1).flat_map(|j| (-1..=1).map(move |i| (x + i, y + j)));
+                let values = values.map(|(xx, yy)| {
+                    src.get(xx.clamp(0, w - 1) as usize, yy.clamp(0, h - 1) as usize)
+                });
+                out.push(if max { values.max() } else { values.min() }.unwrap());
+            }
+        }
+        out
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig { cases: 64, rng_seed: proptest::test_runner::RngSeed::Fixed(13), ..proptest::prelude::ProptestConfig::default() })]
+        #[test]
+        fn matches_the_naive_reference(w in 1usize..600, h in 1usize..6, seed in proptest::prelude::any::<u64>()) {
+            let mut state = seed | 1;
+            let data = (0..w * h).map(|_| { state ^= state << 13; state ^= state >> 7; state ^= state << 17; (state >> 24) as u8 }).collect();
+            let src = Plane::from_vec(w, h, data).unwrap();
+            let mut dst = Plane::new(w, h);
+            erode3(&src, &mut dst).unwrap();
+            proptest::prop_assert_eq!(dst.data(), &naive(&src, false)[..]);
+            dilate3(&src, &mut dst).unwrap();
+            proptest::prop_assert_eq!(dst.data(), &naive(&src, true)[..]);
+        }
     }
 
     #[test]
