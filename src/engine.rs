@@ -12,10 +12,11 @@ use crate::detect::{Obstacle, MAX_OBSTACLES};
 use crate::error::{check_range, SightlineError};
 use crate::methods::tilt::TiltNoise;
 use crate::observe::{merge_detections, Detections, FrameSetup};
+use crate::phrase::{Locale, Phrase, Wording};
 use crate::pose::{OrientationSample, PoseTrack, SampleOutcome};
 use crate::track::{Track, TrackParams, Tracker, MAX_TRACKS};
 use crate::vision::check_len;
-use crate::warn::{most_urgent, WarnPolicy, WarnSettings, Warning, EN};
+use crate::warn::{most_urgent, WarnPolicy, WarnSettings, Warning};
 
 /// Everything the engine is configured with; crosses from JS once, as JSON.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -37,9 +38,16 @@ pub struct EngineConfig {
     /// Standard deviation of the orientation sensor's pitch (degrees).
     #[serde(default = "default_pitch_sigma_deg")]
     pub pitch_sigma_deg: f64,
-    /// Warning distances and repeat interval.
+    /// Warning distances, repeat interval and wording.
     #[serde(default)]
     pub warn: WarnSettings,
+    /// The language of the phrases (a BCP 47 tag of [`crate::phrase::LOCALES`]: "en", "de").
+    #[serde(default = "default_language")]
+    pub language: String,
+}
+
+fn default_language() -> String {
+    "en".to_owned()
 }
 
 fn default_camera_height_m() -> f64 {
@@ -68,7 +76,17 @@ impl EngineConfig {
             camera_height_sigma_m: default_camera_height_sigma_m(),
             pitch_sigma_deg: default_pitch_sigma_deg(),
             warn: WarnSettings::default(),
+            language: default_language(),
         }
+    }
+
+    /// The locale of [`EngineConfig::language`].
+    ///
+    /// # Errors
+    /// [`SightlineError::InvalidConfig`] for a language without phrases.
+    pub fn locale(&self) -> Result<Locale, SightlineError> {
+        Locale::by_tag(&self.language)
+            .ok_or_else(|| SightlineError::config("language", &self.language, "one of: en, de"))
     }
 
     /// Checks every field.
@@ -98,6 +116,7 @@ impl EngineConfig {
             "0–20 degrees",
         )?;
         self.warn.validate()?;
+        self.locale()?;
         CameraModel::new(&self.camera, self.width_px, self.height_px)
     }
 }
@@ -123,6 +142,16 @@ pub struct PoseSummary {
     pub horizon_row: Option<f64>,
 }
 
+/// One confirmed obstacle in a report: its track and the words for it ("what's ahead?").
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ReportedObstacle {
+    /// The tracked obstacle.
+    #[serde(flatten)]
+    pub track: Track,
+    /// "Person, about 3 metres, 11 o'clock", in the user's wording.
+    pub phrase: Phrase,
+}
+
 /// What the engine found in one frame. Reused from frame to frame.
 #[derive(Debug, Clone)]
 pub struct FrameReport {
@@ -134,8 +163,8 @@ pub struct FrameReport {
     pub camera_calibrated: bool,
     /// The pose used, if any.
     pub pose: Option<PoseSummary>,
-    /// Confirmed tracked obstacles, the most urgent first.
-    pub obstacles: Vec<Track>,
+    /// Confirmed tracked obstacles, the most urgent first, each with its phrase.
+    pub obstacles: Vec<ReportedObstacle>,
     /// How many obstacles were observed in this frame (before tracking).
     pub observed: usize,
     has_warning: bool,
@@ -158,7 +187,7 @@ impl Serialize for FrameReport {
             status: FrameStatus,
             camera_calibrated: bool,
             pose: Option<PoseSummary>,
-            obstacles: &'a [Track],
+            obstacles: &'a [ReportedObstacle],
             observed: usize,
             warning: Option<&'a Warning>,
         }
@@ -188,6 +217,7 @@ pub struct Engine {
     detections: Detections,
     tracker: Tracker,
     policy: WarnPolicy,
+    wording: Wording,
     report: FrameReport,
 }
 
@@ -211,7 +241,13 @@ impl Engine {
             observations: Vec::with_capacity(MAX_OBSTACLES),
             detections: Detections::default(),
             tracker: Tracker::new(TrackParams::default(), MAX_OBSTACLES),
-            policy: WarnPolicy::new(config.warn, EN)?,
+            policy: WarnPolicy::new(config.warn, config.locale()?)?,
+            wording: Wording {
+                locale: config.locale()?,
+                units: config.warn.units,
+                directions: config.warn.directions,
+                step_m: config.warn.step_length_m,
+            },
             report: FrameReport {
                 t_ms: 0.0,
                 status: FrameStatus::NoPose,
@@ -313,20 +349,31 @@ impl Engine {
         merge_detections(&mut self.observations, &self.detections, t_ms, &setup);
         report.observed = self.observations.len();
         self.tracker.update(t_ms, &self.observations);
-        report.obstacles.extend(self.tracker.confirmed().copied());
-        let urgent = most_urgent(
-            report.obstacles.iter().map(Track::hazard),
-            &self.config.warn,
-        );
+        for track in self.tracker.confirmed() {
+            let mut phrase = Phrase::default();
+            self.wording.write_phrase(
+                &mut phrase,
+                track.label,
+                track.distance_m,
+                track.bearing_deg,
+            );
+            report.obstacles.push(ReportedObstacle {
+                track: *track,
+                phrase,
+            });
+        }
+        let hazards = report.obstacles.iter().map(|o| o.track.hazard());
+        let urgent = most_urgent(hazards, &self.config.warn);
         report.has_warning = self
             .policy
             .decide(t_ms, urgent.as_ref(), &mut report.warning_slot);
         // The most urgent first, then by distance.
         report
             .obstacles
-            .sort_unstable_by(|a, b| a.distance_m.total_cmp(&b.distance_m));
-        if let Some(i) = urgent.and_then(|u| report.obstacles.iter().position(|t| t.hazard() == u))
-        {
+            .sort_unstable_by(|a, b| a.track.distance_m.total_cmp(&b.track.distance_m));
+        let position =
+            urgent.and_then(|u| report.obstacles.iter().position(|o| o.track.hazard() == u));
+        if let Some(i) = position {
             report.obstacles[..=i].rotate_right(1);
         }
         Ok(&self.report)

@@ -15,6 +15,7 @@ pub mod eval;
 pub mod fuse;
 pub mod methods;
 pub mod observe;
+pub mod phrase;
 pub mod pose;
 pub mod priors;
 

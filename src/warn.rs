@@ -16,18 +16,15 @@
 //!
 //! The engine never says "clear": with no pose, or nothing detected, it stays silent.
 
-use std::fmt::Write as _;
-
 use serde::{Deserialize, Serialize};
 
 use crate::error::{check_range, SightlineError};
 use crate::methods::Method;
+use crate::phrase::{Direction, DirectionStyle, Locale, Units, Wording};
 
 /// Shortest time between two warnings even when the second is closer (ms): long enough for the
 /// first phrase to be heard.
 pub const MIN_INTERRUPT_GAP_MS: f64 = 1500.0;
-/// Half-width of the "ahead" sector (degrees).
-pub const AHEAD_HALF_WIDTH_DEG: f64 = 10.0;
 
 /// What the user set about warnings.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -41,6 +38,12 @@ pub struct WarnSettings {
     pub repeat_interval_ms: f64,
     /// Width of the walker's path: obstacles overlapping it come first (metres, 0.3–3).
     pub path_width_m: f64,
+    /// Directions as sides or clock hours.
+    pub directions: DirectionStyle,
+    /// The unit distances are said in.
+    pub units: Units,
+    /// The user's step, for distances in steps (metres, 0.3–1.5).
+    pub step_length_m: f64,
 }
 
 impl Default for WarnSettings {
@@ -50,6 +53,9 @@ impl Default for WarnSettings {
             close_distance_m: 1.0,
             repeat_interval_ms: 4000.0,
             path_width_m: 1.0,
+            directions: DirectionStyle::Sides,
+            units: Units::Metres,
+            step_length_m: 0.7,
         }
     }
 }
@@ -146,32 +152,6 @@ pub fn most_urgent(
         })
 }
 
-/// Where the obstacle is, in words.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Direction {
-    /// More than [`AHEAD_HALF_WIDTH_DEG`] to the left.
-    Left,
-    /// Within [`AHEAD_HALF_WIDTH_DEG`] of straight ahead.
-    Ahead,
-    /// More than [`AHEAD_HALF_WIDTH_DEG`] to the right.
-    Right,
-}
-
-impl Direction {
-    /// The direction of a bearing (degrees, positive right).
-    #[must_use]
-    pub fn from_bearing_deg(bearing_deg: f64) -> Self {
-        if bearing_deg < -AHEAD_HALF_WIDTH_DEG {
-            Self::Left
-        } else if bearing_deg > AHEAD_HALF_WIDTH_DEG {
-            Self::Right
-        } else {
-            Self::Ahead
-        }
-    }
-}
-
 /// How urgent a warning is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -231,72 +211,6 @@ pub fn spoken_distance_m(distance_m: f64) -> f64 {
     }
 }
 
-/// The words of one language.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Locale {
-    /// "Obstacle".
-    pub obstacle: &'static str,
-    /// "under 1 metre".
-    pub under_one_metre: &'static str,
-    /// "metre" (singular).
-    pub metre: &'static str,
-    /// "metres" (plural).
-    pub metres: &'static str,
-    /// The decimal separator.
-    pub decimal: char,
-    /// "left", "ahead", "right".
-    pub directions: [&'static str; 3],
-}
-
-/// English.
-pub const EN: Locale = Locale {
-    obstacle: "Obstacle",
-    under_one_metre: "under 1 metre",
-    metre: "metre",
-    metres: "metres",
-    decimal: '.',
-    directions: ["left", "ahead", "right"],
-};
-
-impl Locale {
-    /// The word for an obstacle of class `label` (the detector's English label), or the generic
-    /// word for an obstacle of unknown class.
-    #[must_use]
-    pub fn object_name<'a>(&'a self, label: Option<&'a str>) -> &'a str {
-        label.unwrap_or(self.obstacle)
-    }
-
-    /// Writes "Obstacle, 2.5 metres, ahead" (or "Person, …" for a known class) for a spoken
-    /// distance and a direction into `out` (cleared first).
-    pub fn write_phrase(
-        &self,
-        out: &mut String,
-        label: Option<&str>,
-        spoken_m: f64,
-        direction: Direction,
-    ) {
-        out.clear();
-        let dir = self.directions[direction as usize];
-        let name = self.object_name(label);
-        // A String never fails to take a write.
-        let _ = if spoken_m == 0.0 {
-            write!(out, "{name}, {}, {dir}", self.under_one_metre)
-        } else {
-            let whole = spoken_m.trunc() as u32;
-            let unit = if spoken_m == 1.0 {
-                self.metre
-            } else {
-                self.metres
-            };
-            if spoken_m.fract() == 0.0 {
-                write!(out, "{name}, {whole} {unit}, {dir}")
-            } else {
-                write!(out, "{name}, {whole}{}5 {unit}, {dir}", self.decimal)
-            }
-        };
-    }
-}
-
 /// What was last said about one tracked obstacle.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Said {
@@ -313,7 +227,7 @@ const REMEMBERED: usize = 16;
 #[derive(Debug, Clone)]
 pub struct WarnPolicy {
     settings: WarnSettings,
-    locale: Locale,
+    wording: Wording,
     /// The last warning of any obstacle (for the gap between two warnings).
     last: Option<Said>,
     /// The last warning of each recently warned obstacle (fixed capacity, no allocation).
@@ -327,9 +241,15 @@ impl WarnPolicy {
     /// [`SightlineError::InvalidConfig`] for settings out of range.
     pub fn new(settings: WarnSettings, locale: Locale) -> Result<Self, SightlineError> {
         settings.validate()?;
+        let wording = Wording {
+            locale,
+            units: settings.units,
+            directions: settings.directions,
+            step_m: settings.step_length_m,
+        };
         Ok(Self {
             settings,
-            locale,
+            wording,
             last: None,
             said: Vec::with_capacity(REMEMBERED),
         })
@@ -394,8 +314,12 @@ impl WarnPolicy {
             return false;
         };
         let direction = Direction::from_bearing_deg(obstacle.bearing_deg);
-        self.locale
-            .write_phrase(&mut out.phrase, obstacle.label, spoken, direction);
+        self.wording.write_phrase(
+            &mut out.phrase,
+            obstacle.label,
+            distance,
+            obstacle.bearing_deg,
+        );
         out.distance_m = distance;
         out.bearing_deg = obstacle.bearing_deg;
         out.direction = direction;
@@ -415,6 +339,7 @@ impl WarnPolicy {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::phrase::EN;
 
     fn obstacle(distance_m: f64, bearing_deg: f64) -> Hazard {
         let lateral = distance_m * bearing_deg.to_radians().sin();
@@ -441,20 +366,25 @@ mod tests {
     }
 
     #[test]
-    fn phrases() {
-        let mut s = String::new();
-        EN.write_phrase(&mut s, None, 2.5, Direction::Ahead);
-        assert_eq!(s, "Obstacle, 2.5 metres, ahead");
-        EN.write_phrase(&mut s, None, 1.0, Direction::Left);
-        assert_eq!(s, "Obstacle, 1 metre, left");
-        EN.write_phrase(&mut s, Some("Person"), 0.0, Direction::Right);
-        assert_eq!(s, "Person, under 1 metre, right");
-        EN.write_phrase(&mut s, Some("Car"), 7.0, Direction::Ahead);
-        assert_eq!(s, "Car, 7 metres, ahead");
+    fn spoken_steps_for_the_policy() {
         assert_eq!(spoken_distance_m(2.26), 2.5);
         assert_eq!(spoken_distance_m(2.24), 2.0);
         assert_eq!(spoken_distance_m(0.7), 0.0);
         assert_eq!(spoken_distance_m(6.4), 6.0);
+    }
+
+    #[test]
+    fn the_phrase_follows_the_settings() {
+        let s = WarnSettings {
+            directions: DirectionStyle::Clock,
+            units: Units::Feet,
+            ..WarnSettings::default()
+        };
+        let mut p = WarnPolicy::new(s, EN).unwrap();
+        assert_eq!(
+            said(&mut p, 0.0, Some(obstacle(2.0, -20.0))),
+            Some(("Obstacle, about 7 feet, 11 o'clock".into(), false))
+        );
     }
 
     #[test]
@@ -476,7 +406,7 @@ mod tests {
         let mut p = policy();
         assert_eq!(
             said(&mut p, 0.0, Some(obstacle(2.0, 0.0))),
-            Some(("Obstacle, 2 metres, ahead".into(), false))
+            Some(("Obstacle, about 2 metres, ahead".into(), false))
         );
         for t in [100.0, 1000.0, 2000.0, 3999.0] {
             assert_eq!(said(&mut p, t, Some(obstacle(2.05, 0.0))), None, "{t}");
@@ -487,7 +417,7 @@ mod tests {
         assert_eq!(said(&mut p, 3000.0, Some(obstacle(2.0, 30.0))), None);
         assert_eq!(
             said(&mut p, 4000.0, Some(obstacle(2.0, 0.0))),
-            Some(("Obstacle, 2 metres, ahead".into(), false))
+            Some(("Obstacle, about 2 metres, ahead".into(), false))
         );
     }
 
@@ -502,14 +432,14 @@ mod tests {
         );
         assert_eq!(
             said(&mut p, 1500.0, Some(obstacle(2.0, 0.0))),
-            Some(("Obstacle, 2 metres, ahead".into(), true))
+            Some(("Obstacle, about 2 metres, ahead".into(), true))
         );
         // Close urgency: within 1 m.
         let mut w = Warning::default();
         assert!(p.decide(3100.0, Some(&obstacle(0.9, -20.0)), &mut w));
         assert_eq!(
             (w.phrase.as_str(), w.urgency, w.interrupt),
-            ("Obstacle, 1 metre, left", Urgency::Close, true)
+            ("Obstacle, about 1 metre, left", Urgency::Close, true)
         );
     }
 
@@ -556,7 +486,7 @@ mod tests {
         );
         assert_eq!(
             said(&mut p, 1500.0, Some(other)),
-            Some(("Obstacle, 2.5 metres, right".into(), false))
+            Some(("Obstacle, about 2 and a half metres, right".into(), false))
         );
         // Then it follows its own repeat interval.
         assert_eq!(said(&mut p, 4000.0, Some(other)), None);
@@ -568,7 +498,7 @@ mod tests {
         };
         assert_eq!(
             said(&mut p, 7000.0, Some(close)),
-            Some(("Obstacle, 1 metre, ahead".into(), true))
+            Some(("Obstacle, about 1 metre, ahead".into(), true))
         );
     }
 

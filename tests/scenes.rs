@@ -10,8 +10,9 @@ mod common;
 use common::{BoxObstacle, Scene};
 use sightline::camera::{CameraIntrinsics, CameraModel};
 use sightline::engine::{Engine, EngineConfig};
+use sightline::phrase::Direction;
 use sightline::pose::{OrientationSample, Pose, Reading};
-use sightline::warn::{Direction, WarnSettings};
+use sightline::warn::WarnSettings;
 
 const W: u32 = 320;
 const H: u32 = 240;
@@ -66,7 +67,11 @@ fn run(boxes: Vec<BoxObstacle>, pitch_deg: f64) -> (f64, f64, Option<Direction>)
         "obstacles: {}",
         serde_json::to_string(&report.obstacles).unwrap()
     );
-    (nearest.distance_m, nearest.bearing_deg, direction)
+    (
+        nearest.track.distance_m,
+        nearest.track.bearing_deg,
+        direction,
+    )
 }
 
 #[test]

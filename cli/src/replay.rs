@@ -61,8 +61,8 @@ pub fn run(args: &[String]) -> Result<String, String> {
             let nearest = report.obstacles.first();
             frames_out.push(FrameOut {
                 t_ms: report.t_ms,
-                nearest_m: nearest.map(|o| o.distance_m),
-                bearing_deg: nearest.map(|o| o.bearing_deg),
+                nearest_m: nearest.map(|o| o.track.distance_m),
+                bearing_deg: nearest.map(|o| o.track.bearing_deg),
                 truth_m: recording
                     .truth
                     .iter()
