@@ -6,6 +6,8 @@ use crate::camera::CameraModel;
 use crate::methods::Estimate;
 use crate::pose::Pose;
 
+pub mod colour;
+pub mod contour;
 pub mod ground;
 pub mod ssd;
 
