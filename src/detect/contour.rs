@@ -93,6 +93,17 @@ impl QuadDetector {
         })
     }
 
+    /// Changes Canny's thresholds (the same units and checks as [`QuadParams`]).
+    ///
+    /// # Errors
+    /// [`SightlineError::InvalidConfig`] when a threshold is outside 0–4080 or not finite.
+    pub fn set_thresholds(&mut self, low: f32, high: f32) -> Result<(), SightlineError> {
+        check_thresholds(low, high)?;
+        self.params.canny_low = low;
+        self.params.canny_high = high;
+        Ok(())
+    }
+
     /// The largest four-cornered contour of an RGBA frame, or `None` when there is none.
     ///
     /// # Errors
@@ -186,6 +197,14 @@ impl QuadDetector {
     pub fn contour_count(&self) -> usize {
         self.contours
     }
+}
+
+/// Checks Canny's thresholds: finite, 0–4080 (the L1 magnitude's range).
+fn check_thresholds(low: f32, high: f32) -> Result<(), SightlineError> {
+    for (field, v) in [("canny_low", low), ("canny_high", high)] {
+        crate::error::check_range(field, f64::from(v), 0.0, 4080.0, "0 to 4080")?;
+    }
+    Ok(())
 }
 
 /// The area of the axis-aligned box around `pts` (pixels²): no polygon on them encloses more.

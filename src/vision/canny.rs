@@ -13,6 +13,8 @@ const SHIFT: u32 = 15;
 const NONE: u8 = 0;
 const WEAK: u8 = 1;
 const EDGE: u8 = 255;
+/// Pixels per stretch that non-maximum suppression skips at once when none is a candidate.
+const SKIP: usize = 32;
 
 /// Scratch of the Canny detector for one frame size: three rows of gradients and magnitudes
 /// (a ring), two rows of vertical sums, and the hysteresis stack (room for every pixel).
@@ -141,35 +143,26 @@ impl Canny {
         let k = y % 3;
         let (dx, dy) = (&self.dx[k * w..(k + 1) * w], &self.dy[k * w..(k + 1) * w]);
         let out = &mut map[y * w..(y + 1) * w];
-        for x in 0..w {
-            let m = i32::from(cur[x + 1]);
-            if m <= low {
-                out[x] = NONE;
+        let quiet = low.clamp(i32::from(i16::MIN), i32::from(i16::MAX)) as i16;
+        for x0 in (0..w).step_by(SKIP) {
+            let x1 = (x0 + SKIP).min(w);
+            // 1. Most stretches have no candidate: a vectorised maximum says so at once.
+            if cur[x0 + 1..x1 + 1].iter().fold(i16::MIN, |a, &m| a.max(m)) <= quiet {
+                out[x0..x1].fill(NONE);
                 continue;
             }
-            let (xs, ys) = (i32::from(dx[x]), i32::from(dy[x]));
-            let (ax, ay) = (xs.abs(), ys.abs() << SHIFT);
-            let tg22x = ax * TG22;
-            let peak = if ay < tg22x {
-                m > i32::from(cur[x]) && m >= i32::from(cur[x + 2])
-            } else if ay > tg22x + (ax << (SHIFT + 1)) {
-                m > i32::from(prev[x + 1]) && m >= i32::from(next[x + 1])
-            } else {
-                let (before, after) = if (xs ^ ys) < 0 {
-                    (x + 2, x)
-                } else {
-                    (x, x + 2)
-                };
-                m > i32::from(prev[before]) && m > i32::from(next[after])
-            };
-            out[x] = match (peak, m > high) {
-                (false, _) => NONE,
-                (true, false) => WEAK,
-                (true, true) => {
-                    self.stack.push((y * w + x) as u32);
-                    EDGE
-                }
-            };
+            // 2. Otherwise pixel by pixel.
+            for x in x0..x1 {
+                out[x] = suppress_pixel(
+                    &mut self.stack,
+                    x,
+                    [prev, cur, next],
+                    dx[x],
+                    dy[x],
+                    (low, high),
+                    y * w + x,
+                );
+            }
         }
     }
 
@@ -189,6 +182,48 @@ impl Canny {
                     self.stack.push(n as u32);
                 }
             }
+        }
+    }
+}
+
+/// Non-maximum suppression of one pixel of the current row (`rows`: the magnitudes of the
+/// rows above, here and below, padded by one): its edge-map value (strong pixels, at
+/// `index`, are stacked).
+fn suppress_pixel(
+    stack: &mut Vec<u32>,
+    x: usize,
+    rows: [&[i16]; 3],
+    xs: i16,
+    ys: i16,
+    (low, high): (i32, i32),
+    index: usize,
+) -> u8 {
+    let [prev, cur, next] = rows;
+    let m = i32::from(cur[x + 1]);
+    if m <= low {
+        return NONE;
+    }
+    let (xs, ys) = (i32::from(xs), i32::from(ys));
+    let (ax, ay) = (xs.abs(), ys.abs() << SHIFT);
+    let tg22x = ax * TG22;
+    let peak = if ay < tg22x {
+        m > i32::from(cur[x]) && m >= i32::from(cur[x + 2])
+    } else if ay > tg22x + (ax << (SHIFT + 1)) {
+        m > i32::from(prev[x + 1]) && m >= i32::from(next[x + 1])
+    } else {
+        let (before, after) = if (xs ^ ys) < 0 {
+            (x + 2, x)
+        } else {
+            (x, x + 2)
+        };
+        m > i32::from(prev[before]) && m > i32::from(next[after])
+    };
+    match (peak, m > high) {
+        (false, _) => NONE,
+        (true, false) => WEAK,
+        (true, true) => {
+            stack.push(index as u32);
+            EDGE
         }
     }
 }

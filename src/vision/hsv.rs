@@ -1,6 +1,7 @@
 //! HSV colour threshold of an RGBA frame (seed 003's object finding), in OpenCV's 8-bit
 //! convention: hue `0–179` (degrees / 2), saturation and value `0–255`.
 
+use super::gray::{words_from_bytes, BLOCK};
 use super::{check_len, Plane};
 use crate::error::SightlineError;
 
@@ -29,12 +30,14 @@ impl HsvRange {
     /// True when the colour `(h, s, v)` lies in the range.
     #[must_use]
     pub fn contains(&self, (h, s, v): (u8, u8, u8)) -> bool {
+        // Non-short-circuit operators: no branches, so that loops over pixels vectorise.
+        let (above, below) = (h >= self.hue_lo, h <= self.hue_hi);
         let hue = if self.hue_lo <= self.hue_hi {
-            (self.hue_lo..=self.hue_hi).contains(&h)
+            above & below
         } else {
-            h >= self.hue_lo || h <= self.hue_hi
+            above | below
         };
-        hue && s >= self.sat_lo && v >= self.val_lo
+        hue & (s >= self.sat_lo) & (v >= self.val_lo)
     }
 }
 
@@ -86,11 +89,60 @@ pub fn hsv_from_rgb(r: u8, g: u8, b: u8) -> (u8, u8, u8) {
 pub fn hsv_from_rgba(rgba: &[u8], hsv: &mut [u8]) -> Result<(), SightlineError> {
     check_len(rgba.len(), rgba.len() / 4 * 4)?;
     check_len(hsv.len(), rgba.len() / 4 * 3)?;
-    for (px, out) in rgba.chunks_exact(4).zip(hsv.chunks_exact_mut(3)) {
+    let mut blocks = rgba.chunks_exact(4 * BLOCK);
+    let mut outs = hsv.chunks_exact_mut(3 * BLOCK);
+    for (px, out) in blocks.by_ref().zip(outs.by_ref()) {
+        let [h, s, v] = hsv_lanes(&words_from_bytes(px));
+        for (i, o) in out.chunks_exact_mut(3).enumerate() {
+            o.copy_from_slice(&[h[i] as u8, s[i] as u8, v[i] as u8]);
+        }
+    }
+    let rest = blocks.remainder().chunks_exact(4);
+    for (px, o) in rest.zip(outs.into_remainder().chunks_exact_mut(3)) {
         let (h, s, v) = hsv_from_rgb(px[0], px[1], px[2]);
-        out.copy_from_slice(&[h, s, v]);
+        o.copy_from_slice(&[h, s, v]);
     }
     Ok(())
+}
+
+/// `hsv_from_rgb` of sixteen pixel words, lane by lane, with no table: the two quotients
+/// `255·2¹²/v` and `180·2¹²/(6·d)` are divided in `f32` and rounded, which gives the tables'
+/// integers for every operand (a test checks all 255), so LLVM can vectorise the whole block.
+fn hsv_lanes(words: &[u32; BLOCK]) -> [[i32; BLOCK]; 3] {
+    let mut out = [[0; BLOCK]; 3];
+    let round = 1 << (HSV_SHIFT - 1);
+    for (i, &w) in words.iter().enumerate() {
+        let (r, g, b) = (
+            (w & 0xff) as i32,
+            ((w >> 8) & 0xff) as i32,
+            ((w >> 16) & 0xff) as i32,
+        );
+        let v = r.max(g).max(b);
+        let diff = v - r.min(g).min(b);
+        let s = (diff * quotient(SAT_NUM, v) + round) >> HSV_SHIFT;
+        let h = if v == r {
+            g - b
+        } else if v == g {
+            b - r + 2 * diff
+        } else {
+            r - g + 4 * diff
+        };
+        let h = (h * quotient(HUE_NUM, diff) + round) >> HSV_SHIFT;
+        out[0][i] = h + if h < 0 { 180 } else { 0 };
+        out[1][i] = s;
+        out[2][i] = v;
+    }
+    out
+}
+
+/// Numerators of the two quotients (`255·2¹²` and `180·2¹²/6`).
+const SAT_NUM: f32 = 1_044_480.0;
+const HUE_NUM: f32 = 122_880.0;
+
+/// `round(num / d)` in `f32` for `d` ≥ 1 (`d` = 0 is read as 1: its product is 0 anyway).
+#[inline]
+fn quotient(num: f32, d: i32) -> i32 {
+    (num / d.max(1) as f32).round_ties_even() as i32
 }
 
 /// Writes 255 into `mask` where the HSV pixel (three bytes) lies in `range`, 0 elsewhere (both
@@ -117,10 +169,19 @@ pub fn mask_from_rgba(
     mask: &mut Plane,
 ) -> Result<(), SightlineError> {
     check_len(rgba.len(), mask.data().len() * 4)?;
-    for (px, out) in rgba.chunks_exact(4).zip(mask.data_mut()) {
-        let keep = px[0].max(px[1]).max(px[2]) >= range.val_lo
-            && range.contains(hsv_from_rgb(px[0], px[1], px[2]));
-        *out = 0u8.wrapping_sub(u8::from(keep));
+    let mut blocks = rgba.chunks_exact(4 * BLOCK);
+    let mut outs = mask.data_mut().chunks_exact_mut(BLOCK);
+    for (px, out) in blocks.by_ref().zip(outs.by_ref()) {
+        let [h, s, v] = hsv_lanes(&words_from_bytes(px));
+        for (i, o) in out.iter_mut().enumerate() {
+            let keep = range.contains((h[i] as u8, s[i] as u8, v[i] as u8));
+            *o = 0u8.wrapping_sub(u8::from(keep));
+        }
+    }
+    let rest = blocks.remainder().chunks_exact(4);
+    for (px, o) in rest.zip(outs.into_remainder()) {
+        let keep = range.contains(hsv_from_rgb(px[0], px[1], px[2]));
+        *o = 0u8.wrapping_sub(u8::from(keep));
     }
     Ok(())
 }
@@ -171,6 +232,29 @@ mod tests {
                         let d = (f64::from(h) - want).abs();
                         assert!(d.min(180.0 - d) <= 1.0, "{r},{g},{b}: h {h} vs {want}");
                     }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn single_precision_quotients_are_the_tables() {
+        for i in 1..256 {
+            assert_eq!(quotient(SAT_NUM, i as i32), SAT_DIV[i], "sdiv {i}");
+            assert_eq!(quotient(HUE_NUM, i as i32), HUE_DIV[i], "hdiv {i}");
+        }
+    }
+
+    #[test]
+    fn lanes_equal_the_scalar_conversion_for_every_colour() {
+        for rg in 0..65536u32 {
+            let words: [u32; BLOCK] = core::array::from_fn(|k| rg | ((k as u32 * 16) << 16));
+            for b_hi in 0..16u32 {
+                let words = words.map(|w| w + (b_hi << 16));
+                let [h, s, v] = hsv_lanes(&words);
+                for (k, w) in words.iter().enumerate() {
+                    let (r, g, b) = ((w & 0xff) as u8, (w >> 8) as u8, (w >> 16) as u8);
+                    assert_eq!((h[k] as u8, s[k] as u8, v[k] as u8), hsv_from_rgb(r, g, b));
                 }
             }
         }

@@ -5,7 +5,7 @@
 use crate::error::SightlineError;
 
 /// A validated whole-factor area downscale between two interleaved 8-bit image sizes, with its
-/// row of column sums (made once per pair of sizes).
+/// rows of column and window sums (made once per pair of sizes).
 #[derive(Debug, Clone)]
 pub struct AreaResizer {
     src: (usize, usize),
@@ -13,6 +13,7 @@ pub struct AreaResizer {
     channels: usize,
     factor: (usize, usize),
     sums: Vec<u16>,
+    window: Vec<u16>,
 }
 
 impl AreaResizer {
@@ -51,6 +52,7 @@ impl AreaResizer {
             channels,
             factor: (kx, ky),
             sums: vec![0; src.0 * channels],
+            window: vec![0; src.0 * channels],
         })
     }
 
@@ -73,19 +75,19 @@ impl AreaResizer {
                     *s += u16::from(v);
                 }
             }
-            // 2. Sum each block's columns per channel, then scale and round.
-            for (o, block) in out
-                .chunks_exact_mut(ch)
-                .zip(self.sums.chunks_exact(kx * ch))
-            {
-                for (c, v) in o.iter_mut().enumerate() {
-                    let sum: u32 = block
-                        .iter()
-                        .skip(c)
-                        .step_by(ch)
-                        .map(|&s| u32::from(s))
-                        .sum();
-                    *v = (sum as f32 * scale).round_ties_even() as u8;
+            // 2. Window sums along the row: `window[i] = Σ_k sums[i + k·ch]`, kx shifted adds.
+            let n = row_len - (kx - 1) * ch;
+            let (sums, window) = (&self.sums, &mut self.window[..n]);
+            window.copy_from_slice(&sums[..n]);
+            for k in 1..kx {
+                for (w, &v) in window.iter_mut().zip(&sums[k * ch..k * ch + n]) {
+                    *w += v;
+                }
+            }
+            // 3. Every kx-th pixel's window is a block: scale and round half to even.
+            for (o, block) in out.chunks_exact_mut(ch).zip(window.chunks(kx * ch)) {
+                for (v, &sum) in o.iter_mut().zip(block) {
+                    *v = (f32::from(sum) * scale).round_ties_even() as u8;
                 }
             }
         }
