@@ -4,7 +4,8 @@
 use std::path::{Path, PathBuf};
 
 use serde::Serialize;
-use sightline::detect::ssd::{Detection, TilePlan};
+use sightline::detect::ssd::{iou, Detection, TilePlan};
+use sightline::eval::kitti::KittiObject;
 use sightline_ssd::SsdDetector;
 
 use crate::flags::Flags;
@@ -12,7 +13,7 @@ use crate::flags::Flags;
 /// Where `cargo xtask model` puts the converted model, relative to the workspace root.
 pub const MODEL_PATH: &str = "web/models/ssd_mobilenetv2_oidv4.onnx";
 /// Default score threshold.
-const MIN_SCORE: f32 = 0.4;
+pub const MIN_SCORE: f32 = 0.4;
 
 #[derive(Serialize)]
 struct ImageOut {
@@ -79,6 +80,67 @@ pub fn detect_rgba(
         )
         .map_err(|e| e.to_string())?;
     Ok(out)
+}
+
+/// The detector labels that count as finding a KITTI class, or `None` for classes not scored.
+#[must_use]
+pub fn matching_labels(kitti_class: &str) -> Option<&'static [&'static str]> {
+    match kitti_class {
+        "Car" | "Van" | "Truck" => Some(&["Car", "Vehicle"]),
+        "Pedestrian" => Some(&["Person"]),
+        "Cyclist" => Some(&["Person", "Bicycle"]),
+        _ => None,
+    }
+}
+
+/// The detection of a matching label that overlaps `box_px` most, if its IoU is at least `min_iou`.
+#[must_use]
+pub fn best_match<'a>(
+    detections: &'a [Detection],
+    kitti_class: &str,
+    box_px: &[f64; 4],
+    min_iou: f64,
+) -> Option<&'a Detection> {
+    let accepted = matching_labels(kitti_class)?;
+    detections
+        .iter()
+        .filter(|d| accepted.contains(&d.label))
+        .map(|d| (iou(&d.box_px, box_px), d))
+        .filter(|(overlap, _)| *overlap >= min_iou)
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, d)| d)
+}
+
+/// Every frame of `objects` once, with its horizon row (`cy`), in order.
+#[must_use]
+pub fn frames_of(objects: &[KittiObject]) -> Vec<(String, f64)> {
+    let mut frames: Vec<(String, f64)> =
+        objects.iter().map(|o| (o.frame.clone(), o.cy_px)).collect();
+    frames.dedup_by(|a, b| a.0 == b.0);
+    frames
+}
+
+/// The detections of every KITTI frame named in `frames` (`000042`…), from `image_2/` under
+/// `kitti_dir`, zoomed along the horizon row `cy` of each frame; frames in the order given.
+pub fn detect_kitti_frames(
+    detector: &mut SsdDetector,
+    kitti_dir: &Path,
+    frames: &[(String, f64)],
+    min_score: f32,
+) -> Result<Vec<(String, Vec<Detection>)>, String> {
+    frames
+        .iter()
+        .map(|(frame, cy)| {
+            let path = kitti_dir.join("image_2").join(format!("{frame}.jpg"));
+            let rgba = image::open(&path)
+                .map_err(|e| format!("{}: {e}", path.display()))?
+                .into_rgba8();
+            let (w, h) = rgba.dimensions();
+            let found = detect_rgba(detector, rgba.as_raw(), w, h, Some(*cy), min_score)?;
+            eprintln!("{frame}: {} detections", found.len());
+            Ok((frame.clone(), found))
+        })
+        .collect()
 }
 
 /// Runs the subcommand; returns the JSON document.

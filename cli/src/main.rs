@@ -8,7 +8,6 @@ mod datasets;
 mod detect;
 mod eval;
 mod flags;
-mod recall;
 mod replay;
 mod stereo;
 mod train;
@@ -18,7 +17,6 @@ use std::process::ExitCode;
 const USAGE: &str = "usage: sightline replay RECORDING   (a recording directory or its recording.json)
        sightline detect [--model M] [--min-score S] [--horizon-row PX] IMAGE…
        sightline bench-ssd [--iters N] [--model M]
-       sightline recall kitti DIR [--model M] [--min-score S] [--iou T] [--min-height PX]
        sightline stereo --left L --right R --fx PX --baseline-m B [--doffs PX] [--max-disparity PX] --region x0,y0,x1,y1 [--region …]
        sightline eval kitti DIR [--boxes truth|detector] --per-object OUT.csv [--disnet FILE]
        sightline eval all --data DIR [--disnet FILE]
@@ -34,7 +32,6 @@ fn main() -> ExitCode {
         Some("calibrate") => calibrate::run(&args[1..]),
         Some("detect") => detect::run(&args[1..]),
         Some("bench-ssd") => bench_ssd::run(&args[1..]),
-        Some("recall") => recall::run(&args[1..]),
         Some("stereo") => stereo::run(&args[1..]),
         Some("train") => train::run(&args[1..]),
         Some("eval") => eval::run(&args[1..]),

@@ -1,5 +1,5 @@
-//! `sightline eval kitti` on truth boxes: the JSON and per-object CSV contract, the detector
-//! boxes' error, and a regression guard on the pinhole and fused figures (median abs error vs
+//! `sightline eval kitti` on truth and detector boxes: the JSON and per-object CSV contract, the
+//! detector's recall, and regression guards on the pinhole and fused figures (median abs error vs
 //! the nearest face, every usable object, DisNet out of fold).
 #![allow(
     clippy::unwrap_used,
@@ -80,19 +80,55 @@ fn truth_boxes_contract_and_regression_guard() {
     }
 }
 
+/// Median abs % of the fused estimate on the detector's own boxes (issue 4: ≤ 1.5× the truth-box
+/// goal), reached when the guard was set; and the detector's recall.
+const FUSED_DETECTOR: [f64; 4] = [10.8, 5.4, 5.6, 6.0];
+const RECALL: f64 = 0.958;
+
 #[test]
-fn detector_boxes_are_not_available_yet() {
+fn detector_boxes_recall_and_regression_guard() {
+    let kitti = shared_data::data_dir().join("kitti_object_tiny");
+    let csv = std::env::temp_dir().join(format!("sightline_eval_det_{}.csv", std::process::id()));
     let (ok, stdout, stderr) = sightline(&[
         "eval",
         "kitti",
-        "anywhere",
+        kitti.to_str().unwrap(),
         "--boxes",
         "detector",
         "--per-object",
-        "x.csv",
+        csv.to_str().unwrap(),
     ]);
-    assert!(!ok && stdout.is_empty());
-    assert_eq!(stderr.trim(), "sightline: detector boxes not available yet");
+    assert!(ok, "{stderr}");
+    let json: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let _ = std::fs::remove_file(&csv);
+    assert_eq!(
+        text.lines().count(),
+        1 + 439 * 5,
+        "every object has its rows, empty when missed"
+    );
+    let recall = &json["detector_recall"];
+    eprintln!("recall {recall}");
+    assert!(
+        recall["recall"].as_f64().unwrap() >= RECALL - 0.02,
+        "{recall}"
+    );
+    assert!(
+        recall["per_class"]["Car"]["recall"].as_f64().unwrap() >= 0.95,
+        "{recall}"
+    );
+    let got = medians(&json, "fused");
+    eprintln!("fused on detector boxes {got:.1?} (guard {FUSED_DETECTOR:?} + {TOLERANCE_PCT})");
+    for (g, r) in got.iter().zip(FUSED_DETECTOR) {
+        assert!(
+            *g <= r + TOLERANCE_PCT,
+            "fused: {got:?} worse than {FUSED_DETECTOR:?}"
+        );
+    }
+}
+
+#[test]
+fn bad_boxes_value_is_one_line() {
     let (ok, _, stderr) = sightline(&[
         "eval",
         "kitti",

@@ -74,6 +74,19 @@ pub const EVAL_METHODS: [Method; 5] = [
 ];
 
 impl BoxEstimates {
+    /// The estimates of an object no detector box stands for: no method applies.
+    #[must_use]
+    pub fn not_seen() -> Self {
+        let none = Err(NotApplicable::NoMatch);
+        Self {
+            tilt: none,
+            rule57: none,
+            pinhole: none,
+            disnet: none,
+            fused: None,
+        }
+    }
+
     /// The estimate of `method`, if it applied (`None` too for a method not run on boxes).
     #[must_use]
     pub fn get(&self, method: Method) -> Option<Estimate> {

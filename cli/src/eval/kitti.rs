@@ -1,14 +1,24 @@
 //! `sightline eval kitti DIR [--boxes truth|detector] --per-object OUT.csv [--disnet FILE]`.
+//!
+//! With detector boxes the learned detector runs on every frame (its box matching each labelled
+//! object at IoU ≥ 0.5 stands for it), and its recall is reported too.
 
 use std::fmt::Write as _;
 use std::path::Path;
 
 use serde::Serialize;
 use sightline::eval::kitti::{summarise, KittiObject, KittiSummary};
-use sightline::eval::per_box::{BoxEstimates, EVAL_METHODS};
+use std::collections::BTreeMap;
+
+use sightline::detect::ssd::Detection;
+use sightline::eval::per_box::{estimate_box, BoxEstimates, EVAL_METHODS};
+use sightline::priors::built_in;
 
 use super::{disnet, report, Models};
 use crate::datasets::{kitti_csv_in, kitti_objects};
+use crate::detect::{
+    best_match, detect_kitti_frames, frames_of, load_detector, model_path, MIN_SCORE,
+};
 use crate::flags::Flags;
 
 /// The flags `eval kitti` accepts.
@@ -24,6 +34,9 @@ pub struct KittiOut {
     pub usable: KittiSummary,
     /// The usable objects of the frames held out from DisNet's training.
     pub held_out_frames: KittiSummary,
+    /// With detector boxes: the detector's recall (issue 4's criterion).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub detector_recall: Option<Recall>,
 }
 
 /// Runs the subcommand; returns the JSON document.
@@ -34,20 +47,145 @@ pub fn run(args: &[String]) -> Result<String, String> {
             "eval kitti takes one directory: the KITTI folder or the data directory".into(),
         );
     };
-    match flags.get::<String>("boxes")?.as_deref().unwrap_or("truth") {
-        "truth" => {}
-        "detector" => return Err("detector boxes not available yet".into()),
+    let boxes = match flags.get::<String>("boxes")?.as_deref().unwrap_or("truth") {
+        "truth" => Boxes::Truth,
+        "detector" => Boxes::Detector,
         other => return Err(format!("--boxes {other:?}: expected truth or detector")),
-    }
+    };
     let per_object: String = flags.required("per-object")?;
     let mut models = disnet(&flags)?;
-    let (objects, estimates) = evaluate(Path::new(dir), &mut models)?;
+    let (objects, estimates, recall) = match boxes {
+        Boxes::Truth => {
+            let (objects, estimates) = evaluate(Path::new(dir), &mut models)?;
+            (objects, estimates, None)
+        }
+        Boxes::Detector => {
+            let (objects, estimates, recall) = evaluate_detected(Path::new(dir), &mut models)?;
+            (objects, estimates, Some(recall))
+        }
+    };
     std::fs::write(&per_object, per_object_csv(&objects, &estimates))
         .map_err(|e| format!("cannot write {per_object}: {e}"))?;
-    let out = summary(&objects, &estimates);
-    report::kitti(&out.usable, "KITTI truth boxes, usable objects");
-    report::kitti(&out.held_out_frames, "KITTI truth boxes, held-out frames");
+    let mut out = summary(&objects, &estimates);
+    out.boxes = boxes.name();
+    out.detector_recall = recall;
+    report::kitti(
+        &out.usable,
+        &format!("KITTI {} boxes, usable objects", out.boxes),
+    );
+    report::kitti(
+        &out.held_out_frames,
+        &format!("KITTI {} boxes, held-out frames", out.boxes),
+    );
     serde_json::to_string(&out).map_err(|e| e.to_string())
+}
+
+/// Whose boxes the methods measure.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Boxes {
+    /// The labelled boxes.
+    Truth,
+    /// The learned detector's box matching each labelled object (IoU ≥ 0.5, same kind).
+    Detector,
+}
+
+impl Boxes {
+    fn name(self) -> &'static str {
+        match self {
+            Self::Truth => "truth",
+            Self::Detector => "detector",
+        }
+    }
+}
+
+/// IoU a detection needs with a labelled box to stand for it.
+const MATCH_IOU: f64 = 0.5;
+/// Issue 4's recall criterion: unoccluded cars and pedestrians taller than this (pixels).
+const RECALL_MIN_HEIGHT_PX: f64 = 25.0;
+
+/// The detector's recall of one class.
+#[derive(Debug, Default, Serialize)]
+pub struct ClassRecall {
+    objects: usize,
+    found: usize,
+    recall: f64,
+}
+
+/// Recall of unoccluded cars and pedestrians taller than 25 px, matched at IoU ≥ 0.5 by a
+/// detection of the same kind (issue 4's criterion).
+#[derive(Debug, Serialize)]
+pub struct Recall {
+    per_class: BTreeMap<String, ClassRecall>,
+    recall: f64,
+}
+
+impl Recall {
+    fn of(objects: &[KittiObject], found: &[bool]) -> Self {
+        let mut per_class: BTreeMap<String, ClassRecall> = BTreeMap::new();
+        let scored = objects.iter().zip(found).filter(|(o, _)| {
+            ["Car", "Pedestrian"].contains(&o.class.as_str())
+                && o.occluded == 0
+                && o.box_px[3] - o.box_px[1] > RECALL_MIN_HEIGHT_PX
+        });
+        for (o, &hit) in scored {
+            let entry = per_class.entry(o.class.clone()).or_default();
+            entry.objects += 1;
+            entry.found += usize::from(hit);
+        }
+        let (mut total, mut hits) = (0, 0);
+        for c in per_class.values_mut() {
+            c.recall = c.found as f64 / c.objects.max(1) as f64;
+            total += c.objects;
+            hits += c.found;
+        }
+        Self {
+            per_class,
+            recall: hits as f64 / total.max(1) as f64,
+        }
+    }
+}
+
+/// Every method on the learned detector's box for every labelled object of `dir` (no estimate
+/// where the detector missed it), the size prior chosen by the detector's label as the app does.
+pub fn evaluate_detected(
+    dir: &Path,
+    models: &mut Models,
+) -> Result<(Vec<KittiObject>, Vec<BoxEstimates>, Recall), String> {
+    let csv = kitti_csv_in(dir);
+    let objects = kitti_objects(&csv)?;
+    let mut detector = load_detector(&model_path(None))?;
+    let frames = frames_of(&objects);
+    let kitti_dir = csv.parent().unwrap_or(Path::new("."));
+    let detections: BTreeMap<String, Vec<Detection>> =
+        detect_kitti_frames(&mut detector, kitti_dir, &frames, MIN_SCORE)?
+            .into_iter()
+            .collect();
+    let matches: Vec<Option<&Detection>> = objects
+        .iter()
+        .map(|o| {
+            detections
+                .get(&o.frame)
+                .and_then(|d| best_match(d, &o.class, &o.box_px, MATCH_IOU))
+        })
+        .collect();
+    let estimates = objects
+        .iter()
+        .zip(&matches)
+        .map(|(o, found)| {
+            found.map_or_else(BoxEstimates::not_seen, |d| {
+                let prior = built_in(d.label);
+                estimate_box(
+                    &o.setup(),
+                    &d.box_px,
+                    prior.as_ref(),
+                    Some(models.for_fold(o.fold())),
+                )
+            })
+        })
+        .collect();
+    let found: Vec<bool> = matches.iter().map(Option::is_some).collect();
+    let recall = Recall::of(&objects, &found);
+    Ok((objects, estimates, recall))
 }
 
 /// Every method on every labelled object of the KITTI folder (or data directory) `dir`, DisNet
@@ -71,6 +209,7 @@ pub fn summary(objects: &[KittiObject], estimates: &[BoxEstimates]) -> KittiOut 
         objects: objects.len(),
         usable: summarise(objects, estimates, KittiObject::usable),
         held_out_frames: summarise(objects, estimates, |o| o.usable() && o.held_out()),
+        detector_recall: None,
     }
 }
 
