@@ -43,32 +43,23 @@ impl HsvRange {
 
 /// Fixed-point shift of OpenCV's 8-bit HSV conversion (bits).
 const HSV_SHIFT: u32 = 12;
-/// `round(255·2¹² / v)` and `round(180·2¹² / (6·d))` for 1–255 (0 at 0): OpenCV's `sdiv_table`
-/// and `hdiv_table180`. Neither quotient is ever exactly half-way, so rounding is unambiguous.
-const SAT_DIV: [i32; 256] = div_table(255 << HSV_SHIFT, 1);
-const HUE_DIV: [i32; 256] = div_table(180 << HSV_SHIFT, 6);
-
-/// `round(num / (den·i))` for `i` in 1–255, 0 at 0.
-const fn div_table(num: i32, den: i32) -> [i32; 256] {
-    let mut t = [0; 256];
-    let mut i = 1;
-    while i < 256 {
-        let d = den * i as i32;
-        t[i] = (2 * num + d) / (2 * d);
-        i += 1;
-    }
-    t
-}
-
 /// OpenCV's 8-bit HSV of one RGB colour, bit-exact with `cvtColor(…, COLOR_RGB2HSV)`:
 /// `V = max`, `S = 255·(V − min)/V`, `H` in degrees / 2 (0–179), in 12-bit fixed point.
 #[must_use]
 pub fn hsv_from_rgb(r: u8, g: u8, b: u8) -> (u8, u8, u8) {
-    let (r, g, b) = (i32::from(r), i32::from(g), i32::from(b));
+    let [h, s, v] = hsv_i32(i32::from(r), i32::from(g), i32::from(b));
+    (h as u8, s as u8, v as u8)
+}
+
+/// The fixed-point HSV of `(r, g, b)` (each 0–255) with no table: OpenCV's two quotients
+/// `255·2¹²/v` and `180·2¹²/(6·d)` are divided in `f32` and rounded, which gives its tables'
+/// integers for every operand (a test checks all 255), so that loops over pixels vectorise.
+#[inline]
+fn hsv_i32(r: i32, g: i32, b: i32) -> [i32; 3] {
+    let round = 1 << (HSV_SHIFT - 1);
     let v = r.max(g).max(b);
     let diff = v - r.min(g).min(b);
-    let round = 1 << (HSV_SHIFT - 1);
-    let s = (diff * SAT_DIV[v as usize] + round) >> HSV_SHIFT;
+    let s = (diff * quotient(SAT_NUM, v) + round) >> HSV_SHIFT;
     let h = if v == r {
         g - b
     } else if v == g {
@@ -76,9 +67,8 @@ pub fn hsv_from_rgb(r: u8, g: u8, b: u8) -> (u8, u8, u8) {
     } else {
         r - g + 4 * diff
     };
-    let h = (h * HUE_DIV[diff as usize] + round) >> HSV_SHIFT;
-    let h = if h < 0 { h + 180 } else { h };
-    (h as u8, s as u8, v as u8)
+    let h = (h * quotient(HUE_NUM, diff) + round) >> HSV_SHIFT;
+    [h + if h < 0 { 180 } else { 0 }, s, v]
 }
 
 /// Writes the HSV of each RGBA pixel (alpha ignored) into `hsv`, three bytes a pixel (OpenCV's
@@ -105,30 +95,13 @@ pub fn hsv_from_rgba(rgba: &[u8], hsv: &mut [u8]) -> Result<(), SightlineError> 
     Ok(())
 }
 
-/// `hsv_from_rgb` of sixteen pixel words, lane by lane, with no table: the two quotients
-/// `255·2¹²/v` and `180·2¹²/(6·d)` are divided in `f32` and rounded, which gives the tables'
-/// integers for every operand (a test checks all 255), so LLVM can vectorise the whole block.
+/// `hsv_from_rgb` of sixteen pixel words, lane by lane.
 fn hsv_lanes(words: &[u32; BLOCK]) -> [[i32; BLOCK]; 3] {
     let mut out = [[0; BLOCK]; 3];
-    let round = 1 << (HSV_SHIFT - 1);
     for (i, &w) in words.iter().enumerate() {
-        let (r, g, b) = (
-            (w & 0xff) as i32,
-            ((w >> 8) & 0xff) as i32,
-            ((w >> 16) & 0xff) as i32,
-        );
-        let v = r.max(g).max(b);
-        let diff = v - r.min(g).min(b);
-        let s = (diff * quotient(SAT_NUM, v) + round) >> HSV_SHIFT;
-        let h = if v == r {
-            g - b
-        } else if v == g {
-            b - r + 2 * diff
-        } else {
-            r - g + 4 * diff
-        };
-        let h = (h * quotient(HUE_NUM, diff) + round) >> HSV_SHIFT;
-        out[0][i] = h + if h < 0 { 180 } else { 0 };
+        let [r, g, b] = [w & 0xff, (w >> 8) & 0xff, (w >> 16) & 0xff].map(|c| c as i32);
+        let [h, s, v] = hsv_i32(r, g, b);
+        out[0][i] = h;
         out[1][i] = s;
         out[2][i] = v;
     }
@@ -237,6 +210,45 @@ mod tests {
         }
     }
 
+    /// `round(255·2¹² / v)` and `round(180·2¹² / (6·d))` for 1–255 (0 at 0): OpenCV's
+    /// `sdiv_table` and `hdiv_table180` (neither quotient is ever exactly half-way).
+    const SAT_DIV: [i32; 256] = div_table(255 << HSV_SHIFT, 1);
+    const HUE_DIV: [i32; 256] = div_table(180 << HSV_SHIFT, 6);
+
+    /// `round(num / (den·i))` for `i` in 1–255, 0 at 0.
+    const fn div_table(num: i32, den: i32) -> [i32; 256] {
+        let mut t = [0; 256];
+        let mut i = 1;
+        while i < 256 {
+            let d = den * i as i32;
+            t[i] = (2 * num + d) / (2 * d);
+            i += 1;
+        }
+        t
+    }
+
+    /// OpenCV's `RGB2HSV_b` as written there: integer tables, branches.
+    fn reference(r: u8, g: u8, b: u8) -> (u8, u8, u8) {
+        let (r, g, b) = (i32::from(r), i32::from(g), i32::from(b));
+        let v = r.max(g).max(b);
+        let diff = v - r.min(g).min(b);
+        let s = (diff * SAT_DIV[v as usize] + 2048) >> 12;
+        let vr = v == r;
+        let vg = v == g;
+        let h = if vr {
+            g - b
+        } else if vg {
+            b - r + 2 * diff
+        } else {
+            r - g + 4 * diff
+        };
+        let mut h = (h * HUE_DIV[diff as usize] + 2048) >> 12;
+        if h < 0 {
+            h += 180;
+        }
+        (h as u8, s as u8, v as u8)
+    }
+
     #[test]
     fn single_precision_quotients_are_the_tables() {
         for i in 1..256 {
@@ -246,7 +258,7 @@ mod tests {
     }
 
     #[test]
-    fn lanes_equal_the_scalar_conversion_for_every_colour() {
+    fn lanes_equal_opencvs_tables_for_every_colour() {
         for rg in 0..65536u32 {
             let words: [u32; BLOCK] = core::array::from_fn(|k| rg | ((k as u32 * 16) << 16));
             for b_hi in 0..16u32 {
@@ -254,7 +266,7 @@ mod tests {
                 let [h, s, v] = hsv_lanes(&words);
                 for (k, w) in words.iter().enumerate() {
                     let (r, g, b) = ((w & 0xff) as u8, (w >> 8) as u8, (w >> 16) as u8);
-                    assert_eq!((h[k] as u8, s[k] as u8, v[k] as u8), hsv_from_rgb(r, g, b));
+                    assert_eq!((h[k] as u8, s[k] as u8, v[k] as u8), reference(r, g, b));
                 }
             }
         }
