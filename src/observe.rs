@@ -2,7 +2,7 @@
 //! detector's boxes, each with every distance method that applies, fused.
 //!
 //! 1. Each fresh detection with a size prior gets tilt (from its foot), pinhole (from its
-//!    height and the class height) and their fusion (`eval::per_box`). A box touching the frame's
+//!    height and the class height) and their fusion (`estimate`). A box touching the frame's
 //!    bottom edge has its foot out of view: its height is cut, so pinhole does not apply, and the
 //!    bottom row's floor distance is an upper bound — kept as the tilt estimate, as for the
 //!    ground-plane detector.
@@ -18,7 +18,7 @@ use serde::Serialize;
 use crate::camera::CameraModel;
 use crate::detect::ssd::Detection;
 use crate::detect::{Obstacle, MAX_OBSTACLES};
-use crate::eval::per_box::{estimate_box, MonoSetup, SizeAxis};
+use crate::estimate::{estimate_box, MonoSetup, SizeAxis};
 use crate::fuse::fuse;
 use crate::methods::tilt::TiltNoise;
 use crate::methods::Estimate;

@@ -8,9 +8,8 @@
 //! held out, `b` and `c` train.
 
 use crate::camera::{CameraIntrinsics, CameraModel};
-use crate::eval::per_box::{
-    estimate_box, method_tables, BoxEstimates, BoxPx, MethodBands, MonoSetup, SizeAxis,
-};
+use crate::estimate::{estimate_box, BoxEstimates, BoxPx, MonoSetup, SizeAxis};
+use crate::eval::methods::{method_tables, MethodBands};
 use crate::eval::stats::Band;
 use crate::eval::table::{Table, TableError};
 use crate::methods::disnet::DisNet;

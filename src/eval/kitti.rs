@@ -11,9 +11,8 @@ use crate::camera::CameraModel;
 use crate::eval::footprint::Footprint;
 use serde::Serialize;
 
-use crate::eval::per_box::{
-    estimate_box, method_tables, BoxEstimates, BoxPx, MethodBands, MonoSetup, SizeAxis,
-};
+use crate::estimate::{estimate_box, BoxEstimates, BoxPx, MonoSetup, SizeAxis};
+use crate::eval::methods::{method_tables, MethodBands};
 use crate::eval::stats::KITTI_BANDS;
 use crate::eval::table::{Table, TableError};
 use crate::methods::disnet::DisNet;

@@ -5,6 +5,6 @@
 pub mod exit_sign;
 pub mod footprint;
 pub mod kitti;
-pub mod per_box;
+pub mod methods;
 pub mod stats;
 pub mod table;

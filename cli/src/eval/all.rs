@@ -4,8 +4,9 @@
 use std::path::Path;
 
 use serde::Serialize;
+use sightline::estimate::BoxEstimates;
 use sightline::eval::exit_sign::{summarise, SignPhoto};
-use sightline::eval::per_box::{BoxEstimates, MethodBands};
+use sightline::eval::methods::MethodBands;
 
 use super::kitti::{evaluate as kitti_evaluate, summary as kitti_summary, KittiOut};
 use super::middlebury::{evaluate as middlebury_evaluate, SceneStats};

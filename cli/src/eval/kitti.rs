@@ -11,7 +11,7 @@ use sightline::eval::kitti::{summarise, KittiObject, KittiSummary};
 use std::collections::BTreeMap;
 
 use sightline::detect::ssd::Detection;
-use sightline::eval::per_box::{estimate_box, BoxEstimates, EVAL_METHODS};
+use sightline::estimate::{estimate_box, BoxEstimates, EVAL_METHODS};
 use sightline::priors::built_in;
 
 use super::{disnet, report, Models};

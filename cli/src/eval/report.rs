@@ -3,7 +3,7 @@
 //! and the median absolute error.
 
 use sightline::eval::kitti::KittiSummary;
-use sightline::eval::per_box::MethodBands;
+use sightline::eval::methods::MethodBands;
 use sightline::eval::stats::BandStats;
 
 use super::middlebury::SceneStats;

@@ -11,10 +11,7 @@
 //! 0.1 % for boxes of a few degrees), and counting it again would halve the apparent variance of
 //! one measurement.
 
-use serde::Serialize;
-
 use crate::camera::CameraModel;
-use crate::eval::stats::{band_table, Band, BandStats, Sample};
 use crate::fuse::fuse;
 use crate::methods::disnet::{features, DisNet};
 use crate::methods::tilt::{estimate_at_pixel, TiltNoise};
@@ -99,37 +96,6 @@ impl BoxEstimates {
             _ => None,
         }
     }
-}
-
-/// One method's band table.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct MethodBands {
-    /// The method's name.
-    pub method: &'static str,
-    /// Its statistics per band.
-    pub bands: Vec<BandStats>,
-}
-
-/// The band table of every method of [`EVAL_METHODS`] over `scored`: each object's truth
-/// (metres) with its estimates.
-#[must_use]
-pub fn method_tables(scored: &[(f64, &BoxEstimates)], bands: &[Band]) -> Vec<MethodBands> {
-    EVAL_METHODS
-        .iter()
-        .map(|&m| {
-            let samples: Vec<Sample> = scored
-                .iter()
-                .map(|(truth_m, e)| Sample {
-                    truth_m: *truth_m,
-                    estimate_m: e.get(m).map(|e| e.distance_m),
-                })
-                .collect();
-            MethodBands {
-                method: m.as_str(),
-                bands: band_table(&samples, bands),
-            }
-        })
-        .collect()
 }
 
 /// A box `[x1, y1, x2, y2]` (pixels, `y2` the foot row).
