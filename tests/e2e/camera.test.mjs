@@ -6,7 +6,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
-  setUp, launch, spiedContext, openPage, spoken, reports, tones, holdOrientation, waitFor,
+  setUp, launch, spiedContext, openPage, spoken, spokenTimed, reports, tones, holdOrientation, waitFor,
   parseWarning, directionOf, writeClip, boxAt,
 } from './helpers.mjs';
 
@@ -31,13 +31,14 @@ async function listen(name, scene, listenMs = 9000, query = QUERY) {
     assert.ok(first, `no report within 10 s; said: ${JSON.stringify(await spoken(page))}; errors: ${errors.join(' | ')}`);
     await page.waitForTimeout(listenMs);
     const said = await spoken(page);
+    const utterances = await spokenTimed(page);
     const all = await reports(page);
     const last = all.slice(-3);
     const estimates = all.filter((r) => r.warning).map((r) => r.warning);
     const sounds = await tones(page);
     await release();
     await context.close();
-    return { truth, said, warnings: said.map(parseWarning).filter(Boolean), estimates, last, errors, sounds };
+    return { truth, said, utterances, warnings: said.map(parseWarning).filter(Boolean), estimates, last, errors, sounds };
   } finally {
     await browser.close();
   }
@@ -79,8 +80,9 @@ test('a box 4 m away on the left is announced at 4 m (±10 %), "left", and its p
 
 test('with the default camera model the page says once that distances are uncalibrated', async () => {
   const scene = { camera: CAMERA, box: boxAt(2.0, 0), wall_y_m: 10 };
-  const { said } = await listen('box-2m-default-camera', scene, 9000, '?height=1.4');
-  for (const text of said) console.log(`[default camera] spoken: "${text}"`);
-  const notes = said.filter((text) => text === 'Distances use a default camera setting; calibrate for accuracy.');
-  assert.equal(notes.length, 1, `said: ${JSON.stringify(said)}`);
+  const { utterances } = await listen('box-2m-default-camera', scene, 14000, '?height=1.4');
+  for (const { text, whole } of utterances) console.log(`[default camera] spoken: "${text}"${whole ? '' : ' (cut off)'}`);
+  // Heard to the end once (a message cut off by a warning is said again, whole, after it).
+  const notes = utterances.filter((u) => u.whole && u.text === 'Distances use a default camera setting; calibrate for accuracy.');
+  assert.equal(notes.length, 1, `utterances: ${JSON.stringify(utterances)}`);
 });

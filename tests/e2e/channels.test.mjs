@@ -88,7 +88,8 @@ test('controls: keys and buttons for repeat, what is ahead and quiet; focus is n
   assert.equal(await page.textContent('#start'), 'Stop');
   // What's ahead? (Enter on the focused button), answered in sentences: "Obstacle, 2 metres, ahead. …"
   const isAnswer = (t) =>
-    /^([A-Z][\w ]*, (under 1 metre|[\d.]+ metres?), (left|ahead|right)\. ?)+(And \d+ more\.)?$/.test(t) || t === 'Nothing detected in view.';
+    t === 'Nothing detected in view.' ||
+    t.split(/(?<=\.) /).every((sentence) => /^And \d+ more\.$/.test(sentence) || (sentence.endsWith('.') && parseWarning(sentence.slice(0, -1))));
   await page.keyboard.press('Enter');
   assert.ok(await waitFor(async () => (await spoken(page)).find(isAnswer), 4000, 100), `"what's ahead?" answered: ${JSON.stringify(await spoken(page))}`);
   // Repeat (the key): the last thing said, said again. Read and pressed in one go, so that no
@@ -128,14 +129,18 @@ test('settings: changes are checked, saved, and the channel applies at once', as
   await page.fill('#set-repeat', '10');
   await page.dispatchEvent('#set-repeat', 'change');
   assert.match(await page.textContent('#settings-note'), /^Saved/);
-  assert.equal(await page.isDisabled('#set-directions option[value="clock"]'), true, 'clock face waits for the core');
+  await page.selectOption('#set-directions', 'clock');
+  assert.match(await page.textContent('#settings-note'), /^Saved/);
   await page.check('input[name="output"][value="reader"]');
   assert.ok(await waitFor(async () => (await live(page)).some((l) => l.text === 'Warnings will go to your screen reader.'), 2000));
   const saved = await page.evaluate(() => JSON.parse(localStorage.getItem('sightline.settings.v1')));
   assert.equal(saved.repeat, 10);
+  assert.equal(saved.directions, 'clock');
   assert.equal(saved.output, 'reader');
   await page.click('#start');
   assert.ok(await waitFor(async () => (await live(page)).some((l) => l.text === 'Starting Sightline.'), 3000));
+  const clock = await waitFor(async () => (await live(page)).find((l) => / o'clock$/.test(l.text)), 20000);
+  assert.ok(clock, `warnings in clock hours: ${JSON.stringify(await live(page))}`);
   assert.deepEqual(await spoken(page), [], 'the voice is not used after switching');
   await context.close();
 });

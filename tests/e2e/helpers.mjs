@@ -68,7 +68,8 @@ export const SPY_MS_PER_CHAR = 55;
  * Runs in the page before its scripts and records what the user would hear and feel:
  * - `__spoken`: every `speechSynthesis.speak` (text, time). With `speech: 'spy'` a simulated
  *   voice takes `msPerChar` a character and fires `start`/`end` (headless Chromium has no
- *   voice), `cancel()` cuts it off with an `interrupted` error, and `__queuedBehind` counts
+ *   voice), marking the utterances said to the end `whole`; `cancel()` cuts the one being
+ *   said off with an `interrupted` error; and `__queuedBehind` counts
  *   utterances the page handed over while another was still being said; with
  *   `speech: 'native'` the browser's own (failing) speech is left to fail.
  * - `__live`: every text written to the `aria-live` regions;
@@ -98,12 +99,14 @@ function pageSpy({ speech = 'spy', motion = null, wakeLock = null, msPerChar }) 
       utterance.dispatchEvent(new Event('start'));
       timer = setTimeout(() => {
         current = null;
+        utterance.sightlineEntry.whole = true;
         utterance.dispatchEvent(new Event('end'));
         next();
       }, Math.max(300, utterance.text.length * msPerChar));
     };
     synth.speak = (utterance) => {
-      window.__spoken.push({ text: utterance.text, at_ms: performance.now() });
+      utterance.sightlineEntry = { text: utterance.text, at_ms: performance.now(), whole: false };
+      window.__spoken.push(utterance.sightlineEntry);
       if (current || waiting.length) window.__queuedBehind += 1;
       waiting.push(utterance);
       setTimeout(next, 0);
@@ -165,7 +168,7 @@ export async function spiedContext(browser, options = {}, spy = {}) {
 /** Everything the page has said so far. */
 export const spoken = (page) => page.evaluate(() => window.__spoken.map((s) => s.text));
 
-/** Everything said, with times (`{text, at_ms}`, the page's clock). */
+/** Everything said, with times (`{text, at_ms, whole}`, the page's clock). */
 export const spokenTimed = (page) => page.evaluate(() => window.__spoken);
 
 /** The reports seen so far (each with `arrived_ms`). */

@@ -56,7 +56,14 @@ test('engine configuration: a field of view becomes focal_per_long_side, calibra
   assert.equal(config.camera_height_m, 1.3);
   assert.ok(Math.abs(config.camera.focal_per_long_side - 0.5) < 1e-12, 'tan(45°) = 1 → f = W/2');
   assert.equal(config.camera.calibrated, true);
-  assert.deepEqual(config.warn, { warn_distance_m: 5, close_distance_m: 1, repeat_interval_ms: 3000 });
+  assert.deepEqual(config.warn, {
+    warn_distance_m: 5,
+    close_distance_m: 1,
+    repeat_interval_ms: 3000,
+    directions: 'sides',
+    units: 'metres',
+    step_length_m: 0.7,
+  });
   const plain = engineConfig(resolveSettings('').settings, 320, 240);
   assert.equal(plain.camera, undefined, 'no camera given: the core default (uncalibrated) applies');
   assert.equal(engineConfig(resolveSettings('?focal=0.9').settings, 320, 240).camera.focal_per_long_side, 0.9);

@@ -1,9 +1,7 @@
 /**
- * What issue 5 asks for that needs a core change (requested in the issue's note): clock-face
+ * The wording settings, through the real page and the core's phrase tables: clock-face
  * directions, feet, spoken rounding ("about 2 and a half metres") and a phrase per obstacle
- * for "what's ahead?". These run in every `cargo xtask test` as TODO tests: they report, and
- * do not fail the run, until the core change lands — then they pass, and `todo` comes off
- * (with `directions` and `units` taken out of `PENDING_CORE` in web/js/settings.js).
+ * for "what's ahead?".
  */
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
@@ -12,7 +10,6 @@ import {
 } from './helpers.mjs';
 
 const CAMERA = { height_m: 1.4, pitch_deg: 35, hfov_deg: 65 };
-const CORE = 'needs the core change of issue 5 (warn.directions, warn.units, spoken rounding, obstacles[].phrase)';
 
 const env = setUp({ browser: false });
 
@@ -36,18 +33,18 @@ async function listen(name, scene, query) {
   }
 }
 
-test("clock-face directions: a box 3 m away, 20° left, is at 11 o'clock", { todo: CORE }, async () => {
-  const { said } = await listen('pending-clock', { camera: CAMERA, box: boxAt(3, -20), wall_y_m: 10 }, 'directions=clock');
+test("clock-face directions: a box 3 m away, 20° left, is at 11 o'clock", async () => {
+  const { said } = await listen('wording-clock', { camera: CAMERA, box: boxAt(3, -20), wall_y_m: 10 }, 'directions=clock');
   assert.ok(said.some((t) => /^Obstacle, .*, 11 o'clock$/.test(t)), JSON.stringify(said));
 });
 
-test('feet: a box 2 m ahead is said in feet (about 6 and a half)', { todo: CORE }, async () => {
-  const { said } = await listen('pending-feet', { camera: CAMERA, box: boxAt(2, 0), wall_y_m: 10 }, 'units=feet');
+test('feet: a box 2 m ahead is said in feet (about 6 and a half)', async () => {
+  const { said } = await listen('wording-feet', { camera: CAMERA, box: boxAt(2, 0), wall_y_m: 10 }, 'units=feet');
   assert.ok(said.some((t) => /^Obstacle, about (6 and a half|7) feet, ahead$/.test(t)), JSON.stringify(said));
 });
 
-test('spoken rounding and a phrase per obstacle: 2.5 m is "about 2 and a half metres"', { todo: CORE }, async () => {
-  const { said, all } = await listen('pending-rounding', { camera: CAMERA, box: boxAt(2.5, 0), wall_y_m: 10 }, '');
+test('spoken rounding and a phrase per obstacle: 2.5 m is "about 2 and a half metres"', async () => {
+  const { said, all } = await listen('wording-rounding', { camera: CAMERA, box: boxAt(2.5, 0), wall_y_m: 10 }, '');
   assert.ok(said.includes('Obstacle, about 2 and a half metres, ahead'), JSON.stringify(said));
   const described = all.find((r) => r.obstacles.length);
   assert.equal(typeof described?.obstacles[0].phrase, 'string', "each obstacle carries its phrase, for \"what's ahead?\"");

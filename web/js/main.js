@@ -8,7 +8,7 @@
  * Every report is also dispatched as a `sightline:report` event on `window`, and every sound
  * played as `sightline:tone` (the tests listen to both).
  */
-import { resolveSettings, loadStored, engineConfig, workingSize, STORAGE_KEY } from './settings.js';
+import { resolveSettings, loadStored, engineConfig, withWording, workingSize, STORAGE_KEY } from './settings.js';
 import { Feedback } from './feedback.js';
 import { TonePlayer } from './tones.js';
 import { openCamera, grabFrame, classifyCameraError } from './camera.js';
@@ -199,7 +199,7 @@ async function startSample(current) {
   if (session !== current) return;
   current.source = 'sample';
   const recording = new RecordingPlayer(loaded.recording);
-  run(current, loaded.recording.config);
+  run(current, withWording(loaded.recording.config, settings));
   const startedMs = performance.now();
   const tick = async () => {
     const { samples, frame } = recording.advance(performance.now() - startedMs);

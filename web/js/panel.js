@@ -5,10 +5,10 @@
  * Focus is moved only once, and only because the user's own choice removed the focused
  * button: after the first-run choice, focus goes to Start.
  */
-import { STORAGE_KEY, PENDING_CORE, DEFAULTS, loadStored, resolveSettings } from './settings.js';
+import { STORAGE_KEY, loadStored, resolveSettings } from './settings.js';
 
 /** Settings the running engine was configured with: a change applies at the next Start. */
-const AT_NEXT_START = new Set(['warn', 'close', 'repeat', 'directions', 'units']);
+const AT_NEXT_START = new Set(['warn', 'close', 'repeat', 'directions', 'units', 'step']);
 
 /** Saves one setting on the device; false when storage is unavailable (private browsing). */
 function store(storage, key, value) {
@@ -67,13 +67,10 @@ export function bindPanel({ storage, settings, chosen, ui, onChange, running }) 
   });
 }
 
-/** Shows the settings in force in the form; values that need an engine update are disabled. */
+/** Shows the settings in force in the form. */
 function fillForm(form, settings) {
   const { elements } = form;
   elements.output.value = settings.output;
   elements.tones.checked = settings.tones === 'on';
-  for (const key of ['repeat', 'warn', 'close', 'directions', 'units']) elements[key].value = String(settings[key]);
-  for (const key of PENDING_CORE) {
-    for (const option of elements[key].options) option.disabled = option.value !== DEFAULTS[key];
-  }
+  for (const key of ['repeat', 'warn', 'close', 'directions', 'units', 'step']) elements[key].value = String(settings[key]);
 }

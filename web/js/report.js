@@ -8,7 +8,7 @@
  * @property {number} bearing_deg bearing of its foot's centre (degrees, positive right)
  * @property {number|null} time_to_contact_s seconds to contact, when closing
  * @property {string|null} label the learned detector's class, when known
- * @property {string} [phrase] its words, once the core gives them (requested in issue 5)
+ * @property {string} phrase its words in the user's wording ("Person, about 3 metres, 11 o'clock")
  *
  * @typedef {object} FrameReport
  * @property {number} t_ms the frame's time (ms)

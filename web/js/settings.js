@@ -14,12 +14,12 @@
  * | `output` | how warnings reach the user: `voice` (the app's), `reader` (the screen reader, through `aria-live`), `tones` (tones and vibration only) | | |
  * | `tones` | tones and vibration alongside speech: `on`, `off` | | |
  * | `directions` | `sides` (left, ahead, right) or `clock` (10 to 2 o'clock) | | |
- * | `units` | `metres` or `feet` | | |
+ * | `units` | `metres`, `feet` or `steps` | | |
+ * | `step` | the user's step, for distances in steps | m | 0.3–1.5 |
  * | `source` | `camera` (default: the camera, the sample if there is none) or `sample` | | |
  *
  * The numeric ranges lie within the core's (`EngineConfig::validate`), so a value accepted here
- * is accepted there. `directions` and `units` need a core change (`PENDING_CORE`): until it
- * lands, only their defaults are accepted and nothing about them is sent to the core.
+ * is accepted there. The core words the phrases from `directions`, `units` and `step`.
  *
  * Pure functions only: the caller passes the query string and the stored object.
  */
@@ -39,15 +39,9 @@ export const DEFAULTS = Object.freeze({
   tones: 'on',
   directions: 'sides',
   units: 'metres',
+  step: 0.7,
   source: 'camera',
 });
-
-/**
- * Settings the core cannot take yet (they need the core change requested in issue 5's note):
- * only their defaults are accepted, the Settings panel offers the other values disabled, and
- * `engineConfig` sends them (as `warn.directions`, `warn.units`) once they leave this set.
- */
-export const PENDING_CORE = new Set(['directions', 'units']);
 
 /** Numeric parameters: [min, max, what it is (for messages)]. */
 const RANGES = {
@@ -57,6 +51,7 @@ const RANGES = {
   warn: [0.5, 8, 'warning distance in metres'],
   close: [0.3, 8, 'close distance in metres'],
   repeat: [2, 30, 'repeat interval in seconds'],
+  step: [0.3, 1.5, 'step length in metres'],
 };
 
 /** Parameters with a fixed set of values. */
@@ -64,7 +59,7 @@ export const CHOICES = Object.freeze({
   output: ['voice', 'reader', 'tones'],
   tones: ['on', 'off'],
   directions: ['sides', 'clock'],
-  units: ['metres', 'feet'],
+  units: ['metres', 'feet', 'steps'],
   source: ['camera', 'sample'],
 });
 
@@ -98,12 +93,6 @@ export function resolveSettings(query, stored = {}) {
   if (settings.close > settings.warn) {
     errors.push(`close distance ${settings.close} m is beyond the warning distance ${settings.warn} m: using ${settings.warn} m`);
     settings.close = settings.warn;
-  }
-  for (const key of PENDING_CORE) {
-    if (settings[key] !== DEFAULTS[key]) {
-      errors.push(`${key} ${settings[key]} needs an engine update: using ${DEFAULTS[key]}`);
-      settings[key] = DEFAULTS[key];
-    }
   }
   if (settings.hfov !== null && settings.focal !== null) {
     errors.push('both hfov and focal given: using focal');
@@ -152,11 +141,9 @@ export function engineConfig(settings, width, height) {
       warn_distance_m: settings.warn,
       close_distance_m: settings.close,
       repeat_interval_ms: settings.repeat * 1000,
+      ...wordingOf(settings),
     },
   };
-  for (const key of ['directions', 'units']) {
-    if (!PENDING_CORE.has(key)) config.warn[key] = settings[key];
-  }
   const focal = settings.focal ?? (settings.hfov === null ? null : 0.5 / Math.tan((settings.hfov * Math.PI) / 360));
   if (focal !== null) {
     config.camera = {
@@ -167,6 +154,21 @@ export function engineConfig(settings, width, height) {
     };
   }
   return config;
+}
+
+/** The core's `warn` fields for how phrases are worded: directions, units, step length. */
+function wordingOf(settings) {
+  return { directions: settings.directions, units: settings.units, step_length_m: settings.step };
+}
+
+/**
+ * `config` (a recording's, say) with the user's wording of phrases: the sample recording is
+ * heard in the directions and units the user chose.
+ * @param {object} config the core's `EngineConfig`
+ * @param {object} settings
+ */
+export function withWording(config, settings) {
+  return { ...config, warn: { ...config.warn, ...wordingOf(settings) } };
 }
 
 /** Reads stored settings (an empty object when there are none or storage is unavailable). */

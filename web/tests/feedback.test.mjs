@@ -68,7 +68,7 @@ function rig(output, { tones = 'on', speechWorks = true } = {}) {
 
 const warningReport = (phrase, distance_m, urgency = 'warning') => ({
   status: 'ok',
-  obstacles: [{ distance_m, bearing_deg: 0 }],
+  obstacles: [{ distance_m, bearing_deg: 0, phrase }],
   warning: { phrase, distance_m, bearing_deg: 0, direction: 'ahead', urgency, interrupt: false },
 });
 

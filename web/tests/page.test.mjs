@@ -1,18 +1,24 @@
-/** "What's ahead?", frame pacing, keyboard shortcuts and the feedback settings. */
+/** "What's ahead?", frame pacing, keyboard shortcuts and the feedback and wording settings. */
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { describeAhead, obstaclePhrase, AHEAD_FRESH_MS } from '../js/ahead.js';
+import { describeAhead, AHEAD_FRESH_MS } from '../js/ahead.js';
 import { FramePacer, FAST_FRAME_MS, SLOW_FRAME_MS, SLOW_DOWN_AFTER_MS } from '../js/pace.js';
 import { actionOfKey } from '../js/controls.js';
-import { resolveSettings, engineConfig, DEFAULTS, PENDING_CORE } from '../js/settings.js';
+import { resolveSettings, engineConfig, withWording, DEFAULTS } from '../js/settings.js';
 
 const ok = (...obstacles) => ({ status: 'ok', obstacles, warning: null });
 
-test("what's ahead: the nearest obstacles by direction, or why nothing can be said", () => {
-  const report = ok({ distance_m: 1.9, bearing_deg: 2 }, { distance_m: 3.7, bearing_deg: -20 }, { distance_m: 0.6, bearing_deg: 15 }, { distance_m: 7.4, bearing_deg: 0 });
+test("what's ahead: the obstacles in the core's words, most urgent first, or why nothing can be said", () => {
+  const at = (phrase, distance_m) => ({ distance_m, bearing_deg: 0, phrase });
+  const report = ok(
+    at('Obstacle, about 2 metres, ahead', 1.9),
+    at('Person, about 3 and a half metres, left', 3.7),
+    at('Obstacle, under 1 metre, right', 0.6),
+    at('Table, about 7 metres, ahead', 7.4),
+  );
   assert.equal(
     describeAhead({ running: true, report, ageMs: 100 }),
-    'Obstacle, 2 metres, ahead. Obstacle, 3.5 metres, left. Obstacle, under 1 metre, right. And 1 more.',
+    'Obstacle, about 2 metres, ahead. Person, about 3 and a half metres, left. Obstacle, under 1 metre, right. And 1 more.',
   );
   assert.equal(describeAhead({ running: true, report: ok(), ageMs: 100 }), 'Nothing detected in view.');
   assert.match(describeAhead({ running: true, report, ageMs: AHEAD_FRESH_MS + 1 }), /^No recent view/);
@@ -20,17 +26,6 @@ test("what's ahead: the nearest obstacles by direction, or why nothing can be sa
   assert.match(describeAhead({ running: true, report: { status: 'no_pose', obstacles: [] }, ageMs: 10 }), /^Distances unavailable/);
   assert.match(describeAhead({ running: false, report, ageMs: 10 }), /not running/);
   assert.doesNotMatch(describeAhead({ running: true, report: ok(), ageMs: 0 }), /clear/i, 'never "clear"');
-});
-
-test("obstacle words round as the core's phrases do, and the core's own phrase wins", () => {
-  const words = (distance_m, bearing_deg = 0) => obstaclePhrase({ distance_m, bearing_deg });
-  assert.equal(words(0.74), 'Obstacle, under 1 metre, ahead');
-  assert.equal(words(0.8), 'Obstacle, 1 metre, ahead');
-  assert.equal(words(2.26), 'Obstacle, 2.5 metres, ahead');
-  assert.equal(words(2.24, 11), 'Obstacle, 2 metres, right');
-  assert.equal(words(6.4, -10.5), 'Obstacle, 6 metres, left');
-  assert.equal(obstaclePhrase({ distance_m: 1.2, bearing_deg: 0, label: 'Person' }), 'Person, 1 metre, ahead', "the detector's class");
-  assert.equal(obstaclePhrase({ distance_m: 2, bearing_deg: 0, phrase: "Obstacle, 2 metres, 12 o'clock" }), "Obstacle, 2 metres, 12 o'clock");
 });
 
 test('frame pacing: slow with nothing near, fast at once when something is, slow again after a while', () => {
@@ -68,13 +63,14 @@ test('shortcuts: single keys without modifiers, never while typing in a field', 
   assert.equal(key('s', { defaultPrevented: true }), null);
 });
 
-test('feedback settings: channel, tones, repeat 2–30 s; directions and units wait for the core', () => {
-  const { settings, errors } = resolveSettings('?output=reader&tones=off&repeat=30');
+test('feedback and wording settings: channel, tones, repeat 2–30 s, directions, units, step', () => {
+  const { settings, errors } = resolveSettings('?output=reader&tones=off&repeat=30&directions=clock&units=steps&step=0.8');
   assert.deepEqual(errors, []);
-  assert.equal(settings.output, 'reader');
-  assert.equal(settings.tones, 'off');
-  assert.equal(settings.repeat, 30);
-  for (const bad of ['output=speaker', 'tones=maybe', 'repeat=1', 'repeat=31']) {
+  assert.deepEqual(
+    [settings.output, settings.tones, settings.repeat, settings.directions, settings.units, settings.step],
+    ['reader', 'off', 30, 'clock', 'steps', 0.8],
+  );
+  for (const bad of ['output=speaker', 'tones=maybe', 'repeat=1', 'repeat=31', 'directions=compass', 'units=yards', 'step=2']) {
     const key = bad.split('=')[0];
     const resolved = resolveSettings(`?${bad}`);
     assert.equal(resolved.errors.length, 1, bad);
@@ -82,12 +78,22 @@ test('feedback settings: channel, tones, repeat 2–30 s; directions and units w
   }
   assert.equal(DEFAULTS.output, 'voice');
   assert.equal(DEFAULTS.repeat, 4);
-  for (const key of PENDING_CORE) {
-    const other = { directions: 'clock', units: 'feet' }[key];
-    const resolved = resolveSettings(`?${key}=${other}`);
-    assert.equal(resolved.settings[key], DEFAULTS[key], `${key} keeps its default until the core takes it`);
-    assert.match(resolved.errors[0], /needs an engine update/);
-  }
-  const config = engineConfig(resolveSettings('?repeat=12').settings, 320, 240);
-  assert.deepEqual(config.warn, { warn_distance_m: 2.5, close_distance_m: 1, repeat_interval_ms: 12000 }, 'nothing the core cannot take yet');
+  const config = engineConfig(resolveSettings('?repeat=12&units=feet&directions=clock').settings, 320, 240);
+  assert.deepEqual(config.warn, {
+    warn_distance_m: 2.5,
+    close_distance_m: 1,
+    repeat_interval_ms: 12000,
+    directions: 'clock',
+    units: 'feet',
+    step_length_m: 0.7,
+  });
+  const recording = { width_px: 320, height_px: 240, warn: { warn_distance_m: 2.5, close_distance_m: 1, repeat_interval_ms: 4000 } };
+  assert.deepEqual(withWording(recording, resolveSettings('?units=steps&step=0.6').settings).warn, {
+    warn_distance_m: 2.5,
+    close_distance_m: 1,
+    repeat_interval_ms: 4000,
+    directions: 'sides',
+    units: 'steps',
+    step_length_m: 0.6,
+  }, "the sample is heard in the user's wording");
 });
