@@ -14,6 +14,7 @@ use crate::methods::tilt::TiltNoise;
 use crate::observe::{merge_detections, Detections, FrameSetup};
 use crate::phrase::{Locale, Phrase, Wording};
 use crate::pose::{OrientationSample, PoseTrack, SampleOutcome};
+use crate::priors::SizeTable;
 use crate::track::{Track, TrackParams, Tracker, MAX_TRACKS};
 use crate::vision::check_len;
 use crate::warn::{most_urgent, WarnPolicy, WarnSettings, Warning};
@@ -41,6 +42,9 @@ pub struct EngineConfig {
     /// Warning distances, repeat interval and wording.
     #[serde(default)]
     pub warn: WarnSettings,
+    /// Class size priors the user changed (the rest are built in).
+    #[serde(default)]
+    pub size_priors: SizeTable,
     /// The language of the phrases (a BCP 47 tag of [`crate::phrase::LOCALES`]: "en", "de").
     #[serde(default = "default_language")]
     pub language: String,
@@ -77,6 +81,7 @@ impl EngineConfig {
             pitch_sigma_deg: default_pitch_sigma_deg(),
             warn: WarnSettings::default(),
             language: default_language(),
+            size_priors: SizeTable::default(),
         }
     }
 
@@ -117,6 +122,7 @@ impl EngineConfig {
         )?;
         self.warn.validate()?;
         self.locale()?;
+        self.size_priors.validate()?;
         CameraModel::new(&self.camera, self.width_px, self.height_px)
     }
 }
@@ -345,6 +351,7 @@ impl Engine {
             pose: &pose,
             camera_height_m: self.config.camera_height_m,
             noise: &self.noise,
+            sizes: &self.config.size_priors,
         };
         merge_detections(&mut self.observations, &self.detections, t_ms, &setup);
         report.observed = self.observations.len();

@@ -12,7 +12,7 @@
 //! one measurement.
 
 use crate::camera::CameraModel;
-use crate::fuse::fuse;
+use crate::fuse::{fuse, methods_disagree};
 use crate::methods::disnet::{features, DisNet};
 use crate::methods::tilt::{estimate_at_pixel, TiltNoise};
 use crate::methods::{pinhole, rule57, Estimate, Method, MethodResult, NotApplicable};
@@ -59,6 +59,8 @@ pub struct BoxEstimates {
     pub disnet: MethodResult,
     /// Inverse-variance fusion of tilt, pinhole and DisNet, where any applied.
     pub fused: Option<Estimate>,
+    /// True when the fused methods contradict each other.
+    pub disagree: bool,
 }
 
 /// The methods the evaluation reports, in its order.
@@ -81,6 +83,7 @@ impl BoxEstimates {
             pinhole: none,
             disnet: none,
             fused: None,
+            disagree: false,
         }
     }
 
@@ -205,6 +208,7 @@ pub fn estimate_box(
         pinhole,
         disnet,
         fused: fuse(&estimates[..count]),
+        disagree: methods_disagree(&estimates[..count]),
     }
 }
 

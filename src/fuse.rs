@@ -44,6 +44,18 @@ pub fn fuse(estimates: &[Estimate]) -> Option<Estimate> {
     })
 }
 
+/// True when two of `estimates` differ by more than three of their combined SDs: the methods
+/// contradict each other, and the fused value (whose SD is widened) deserves caution.
+#[must_use]
+pub fn methods_disagree(estimates: &[Estimate]) -> bool {
+    estimates.iter().enumerate().any(|(i, a)| {
+        estimates[i + 1..].iter().any(|b| {
+            let sigma = a.sigma_m.hypot(b.sigma_m).max(MIN_SIGMA_M);
+            (a.distance_m - b.distance_m).abs() > 3.0 * sigma
+        })
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -77,6 +89,15 @@ mod tests {
         let f = fuse(&[e(2.0, 0.05, Method::Tilt), e(4.0, 0.05, Method::Pinhole)]).unwrap();
         assert!((f.distance_m - 3.0).abs() < 1e-12);
         assert!(f.sigma_m > 0.9, "{}", f.sigma_m);
+    }
+
+    #[test]
+    fn contradicting_methods_are_flagged() {
+        let agree = [e(2.0, 0.1, Method::Tilt), e(2.2, 0.1, Method::Pinhole)];
+        assert!(!methods_disagree(&agree));
+        let contradict = [e(2.0, 0.1, Method::Tilt), e(3.0, 0.1, Method::Pinhole)];
+        assert!(methods_disagree(&contradict));
+        assert!(!methods_disagree(&contradict[..1]));
     }
 
     #[test]

@@ -19,11 +19,11 @@ use crate::camera::CameraModel;
 use crate::detect::ssd::Detection;
 use crate::detect::{Obstacle, MAX_OBSTACLES};
 use crate::estimate::{estimate_box, MonoSetup, SizeAxis};
-use crate::fuse::fuse;
+use crate::fuse::{fuse, methods_disagree};
 use crate::methods::tilt::TiltNoise;
 use crate::methods::Estimate;
 use crate::pose::Pose;
-use crate::priors::built_in;
+use crate::priors::SizeTable;
 
 /// Most detections kept from one run of the learned detector.
 pub const MAX_DETECTIONS: usize = 64;
@@ -94,6 +94,8 @@ pub struct FrameSetup<'a> {
     pub camera_height_m: f64,
     /// Noise of the tilt inputs.
     pub noise: &'a TiltNoise,
+    /// Class size priors (built in, with the user's changes).
+    pub sizes: &'a SizeTable,
 }
 
 /// Step 1: a detection as an obstacle with its methods fused, or `None` for a class without a
@@ -102,7 +104,7 @@ fn obstacle_of_detection(
     d: &Detection,
     setup: &FrameSetup<'_>,
 ) -> Option<(Obstacle, Option<Estimate>)> {
-    let prior = built_in(d.label)?;
+    let prior = setup.sizes.get(d.label)?;
     let mono = MonoSetup {
         camera: *setup.camera,
         pose: Some(*setup.pose),
@@ -118,7 +120,9 @@ fn obstacle_of_detection(
     } else {
         (estimates.fused?, estimates.pinhole.ok())
     };
-    let obstacle = Obstacle::from_box(estimate, d.box_px, setup.camera, setup.pose, Some(d.label))?;
+    let mut obstacle =
+        Obstacle::from_box(estimate, d.box_px, setup.camera, setup.pose, Some(d.label))?;
+    obstacle.methods_disagree = !cut_off && estimates.disagree;
     Some((obstacle, pinhole))
 }
 
@@ -157,12 +161,154 @@ pub fn merge_detections(
         match same {
             Some(i) => {
                 let ground = &mut observations[i];
-                let merged = pinhole.map_or(Some(ground.estimate), |p| fuse(&[ground.estimate, p]));
+                let both = pinhole.map(|p| [ground.estimate, p]);
+                let merged = both.map_or(Some(ground.estimate), |b| fuse(&b));
+                ground.methods_disagree = both.is_some_and(|b| methods_disagree(&b));
                 ground.estimate = merged.unwrap_or(ground.estimate);
                 ground.label = seen.label;
             }
             None if observations.len() < MAX_OBSTACLES => observations.push(seen),
             None => {}
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::camera::CameraIntrinsics;
+    use crate::methods::tilt::estimate_at_pixel;
+
+    const NOISE: TiltNoise = TiltNoise {
+        pitch_sigma_rad: 0.017,
+        height_sigma_m: 0.05,
+        row_sigma_px: 1.5,
+    };
+
+    fn camera() -> CameraModel {
+        CameraModel::new(
+            &CameraIntrinsics::from_focal_px(300.0, 320, 240, true).unwrap(),
+            320,
+            240,
+        )
+        .unwrap()
+    }
+
+    /// The box of a 1.70 m person standing `d` m straight ahead, seen level from 1.4 m.
+    fn person_box(cam: &CameraModel, d: f64) -> [f64; 4] {
+        let foot = cam.cy_px + cam.focal_px * 1.4 / d;
+        let head = cam.cy_px - cam.focal_px * 0.3 / d;
+        let half = cam.focal_px * 0.25 / d;
+        [cam.cx_px - half, head, cam.cx_px + half, foot]
+    }
+
+    fn ground_obstacle(cam: &CameraModel, pose: &Pose, b: [f64; 4]) -> Obstacle {
+        let e = estimate_at_pixel(cam, pose, 1.4, &NOISE, (b[0] + b[2]) / 2.0, b[3]).unwrap();
+        Obstacle::from_box(e, b, cam, pose, None).unwrap()
+    }
+
+    fn detections(b: [f64; 4], t_ms: f64) -> Detections {
+        let mut d = Detections::default();
+        let person = Detection::from_class(4, 0.9, b).unwrap();
+        d.set(t_ms, &[person], 320.0, 240.0);
+        d
+    }
+
+    #[test]
+    fn a_detection_over_a_ground_obstacle_names_it_and_fuses_its_distance() {
+        let (cam, pose) = (camera(), Pose::from_pitch_roll(0.0, 0.0));
+        let setup = FrameSetup {
+            camera: &cam,
+            pose: &pose,
+            camera_height_m: 1.4,
+            noise: &NOISE,
+            sizes: &SizeTable::default(),
+        };
+        let b = person_box(&cam, 4.0);
+        let mut seen = vec![ground_obstacle(&cam, &pose, b)];
+        merge_detections(&mut seen, &detections(b, 0.0), 100.0, &setup);
+        assert_eq!(seen.len(), 1);
+        let o = seen[0];
+        assert_eq!(
+            (o.label, o.estimate.method),
+            (Some("Person"), crate::methods::Method::Fused)
+        );
+        assert!(
+            (o.estimate.distance_m - 4.0).abs() < 0.1,
+            "{}",
+            o.estimate.distance_m
+        );
+        assert!(!o.methods_disagree);
+    }
+
+    #[test]
+    fn a_detection_alone_becomes_an_obstacle_and_stale_ones_are_ignored() {
+        let (cam, pose) = (camera(), Pose::from_pitch_roll(0.0, 0.0));
+        let setup = FrameSetup {
+            camera: &cam,
+            pose: &pose,
+            camera_height_m: 1.4,
+            noise: &NOISE,
+            sizes: &SizeTable::default(),
+        };
+        let b = person_box(&cam, 6.0);
+        let mut seen = vec![];
+        merge_detections(&mut seen, &detections(b, 0.0), 100.0, &setup);
+        assert_eq!(seen.len(), 1);
+        assert!(
+            (seen[0].estimate.distance_m - 6.0).abs() < 0.3,
+            "{}",
+            seen[0].estimate.distance_m
+        );
+        let mut none = vec![];
+        merge_detections(
+            &mut none,
+            &detections(b, 0.0),
+            DETECTIONS_STALE_MS + 1.0,
+            &setup,
+        );
+        assert!(none.is_empty());
+    }
+
+    #[test]
+    fn contradicting_methods_are_flagged() {
+        // A person box whose foot says 4 m but whose height says 2 m (a child, or a poster).
+        let (cam, pose) = (camera(), Pose::from_pitch_roll(0.0, 0.0));
+        let setup = FrameSetup {
+            camera: &cam,
+            pose: &pose,
+            camera_height_m: 1.4,
+            noise: &NOISE,
+            sizes: &SizeTable::default(),
+        };
+        let mut b = person_box(&cam, 4.0);
+        b[1] = b[3] - cam.focal_px * 1.7 / 2.0;
+        let mut seen = vec![ground_obstacle(&cam, &pose, b)];
+        merge_detections(&mut seen, &detections(b, 0.0), 0.0, &setup);
+        assert!(seen.iter().any(|o| o.methods_disagree), "{seen:?}");
+    }
+
+    #[test]
+    fn a_box_cut_off_by_the_frame_keeps_only_the_bottom_row_bound() {
+        let (cam, pose) = (camera(), Pose::from_pitch_roll(0.0, 0.0));
+        let setup = FrameSetup {
+            camera: &cam,
+            pose: &pose,
+            camera_height_m: 1.4,
+            noise: &NOISE,
+            sizes: &SizeTable::default(),
+        };
+        let mut b = person_box(&cam, 1.5);
+        b[3] = 240.0;
+        let mut seen = vec![];
+        merge_detections(&mut seen, &detections(b, 0.0), 0.0, &setup);
+        assert_eq!(seen[0].estimate.method, crate::methods::Method::Tilt);
+        // The bottom row's floor distance, an upper bound of the truth.
+        let bottom = 1.4 * cam.focal_px / (240.0 - cam.cy_px);
+        assert!(
+            (seen[0].estimate.distance_m - bottom).abs() < 0.05,
+            "{}",
+            seen[0].estimate.distance_m
+        );
     }
 }

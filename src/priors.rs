@@ -143,6 +143,35 @@ impl SizeTable {
             .or_else(|| built_in(label))
     }
 
+    /// Checks every user entry: sizes finite and in 0.01–30 m, SDs finite, non-negative and
+    /// below the size.
+    ///
+    /// # Errors
+    /// [`crate::SightlineError::InvalidConfig`] naming the first bad entry.
+    pub fn validate(&self) -> Result<(), crate::SightlineError> {
+        for (label, p) in &self.overrides {
+            let sides = [
+                (p.height_m, p.height_sigma_m),
+                (p.width_m, p.width_sigma_m),
+                (p.breadth_m, p.breadth_sigma_m),
+            ];
+            let ok = sides.iter().all(|&(size, sigma)| {
+                size.is_finite()
+                    && (0.01..=30.0).contains(&size)
+                    && sigma.is_finite()
+                    && (0.0..size).contains(&sigma)
+            });
+            if !ok {
+                return Err(crate::SightlineError::config(
+                    "size_priors",
+                    label,
+                    "sizes of 0.01–30 m with SDs from 0 up to the size",
+                ));
+            }
+        }
+        Ok(())
+    }
+
     /// Sets the prior of class `label`, replacing an earlier user entry for it.
     pub fn set(&mut self, label: &str, prior: SizePrior) {
         self.overrides.retain(|(name, _)| !same_label(name, label));
@@ -153,6 +182,19 @@ impl SizeTable {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn user_entries_are_validated() {
+        let mut t = SizeTable::default();
+        assert!(t.validate().is_ok());
+        t.set("Person", prior((1.2, 0.1), (0.4, 0.1), (0.3, 0.1)));
+        assert!(t.validate().is_ok());
+        assert_eq!(t.get("person").map(|p| p.height_m), Some(1.2));
+        t.set("Chair", prior((f64::NAN, 0.1), (0.4, 0.1), (0.3, 0.1)));
+        assert!(t.validate().is_err());
+        t.set("Chair", prior((0.9, 2.0), (0.4, 0.1), (0.3, 0.1)));
+        assert!(t.validate().is_err());
+    }
 
     #[test]
     fn every_dataset_and_detector_class_has_a_prior() {

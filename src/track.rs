@@ -76,6 +76,8 @@ pub struct Track {
     pub lateral_m: [f64; 2],
     /// The detector's class label, once any observation had one.
     pub label: Option<&'static str>,
+    /// True when the methods of its last observation contradicted each other.
+    pub methods_disagree: bool,
     /// True once it has been seen often enough to warn about.
     pub confirmed: bool,
     #[serde(skip)]
@@ -117,6 +119,7 @@ impl Track {
             method: o.estimate.method,
             lateral_m: o.lateral_m,
             label: o.label,
+            methods_disagree: o.methods_disagree,
             confirmed: false,
             hits: 1,
             misses: 0,
@@ -165,6 +168,7 @@ impl Track {
         self.method = o.estimate.method;
         self.lateral_m = o.lateral_m;
         self.label = o.label.or(self.label);
+        self.methods_disagree = o.methods_disagree;
         self.t_ms = t_ms;
         self.hits += 1;
         self.misses = 0;
@@ -293,6 +297,7 @@ mod tests {
             lateral_m: [0.0; 2],
             box_px: [x, 100.0, x + 40.0, 200.0],
             label: None,
+            methods_disagree: false,
         }
     }
 

@@ -31,6 +31,9 @@ pub struct Obstacle {
     pub box_px: [f64; 4],
     /// The detector's class label, when a learned detector saw it.
     pub label: Option<&'static str>,
+    /// True when the methods behind its distance contradict each other (see
+    /// [`crate::fuse::methods_disagree`]): flagged, not averaged blindly.
+    pub methods_disagree: bool,
 }
 
 impl Obstacle {
@@ -56,6 +59,7 @@ impl Obstacle {
             lateral_m,
             box_px,
             label,
+            methods_disagree: false,
         })
     }
 }
