@@ -10,8 +10,9 @@ use crate::detect::ground::{GroundParams, GroundPlaneDetector, Scene};
 use crate::detect::ssd::Detection;
 use crate::detect::{Obstacle, MAX_OBSTACLES};
 use crate::error::{check_range, SightlineError};
+use crate::methods::optical::FocusReading;
 use crate::methods::tilt::TiltNoise;
-use crate::observe::{merge_detections, Detections, FrameSetup};
+use crate::observe::{merge_detections, merge_focus, Detections, Focus, FrameSetup};
 use crate::phrase::{Locale, Phrase, Wording};
 use crate::pose::{OrientationSample, PoseTrack, SampleOutcome};
 use crate::priors::SizeTable;
@@ -221,6 +222,7 @@ pub struct Engine {
     detector: GroundPlaneDetector,
     observations: Vec<Obstacle>,
     detections: Detections,
+    focus: Option<Focus>,
     tracker: Tracker,
     policy: WarnPolicy,
     wording: Wording,
@@ -246,6 +248,7 @@ impl Engine {
             detector: GroundPlaneDetector::new(w, h, GroundParams::default()),
             observations: Vec::with_capacity(MAX_OBSTACLES),
             detections: Detections::default(),
+            focus: None,
             tracker: Tracker::new(TrackParams::default(), MAX_OBSTACLES),
             policy: WarnPolicy::new(config.warn, config.locale()?)?,
             wording: Wording {
@@ -308,6 +311,12 @@ impl Engine {
         self.detections.set(t_ms, detections, w, h);
     }
 
+    /// Gives the camera's focus reading at `t_ms` (the optical cue); used for frames up to
+    /// [`crate::observe::FOCUS_STALE_MS`] away.
+    pub fn push_focus(&mut self, t_ms: f64, reading: FocusReading) {
+        self.focus = t_ms.is_finite().then_some(Focus { t_ms, reading });
+    }
+
     /// Adds an orientation sample; null, invalid and out-of-order samples are ignored.
     pub fn push_orientation(&mut self, sample: &OrientationSample) -> SampleOutcome {
         self.poses.push(sample)
@@ -354,6 +363,12 @@ impl Engine {
             sizes: &self.config.size_priors,
         };
         merge_detections(&mut self.observations, &self.detections, t_ms, &setup);
+        merge_focus(
+            &mut self.observations,
+            self.focus.as_ref(),
+            t_ms,
+            &self.camera,
+        );
         report.observed = self.observations.len();
         self.tracker.update(t_ms, &self.observations);
         for track in self.tracker.confirmed() {

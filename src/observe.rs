@@ -20,6 +20,7 @@ use crate::detect::ssd::Detection;
 use crate::detect::{Obstacle, MAX_OBSTACLES};
 use crate::estimate::{estimate_box, MonoSetup, SizeAxis};
 use crate::fuse::{fuse, methods_disagree};
+use crate::methods::optical::{estimate_from_focus, FocusReading, Lens};
 use crate::methods::tilt::TiltNoise;
 use crate::methods::Estimate;
 use crate::pose::Pose;
@@ -173,6 +174,49 @@ pub fn merge_detections(
     }
 }
 
+/// Focus readings older than this are not used for a frame (milliseconds).
+pub const FOCUS_STALE_MS: f64 = 1000.0;
+
+/// The camera's latest focus reading (the optical cue, seed 002 §3.1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Focus {
+    /// When it was read (ms).
+    pub t_ms: f64,
+    /// The reading.
+    pub reading: FocusReading,
+}
+
+/// The optical cue for the obstacle under the autofocus point (the image centre): its focus
+/// distance, with the depth of field's uncertainty, fused into that obstacle's estimate when the
+/// two agree (within three combined SDs); a focus at infinity or a stale reading changes nothing
+/// — its uncertainty, not a special case, keeps it from mattering far away.
+pub fn merge_focus(
+    observations: &mut [Obstacle],
+    focus: Option<&Focus>,
+    t_ms: f64,
+    camera: &CameraModel,
+) {
+    let Some(focus) = focus.filter(|f| (t_ms - f.t_ms).abs() <= FOCUS_STALE_MS) else {
+        return;
+    };
+    let Ok(optical) = estimate_from_focus(&focus.reading, &Lens::PHONE) else {
+        return;
+    };
+    let (cx, cy) = (camera.cx_px, camera.cy_px);
+    let under_focus = observations
+        .iter_mut()
+        .filter(|o| {
+            o.box_px[0] <= cx && cx <= o.box_px[2] && o.box_px[1] <= cy && cy <= o.box_px[3]
+        })
+        .min_by(|a, b| a.estimate.distance_m.total_cmp(&b.estimate.distance_m));
+    if let Some(o) = under_focus {
+        let both = [o.estimate, optical];
+        if !methods_disagree(&both) {
+            o.estimate = fuse(&both).unwrap_or(o.estimate);
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -286,6 +330,30 @@ mod tests {
         let mut seen = vec![ground_obstacle(&cam, &pose, b)];
         merge_detections(&mut seen, &detections(b, 0.0), 0.0, &setup);
         assert!(seen.iter().any(|o| o.methods_disagree), "{seen:?}");
+    }
+
+    #[test]
+    fn the_focus_distance_refines_the_obstacle_under_the_focus_point() {
+        let (cam, pose) = (camera(), Pose::from_pitch_roll(0.0, 0.0));
+        let b = person_box(&cam, 1.5);
+        let mut seen = vec![ground_obstacle(&cam, &pose, b)];
+        let before = seen[0].estimate;
+        let focus = |d: f64| Focus {
+            t_ms: 0.0,
+            reading: FocusReading {
+                focus_distance_m: Some(d),
+                ..FocusReading::default()
+            },
+        };
+        merge_focus(&mut seen, Some(&focus(1.5)), 100.0, &cam);
+        assert_eq!(seen[0].estimate.method, crate::methods::Method::Fused);
+        assert!(seen[0].estimate.sigma_m < before.sigma_m);
+        // Stale, contradicting or absent readings leave it alone.
+        let mut again = vec![ground_obstacle(&cam, &pose, b)];
+        merge_focus(&mut again, Some(&focus(1.5)), 5000.0, &cam);
+        merge_focus(&mut again, Some(&focus(0.3)), 100.0, &cam);
+        merge_focus(&mut again, None, 100.0, &cam);
+        assert_eq!(again[0].estimate, before);
     }
 
     #[test]
