@@ -155,7 +155,7 @@ impl Engine {
     }
 
     /// Processes the frame in the input buffer, taken at `t_ms`, and returns the report as a
-    /// plain object (`{ t_ms, status, camera_calibrated, pose, obstacles, warning }`).
+    /// plain object (`{ t_ms, status, camera_calibrated, pose, obstacles, observed, warning }`).
     ///
     /// # Errors
     /// A JS `Error` named `InvalidTime` for a timestamp that is not finite.

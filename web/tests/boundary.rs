@@ -221,17 +221,26 @@ fn bad_config_is_invalid_config() {
 #[wasm_bindgen_test]
 fn a_valid_frame_returns_a_report_of_the_documented_shape() {
     let mut engine = engine();
-    assert_eq!(
-        engine.push_orientation(0.0, Some(0.0), Some(70.0), Some(0.0), 0.0),
-        "accepted"
-    );
-    write_frame_in_place(&mut engine);
-    let report = engine.process_frame(10.0).expect("report");
+    // A person (class 4) standing ahead, seen by the learned detector in five frames 100 ms
+    // apart: enough for the tracker to confirm it.
+    let person = [4.0, 0.9, 28.0, 6.0, 36.0, 40.0];
+    let mut report = JsValue::NULL;
+    for frame in 0..5 {
+        let t_ms = 10.0 + 100.0 * f64::from(frame);
+        assert_eq!(
+            engine.push_orientation(t_ms, Some(0.0), Some(70.0), Some(0.0), 0.0),
+            "accepted"
+        );
+        write_frame_in_place(&mut engine);
+        engine.push_detections(t_ms, &person, 1.0);
+        report = engine.process_frame(t_ms).expect("report");
+    }
 
     assert_eq!(
         keys(&report),
         [
             "camera_calibrated",
+            "observed",
             "obstacles",
             "pose",
             "status",
@@ -239,9 +248,10 @@ fn a_valid_frame_returns_a_report_of_the_documented_shape() {
             "warning"
         ]
     );
-    assert_eq!(get(&report, "t_ms").as_f64(), Some(10.0));
+    assert_eq!(get(&report, "t_ms").as_f64(), Some(410.0));
     assert_eq!(get(&report, "status").as_string().as_deref(), Some("ok"));
     assert_eq!(get(&report, "camera_calibrated").as_bool(), Some(false));
+    assert!(get(&report, "observed").as_f64().expect("a count") >= 1.0);
 
     let pose = get(&report, "pose");
     assert_eq!(keys(&pose), ["horizon_row", "pitch_deg", "roll_deg"]);
@@ -249,14 +259,38 @@ fn a_valid_frame_returns_a_report_of_the_documented_shape() {
     let pitch = get(&pose, "pitch_deg").as_f64().expect("pitch is a number");
     assert!((pitch - 20.0).abs() < 1e-6, "pitch {pitch}");
 
-    let obstacles = get(&report, "obstacles");
-    assert!(Array::is_array(&obstacles));
-    for obstacle in Array::from(&obstacles).iter() {
+    let obstacles = Array::from(&get(&report, "obstacles"));
+    assert!(
+        obstacles.length() >= 1,
+        "the person is a confirmed obstacle"
+    );
+    for obstacle in obstacles.iter() {
         assert_eq!(
             keys(&obstacle),
-            ["bearing_deg", "box", "distance_m", "method", "sigma_m"]
+            [
+                "bearing_deg",
+                "box",
+                "closing_speed_mps",
+                "confirmed",
+                "distance_m",
+                "id",
+                "label",
+                "lateral_m",
+                "method",
+                "methods_disagree",
+                "phrase",
+                "sigma_m",
+                "time_to_contact_s"
+            ]
         );
         assert_eq!(Array::from(&get(&obstacle, "box")).length(), 4);
+        let distance = get(&obstacle, "distance_m").as_f64().expect("a number");
+        assert!(
+            distance.is_finite() && distance > 0.0,
+            "distance {distance}"
+        );
+        let phrase = get(&obstacle, "phrase").as_string().expect("words");
+        assert!(!phrase.is_empty() && !phrase.contains("NaN"), "{phrase}");
     }
     let warning = get(&report, "warning");
     if !warning.is_null() {
