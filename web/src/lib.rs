@@ -19,6 +19,9 @@ use sightline::pose::{OrientationSample, Reading, SampleOutcome};
 use sightline::SightlineError;
 use wasm_bindgen::prelude::*;
 
+mod calibrate;
+pub use calibrate::{camera_height_entered, camera_height_from_body, Calibrator};
+
 /// Installs the panic hook the first time an engine is made.
 static PANIC_HOOK: Once = Once::new();
 
