@@ -10,10 +10,14 @@
 //! to the console by `console_error_panic_hook`; the JS side then treats the instance as dead.
 #![deny(missing_docs)]
 
+pub mod anchor;
+pub mod stereo;
+
 use std::sync::Once;
 
 use sightline::detect::ssd::Detection;
 use sightline::engine::{Engine as CoreEngine, EngineConfig};
+use sightline::methods::optical::{estimate_from_focus, FocusReading, Lens};
 use sightline::observe::MAX_DETECTIONS;
 use sightline::pose::{OrientationSample, Reading, SampleOutcome};
 use sightline::SightlineError;
@@ -46,6 +50,18 @@ fn outcome_name(outcome: SampleOutcome) -> String {
         SampleOutcome::IgnoredOutOfOrder => "ignored_out_of_order",
     }
     .to_owned()
+}
+
+/// What [`Engine::push_focus`] returns: the optical estimate, or why there is none.
+#[derive(serde::Serialize)]
+#[serde(untagged)]
+enum FocusOutcome {
+    /// The focus distance as an estimate (metres).
+    Estimate { distance_m: f64, sigma_m: f64 },
+    /// Why the focus reading gives no distance.
+    NotApplicable {
+        not_applicable: sightline::methods::NotApplicable,
+    },
 }
 
 /// One obstacle-detection engine: owns its input frame buffer and all per-frame state.
@@ -138,6 +154,45 @@ impl Engine {
             }
         });
         self.inner.push_detections(t_ms, &self.detections);
+    }
+
+    /// Gives the camera's focus as the video track reports it at `t_ms` (ms):
+    /// `getSettings().focusDistance` and `getCapabilities().focusDistance.{min, max, step}`
+    /// (metres; `undefined` where not reported). The engine fuses it into the obstacle under the
+    /// autofocus point for frames up to a second away. Returns what the optical cue makes of it:
+    /// `{ distance_m, sigma_m }`, or `{ not_applicable }` with the reason (`unsupported`,
+    /// `invalid_input`, `beyond_range`).
+    pub fn push_focus(
+        &mut self,
+        t_ms: f64,
+        focus_distance_m: Option<f64>,
+        min_m: Option<f64>,
+        max_m: Option<f64>,
+        step_m: Option<f64>,
+    ) -> JsValue {
+        let reading = FocusReading {
+            focus_distance_m,
+            min_m,
+            max_m,
+            step_m,
+        };
+        self.inner.push_focus(t_ms, reading);
+        let outcome = match estimate_from_focus(&reading, &Lens::PHONE) {
+            Ok(e) => serde::Serialize::serialize(
+                &FocusOutcome::Estimate {
+                    distance_m: e.distance_m,
+                    sigma_m: e.sigma_m,
+                },
+                &self.serializer,
+            ),
+            Err(reason) => serde::Serialize::serialize(
+                &FocusOutcome::NotApplicable {
+                    not_applicable: reason,
+                },
+                &self.serializer,
+            ),
+        };
+        outcome.unwrap_or(JsValue::NULL)
     }
 
     /// Pushes a gravity reading (`accelerationIncludingGravity`, m/s², device frame) taken at

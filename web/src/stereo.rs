@@ -1,0 +1,161 @@
+//! The stereo pair page's maths at the boundary (seeds 000 and 003): two RGBA pictures of a
+//! coloured object taken a measured baseline apart → its depth with the uncertainty, through
+//! [`sightline::methods::stereo`]; and the two-shot check that the phone did not turn between
+//! the pictures ([`sightline::methods::stereo::two_shot`]).
+//!
+//! The object is found as seed 003 finds it: an HSV colour blob, eroded then dilated, its
+//! centroid from moments in each view; the centroids' column difference is the disparity
+//! `d = xL − xR` and the depth `Z = B·f/d`. The focal length comes from the same camera model as
+//! every other method (the calibration's, or the phone default), scaled to the pictures' size.
+
+use serde::Serialize;
+use sightline::camera::{CameraIntrinsics, CameraModel};
+use sightline::methods::stereo::two_shot::{check_two_shot, TwoShotOutcome};
+use sightline::methods::stereo::{estimate_colour_blob, BlobScratch, StereoRig};
+use sightline::pose::{OrientationSample, Pose};
+use sightline::vision::hsv::HsvRange;
+use wasm_bindgen::prelude::*;
+
+use crate::anchor::not_applicable_error;
+use crate::{js_error, named_error};
+
+/// SD of a baseline measured with a ruler or tape (metres).
+pub const BASELINE_SIGMA_M: f64 = 0.002;
+
+/// The object colours the page offers, in OpenCV's 8-bit HSV (hue 0–179).
+fn colour_range(colour: &str) -> Option<HsvRange> {
+    let range = |hue_lo, hue_hi| HsvRange {
+        hue_lo,
+        hue_hi,
+        sat_lo: 120,
+        val_lo: 70,
+    };
+    match colour {
+        "red" => Some(HsvRange::RED),
+        "yellow" => Some(range(22, 35)),
+        "green" => Some(range(40, 85)),
+        "blue" => Some(range(95, 130)),
+        _ => None,
+    }
+}
+
+/// What [`stereo_colour_blob`] returns.
+#[derive(Debug, Clone, Copy, Serialize)]
+struct StereoReading {
+    /// Depth of the object along the optical axis (metres).
+    distance_m: f64,
+    /// One SD of `distance_m` (metres): disparity noise, focal length and baseline together.
+    sigma_m: f64,
+    /// Disparity of the blob's centroid, `xL − xR` (pixels).
+    disparity_px: f64,
+    /// Focal length used (pixels of these pictures).
+    focal_px: f64,
+    /// False when the focal length is the phone default rather than a calibration.
+    calibrated: bool,
+}
+
+/// The depth of the `colour` object (`red`, `yellow`, `green` or `blue`) seen in a rectified
+/// pair of RGBA pictures `width_px × height_px`, the right one taken `baseline_m` metres to the
+/// right of the left one. `camera` is the core's `CameraIntrinsics` object (the calibration's),
+/// or `undefined` for the phone default.
+///
+/// Returns `{ distance_m, sigma_m, disparity_px, focal_px, calibrated }`; `sigma_m` combines the
+/// disparity's noise, the focal length's relative SD and a baseline SD of
+/// [`BASELINE_SIGMA_M`].
+///
+/// # Errors
+/// A JS `Error` named `InvalidConfig` for a bad camera object, baseline or size,
+/// `FrameSizeMismatch` when a picture is not `width_px × height_px × 4` bytes, `InvalidInput`
+/// for an unknown colour, `NoMatch` when the colour is missing from either picture and
+/// `BeyondRange` when the disparity is not positive (the pictures swapped, or the object too far).
+#[wasm_bindgen]
+pub fn stereo_colour_blob(
+    left_rgba: &[u8],
+    right_rgba: &[u8],
+    width_px: u32,
+    height_px: u32,
+    baseline_m: f64,
+    camera: JsValue,
+    colour: &str,
+) -> Result<JsValue, JsValue> {
+    let intrinsics = if camera.is_undefined() || camera.is_null() {
+        CameraIntrinsics::phone_default()
+    } else {
+        serde_wasm_bindgen::from_value(camera)
+            .map_err(|err| named_error("InvalidConfig", &format!("camera: {err}")))?
+    };
+    let model = CameraModel::new(&intrinsics, width_px, height_px).map_err(|e| js_error(&e))?;
+    let rig = StereoRig::new(model.focal_px, baseline_m, 0.0).map_err(|e| js_error(&e))?;
+    let range = colour_range(colour).ok_or_else(|| {
+        named_error(
+            "InvalidInput",
+            &format!("colour: {colour:?} is not red, yellow, green or blue"),
+        )
+    })?;
+    let (w, h) = (width_px as usize, height_px as usize);
+    let mut scratch = BlobScratch::new(w, h);
+    let estimate = estimate_colour_blob(&rig, left_rgba, right_rgba, &range, &mut scratch)
+        .map_err(|e| js_error(&e))?
+        .map_err(|reason| not_applicable_error(reason, "stereo colour blob"))?;
+    let z = estimate.distance_m;
+    let relative = model.focal_rel_sigma.hypot(BASELINE_SIGMA_M / baseline_m);
+    let reading = StereoReading {
+        distance_m: z,
+        sigma_m: estimate.sigma_m.hypot(z * relative),
+        disparity_px: rig.baseline_m * rig.focal_px / z,
+        focal_px: model.focal_px,
+        calibrated: model.calibrated,
+    };
+    serde_wasm_bindgen::to_value(&reading)
+        .map_err(|err| named_error("SerializeError", &err.to_string()))
+}
+
+/// What [`two_shot_check`] returns.
+#[derive(Debug, Clone, Serialize)]
+struct TwoShotReading {
+    /// `steady`, `rotated_too_much` or `no_orientation`.
+    outcome: &'static str,
+    /// The words to say.
+    phrase: &'static str,
+    /// Rotation between the shots (degrees), when both had an orientation.
+    rotation_deg: Option<f64>,
+}
+
+/// Checks that the phone did not turn more than `max_rotation_deg` (degrees) between the two
+/// shots of the two-shot mode, from the orientation samples (the core's `OrientationSample`
+/// objects, or `null`) at each shot. Returns `{ outcome, phrase, rotation_deg }`.
+///
+/// # Errors
+/// A JS `Error` named `InvalidInput` when a sample is not shaped like an `OrientationSample`.
+#[wasm_bindgen]
+pub fn two_shot_check(
+    before: JsValue,
+    after: JsValue,
+    max_rotation_deg: f64,
+) -> Result<JsValue, JsValue> {
+    let pose_of = |sample: JsValue| -> Result<Option<Pose>, JsValue> {
+        if sample.is_null() || sample.is_undefined() {
+            return Ok(None);
+        }
+        let sample: OrientationSample = serde_wasm_bindgen::from_value(sample)
+            .map_err(|err| named_error("InvalidInput", &format!("orientation sample: {err}")))?;
+        Ok(Pose::from_sample(&sample))
+    };
+    let outcome = check_two_shot(
+        pose_of(before)?.as_ref(),
+        pose_of(after)?.as_ref(),
+        max_rotation_deg,
+    );
+    let rotation_deg = match outcome {
+        TwoShotOutcome::Steady { rotation_deg }
+        | TwoShotOutcome::RotatedTooMuch { rotation_deg } => Some(rotation_deg),
+        TwoShotOutcome::NoOrientation => None,
+    };
+    let reading = TwoShotReading {
+        outcome: outcome.key(),
+        phrase: outcome.phrase_en(),
+        rotation_deg,
+    };
+    serde_wasm_bindgen::to_value(&reading)
+        .map_err(|err| named_error("SerializeError", &err.to_string()))
+}
