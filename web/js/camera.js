@@ -19,7 +19,7 @@ export function classifyCameraError(error) {
 /**
  * Opens the rear camera into `video`.
  * @param {HTMLVideoElement} video
- * @returns {Promise<{width: number, height: number, stop: () => void}>}
+ * @returns {Promise<{width: number, height: number, track: MediaStreamTrack, stop: () => void}>}
  * @throws {Error} named as `getUserMedia` names it, or `NoMediaDevices` without `mediaDevices`
  */
 export async function openCamera(video) {
@@ -42,6 +42,7 @@ export async function openCamera(video) {
   return {
     width: video.videoWidth,
     height: video.videoHeight,
+    track: stream.getVideoTracks()[0],
     stop() {
       for (const track of stream.getTracks()) track.stop();
       video.srcObject = null;

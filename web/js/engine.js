@@ -4,7 +4,7 @@
  * over `memory.buffer` is made right before each write, because any allocation inside WASM
  * may grow the memory and detach an older view (STYLE.md #9).
  */
-import init, { Engine } from '../pkg/sightline_web.js';
+import init, { Engine, anchor_distance, anchor_from_depth, stereo_colour_blob, two_shot_check } from '../pkg/sightline_web.js';
 
 /** The instantiated module's exports (memory), once loaded. */
 let wasm = null;
@@ -62,6 +62,15 @@ export class EngineHandle {
   }
 
   /**
+   * Gives the camera's focus reading at `t_ms` (the optical cue).
+   * @param {{focus_distance_m?: number, min_m?: number, max_m?: number, step_m?: number}} reading metres
+   * @returns {{distance_m: number, sigma_m: number}|{not_applicable: string}} what the cue made of it
+   */
+  pushFocus(t_ms, { focus_distance_m, min_m, max_m, step_m }) {
+    return this.engine.push_focus(t_ms, focus_distance_m, min_m, max_m, step_m);
+  }
+
+  /**
    * Gives the learned detector's detections of the frame taken at `t_ms`.
    * @param {Float64Array} flat `[class, score, x1, y1, x2, y2]` per detection, detector pixels
    * @param {number} scale detector pixels → working-frame pixels
@@ -83,4 +92,19 @@ export class EngineHandle {
   free() {
     this.engine.free();
   }
+}
+
+/**
+ * The single-shot methods' bindings, for the page's own thread (the AR anchor mode, the stereo
+ * pair): loads the module here first. Each throws a named `Error` when it cannot answer.
+ * @returns {Promise<{anchorDistance: Function, anchorFromDepth: Function, stereoColourBlob: Function, twoShotCheck: Function}>}
+ */
+export async function loadMethods() {
+  await loadWasm();
+  return {
+    anchorDistance: anchor_distance,
+    anchorFromDepth: anchor_from_depth,
+    stereoColourBlob: stereo_colour_blob,
+    twoShotCheck: two_shot_check,
+  };
 }

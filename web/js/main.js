@@ -20,6 +20,10 @@ import { Watchdog } from './watchdog.js';
 import { FramePacer } from './pace.js';
 import { bindControls } from './controls.js';
 import { bindPanel } from './panel.js';
+import { focusReader } from './focus.js';
+import { bindXr } from './xr.js';
+import { bindStereo } from './stereo.js';
+import { loadMethods } from './engine.js';
 
 /** Everything the page says, in one place: plain words, and what still works. */
 const SAY = {
@@ -142,6 +146,7 @@ async function start(motion) {
   if (session !== current) return camera.stop();
   current.source = 'camera';
   current.stops.push(() => camera.stop());
+  current.focus = focusReader(camera.track);
   if ((await motion) === 'denied') {
     current.toldNoPose = true;
     feedback.say(SAY.motionDenied, 'alert');
@@ -178,6 +183,8 @@ async function pumpCamera(current, size) {
     const bitmap = await grabFrame(ui.video, size.width, size.height);
     if (session !== current) return bitmap.close();
     showPreview(bitmap);
+    const focus = current.focus?.();
+    if (focus) current.engine.focus(t_ms, focus);
     current.engine.frame(bitmap, t_ms, ui.preview);
     current.detector.offer((width, height) => grabFrame(ui.video, width, height), t_ms);
   } catch {
@@ -380,6 +387,25 @@ bindPanel({
     if (key === 'output') feedback.say(CHANNEL_SAY[value], 'asked');
   },
 });
+/** The other methods, each on its own tap: the AR anchor, the stereo pair. */
+const methodPage = { say: (text, level) => feedback.say(text, level), unlock: (text) => feedback.unlock(text), methods: loadMethods };
+bindXr({ ...methodPage, button: byId('ar-start'), note: byId('ar-note'), status: byId('ar-status'), overlay: byId('ar-overlay') });
+bindStereo({
+  ...methodPage,
+  ui: {
+    left: byId('stereo-left'),
+    right: byId('stereo-right'),
+    baseline: byId('stereo-baseline'),
+    colour: byId('stereo-colour'),
+    measure: byId('stereo-measure'),
+    result: byId('stereo-result'),
+  },
+  camera: () => engineConfig(settings, 1, 1).camera,
+});
+// A damaged store was reset: told on screen and to a screen reader now (the status region),
+// and aloud at the first Start (speech needs a tap first).
+if (storeProblems.length) byId('settings-note').textContent = storeProblems.join(' ');
+const ready = storeProblems.length ? `Ready. ${storeProblems.join(' ')}` : 'Ready.';
 setState(settingErrors.length ? `Ready. Some settings were ignored: ${settingErrors.join('; ')}.` : 'Ready. Tap Start.', false);
 
 /** Offline after the first visit: the service worker precaches every file. */

@@ -71,6 +71,11 @@ export class EngineWorker {
     if (this.ready) this.worker.postMessage({ type: 'detections', t_ms, flat, scale }, [flat.buffer]);
   }
 
+  /** Sends the camera's focus reading at `t_ms` (the core's `FocusReading`; dropped until ready). */
+  focus(t_ms, reading) {
+    if (this.ready) this.worker.postMessage({ type: 'focus', t_ms, reading });
+  }
+
   /** Sends one orientation sample (dropped until the engine is ready). */
   sample(sample) {
     if (this.ready) this.worker.postMessage({ type: 'sample', sample });

@@ -6,6 +6,8 @@
  * - `{type: 'sample', sample}` (the core's `OrientationSample` JSON)
  * - `{type: 'detections', t_ms, flat, scale}` (the learned detector's output, see
  *   `detector-worker.js`; boxes × `scale` give working-frame pixels)
+ * - `{type: 'focus', t_ms, reading}` (the camera's focus, the core's `FocusReading`); what the
+ *   optical cue made of the latest one rides on the next reports as `report.optical`
  * - `{type: 'frame', t_ms, bitmap}` (an `ImageBitmap` or `VideoFrame`, transferred) or
  *   `{type: 'frame', t_ms, pixels}` (an RGBA `ArrayBuffer` of the working size, transferred)
  *   → `{type: 'report', report}`
@@ -17,6 +19,9 @@ import { loadWasm, EngineHandle } from './engine.js';
 
 /** The engine, once `init` has run. */
 let engine = null;
+/** What the optical cue made of the latest focus reading (`{t_ms, distance_m, sigma_m}` or
+ * `{t_ms, not_applicable}`), or null before any. */
+let optical = null;
 /** The working-size canvas every frame is drawn to, when OffscreenCanvas 2D is available. */
 let context = null;
 
@@ -54,7 +59,9 @@ async function handle(message) {
       if (!engine) throw new Error('frame before init');
       const rgba = message.bitmap ? pixelsOfBitmap(message.bitmap) : new Uint8Array(message.pixels);
       engine.writeRgba(rgba);
-      return { type: 'report', report: engine.processFrame(message.t_ms) };
+      const report = engine.processFrame(message.t_ms);
+      if (optical) report.optical = optical;
+      return { type: 'report', report };
     }
     default:
       throw new Error(`unknown message ${message.type}`);
@@ -66,13 +73,14 @@ let queue = Promise.resolve();
 
 self.onmessage = (event) => {
   const message = event.data;
-  if (message.type === 'sample' || message.type === 'detections') {
+  if (message.type === 'sample' || message.type === 'detections' || message.type === 'focus') {
     // Samples are cheap and frequent: handled at once, outside the queue (a sample newer than a
     // queued frame only helps its interpolation). Before `init` has finished they are dropped.
     // Detections likewise: they carry their own frame's time.
     try {
       if (engine && message.type === 'sample') engine.pushSample(message.sample);
       if (engine && message.type === 'detections') engine.pushDetections(message.t_ms, message.flat, message.scale);
+      if (engine && message.type === 'focus') optical = { t_ms: message.t_ms, ...engine.pushFocus(message.t_ms, message.reading) };
     } catch (error) {
       engine = null;
       self.postMessage({ type: 'error', name: error?.name ?? 'Error', message: String(error?.message ?? error) });

@@ -1,0 +1,211 @@
+/**
+ * The other methods in the running app: the optical cue (a focus distance the camera track
+ * reports reaches the engine), the AR anchor mode (not offered by headless Chromium, which has
+ * no `immersive-ar`; offered, and speaking the core's camera → anchor distance, with a stubbed
+ * WebXR), and the stereo pair (two rendered PNGs of a red square shifted by a known disparity).
+ */
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { writeFileSync, mkdirSync } from 'node:fs';
+import { join } from 'node:path';
+import { setUp, launch, spiedContext, openPage, spoken, reports, holdOrientation, waitFor, writeClip, boxAt, OUT } from './helpers.mjs';
+import { encodePng } from '../../web/sample/png.mjs';
+
+const env = setUp();
+
+test('a focus distance reported by the camera track reaches the engine as the optical cue', async () => {
+  const scene = { camera: { height_m: 1.4, pitch_deg: 35, hfov_deg: 65 }, box: boxAt(2.0, 0), wall_y_m: 10 };
+  const { path } = writeClip('focus-box-2m', () => scene);
+  const browser = await launch({ clip: path });
+  try {
+    const runWith = async (focus) => {
+      const context = await spiedContext(browser, { serviceWorkers: 'block' });
+      if (focus) {
+        // A phone that reports its focus: 1.8 m now, in a range of 0.1–10 m by 1 cm.
+        await context.addInitScript(() => {
+          const settings = MediaStreamTrack.prototype.getSettings;
+          MediaStreamTrack.prototype.getSettings = function () {
+            return this.kind === 'video' ? { ...settings.call(this), focusDistance: 1.8 } : settings.call(this);
+          };
+          const capabilities = MediaStreamTrack.prototype.getCapabilities;
+          MediaStreamTrack.prototype.getCapabilities = function () {
+            return { ...capabilities.call(this), focusDistance: { min: 0.1, max: 10, step: 0.01 } };
+          };
+        });
+      }
+      const { page, errors } = await openPage(context, `${env.server.url}?hfov=65&warn=5`);
+      const release = await holdOrientation(page, { beta: 55 });
+      await page.click('#start');
+      const enough = await waitFor(async () => (await reports(page)).length >= 5, 15000);
+      assert.ok(enough, `reports: ${(await reports(page)).length}; errors: ${errors.join(' | ')}`);
+      const all = await reports(page);
+      const said = await spoken(page);
+      await release();
+      await context.close();
+      return { all, said, errors };
+    };
+    const withFocus = await runWith(true);
+    const optical = withFocus.all.map((r) => r.optical).filter(Boolean);
+    console.log(`[focus] optical on ${optical.length}/${withFocus.all.length} reports: ${JSON.stringify(optical.at(-1))}`);
+    assert.ok(optical.length >= 3, 'the focus reading reaches the engine with the frames');
+    const last = optical.at(-1);
+    assert.equal(last.distance_m, 1.8);
+    // The phone lens's depth of field at 1.8 m: σ = d²/(H·√3) ≈ 0.63 m (H ≈ 2.97 m).
+    assert.ok(last.sigma_m > 0.5 && last.sigma_m < 0.75, `σ ${last.sigma_m}`);
+    assert.deepEqual(withFocus.errors, []);
+    const without = await runWith(false);
+    assert.ok(without.all.every((r) => r.optical === undefined), 'no focus reported: no optical cue');
+    assert.ok(!without.said.some((text) => /focus|optical/i.test(text)), 'and nothing said about it');
+  } finally {
+    await browser.close();
+  }
+});
+
+test('AR distance: headless Chromium has no immersive-ar, so the button says it is not supported', async () => {
+  const context = await spiedContext(env.browser, { serviceWorkers: 'block' });
+  const { page, errors } = await openPage(context, env.server.url);
+  await page.waitForFunction(() => document.getElementById('ar-start').dataset.supported !== undefined);
+  assert.equal(await page.getAttribute('#ar-start', 'data-supported'), 'false');
+  assert.equal(await page.textContent('#ar-note'), 'AR distance is not supported on this phone.');
+  await page.click('#methods summary');
+  await page.click('#ar-start');
+  const said = await waitFor(async () => (await spoken(page)).includes('AR distance is not supported on this phone.'), 3000);
+  assert.ok(said, `said: ${JSON.stringify(await spoken(page))}`);
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
+/**
+ * A stand-in for WebXR with `immersive-ar` and `hit-test`: the camera at `window.__xrCamera`
+ * (1.4 m up, facing −z), a hit test that always finds the floor point 1 m right and 3 m ahead.
+ */
+function fakeXr() {
+  window.__xrCamera = { x: 0, y: 1.4, z: 0 };
+  const rigid = (position) => ({ position: { ...position, w: 1 }, orientation: { x: 0, y: 0, z: 0, w: 1 } });
+  class FakeSession extends EventTarget {
+    constructor() {
+      super();
+      this.ended = false;
+      window.__xrSession = this;
+    }
+    updateRenderState() {}
+    async requestReferenceSpace(type) {
+      return { type };
+    }
+    async requestHitTestSource() {
+      return { cancel() {} };
+    }
+    requestAnimationFrame(callback) {
+      const frame = {
+        getViewerPose: () => ({ transform: rigid(window.__xrCamera), views: [] }),
+        getHitTestResults: () => [{ getPose: () => ({ transform: rigid({ x: 1, y: 0, z: -3 }) }) }],
+      };
+      return setTimeout(() => {
+        if (this.ended) return;
+        window.__xrFrames = (window.__xrFrames ?? 0) + 1;
+        callback(performance.now(), frame);
+      }, 16);
+    }
+    async end() {
+      this.ended = true;
+      this.dispatchEvent(new Event('end'));
+    }
+  }
+  Object.defineProperty(navigator, 'xr', {
+    configurable: true,
+    value: {
+      isSessionSupported: async (mode) => mode === 'immersive-ar',
+      requestSession: async (mode, options) => {
+        window.__xrOptions = { mode, ...options, domOverlay: options.domOverlay ? 'given' : undefined };
+        return new FakeSession();
+      },
+    },
+  });
+  window.XRWebGLLayer = class {
+    constructor() {
+      this.framebuffer = null;
+    }
+  };
+}
+
+test('AR distance with WebXR: offered, the anchor placed on a tap, its distance spoken from the core', async () => {
+  const context = await spiedContext(env.browser, { serviceWorkers: 'block' });
+  await context.addInitScript(fakeXr);
+  const { page, errors } = await openPage(context, env.server.url);
+  await page.waitForFunction(() => document.getElementById('ar-start').dataset.supported === 'true');
+  assert.match(await page.textContent('#ar-note'), /tap the screen to place the anchor/);
+  await page.click('#methods summary');
+  await page.click('#ar-start');
+  // The page asks for frames once its session is set up: then a tap can place the anchor.
+  await page.waitForFunction(() => window.__xrFrames > 2);
+  const options = await page.evaluate(() => window.__xrOptions);
+  assert.equal(options.mode, 'immersive-ar');
+  assert.deepEqual(options.requiredFeatures, ['hit-test']);
+  assert.ok(options.optionalFeatures.includes('depth-sensing'));
+  await page.evaluate(() => window.__xrSession.dispatchEvent(new Event('select')));
+  // √(1² + 1.4² + 3²) = 3.46 m; σ = √(0.02² + (0.02·3.46)²) = 7 cm.
+  const first = 'Anchor placed, 3.5 metres, give or take 7 centimetres.';
+  // (The simulated voice takes 55 ms a character and says one thing at a time.)
+  const placed = await waitFor(async () => (await spoken(page)).includes(first), 10000);
+  assert.ok(placed, `said: ${JSON.stringify(await spoken(page))}; status: ${await page.textContent("#ar-status")}; errors: ${errors.join(" | ")}`);
+  // The walker steps 1.5 m closer: said again within the calm rate (3 s), not every frame.
+  await page.evaluate(() => (window.__xrCamera = { x: 0, y: 1.4, z: -1.5 }));
+  const closer = 'Anchor, 2.3 metres, give or take 5 centimetres.';
+  const again = await waitFor(async () => (await spoken(page)).includes(closer), 8000);
+  assert.ok(again, `said: ${JSON.stringify(await spoken(page))}`);
+  const distances = (await spoken(page)).filter((text) => text.startsWith('Anchor'));
+  assert.equal(distances.length, 2, `calm: ${JSON.stringify(distances)}`);
+  assert.match(await page.textContent('#ar-status'), /2\.3 metres.*along the floor/);
+  await page.click('#ar-start');
+  assert.ok(await waitFor(async () => (await spoken(page)).includes('AR distance ended.'), 5000));
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
+/** A grey `w × h` PNG with a red square of `side` px centred at column `cx`, on the middle row. */
+function squarePng(name, w, h, cx, side) {
+  const rgba = new Uint8Array(w * h * 4);
+  for (let y = 0; y < h; y++) {
+    for (let x = 0; x < w; x++) {
+      const i = (y * w + x) * 4;
+      const inside = Math.abs(x + 0.5 - cx) <= side / 2 && Math.abs(y + 0.5 - h / 2) <= side / 2;
+      rgba.set(inside ? [200, 30, 40, 255] : [110, 115, 120, 255], i);
+    }
+  }
+  mkdirSync(OUT, { recursive: true });
+  const path = join(OUT, `${name}.png`);
+  writeFileSync(path, encodePng(w, h, rgba));
+  return path;
+}
+
+test('stereo pair: a red square shifted by 40 px at a 10 cm baseline is said to be 2 m away', async () => {
+  // f = 2.5 × 320 px = 800 px; Z = B·f/d = 0.1 · 800 / 40 = 2 m.
+  const left = squarePng('stereo-left', 320, 240, 180, 30);
+  const right = squarePng('stereo-right', 320, 240, 140, 30);
+  const context = await spiedContext(env.browser, { serviceWorkers: 'block' });
+  const { page, errors } = await openPage(context, `${env.server.url}?focal=2.5`);
+  await page.click('#methods summary');
+  const measure = async (l, r, baseline = '0.1') => {
+    await page.setInputFiles('#stereo-left', l);
+    await page.setInputFiles('#stereo-right', r);
+    await page.fill('#stereo-baseline', baseline);
+    await page.selectOption('#stereo-colour', 'red');
+    const before = (await spoken(page)).length;
+    await page.click('#stereo-measure');
+    const said = await waitFor(async () => {
+      const now = await spoken(page);
+      return now.length > before + 1 && now.at(-1);
+    }, 5000);
+    return said;
+  };
+  const said = await measure(left, right);
+  console.log(`[stereo] said: "${said}"`);
+  // σ: disparity 0.3 px → 1.5 cm; focal 2 % and baseline 2 mm of 10 cm → 4 cm each: 6 cm.
+  assert.equal(said, 'The red object is 2 metres, give or take 6 centimetres away.');
+  const distance = Number(await page.getAttribute('#stereo-result', 'data-distance-m'));
+  assert.ok(Math.abs(distance - 2) < 0.02, `${distance}`);
+  assert.match(await measure(right, left), /may be swapped/, 'swapped pictures are named, not measured');
+  assert.match(await measure(left, right, '0'), /^Enter the distance between the two pictures/);
+  assert.deepEqual(errors, []);
+  await context.close();
+});

@@ -1,0 +1,107 @@
+/**
+ * Distance from two pictures (seeds 000 and 003): the user loads a left and a right picture of
+ * a brightly coloured object, taken with the phone moved straight sideways by a measured
+ * baseline and facing the same way (two phones side by side, or one phone moved), picks the
+ * object's colour, and hears its distance with the uncertainty. The core finds the object as an
+ * HSV colour blob in both pictures and turns the disparity of its centroids into a depth, with
+ * the focal length of the calibration (or the pictures' EXIF, or the phone default).
+ */
+import { distanceWords } from './stereo-words.js';
+import { exifFocalPerLongSide } from './stereo-exif.js';
+
+/** Longest side the pictures are decoded at (pixels): enough disparity, bounded memory. */
+export const MAX_SIDE_PX = 1600;
+
+/** What the section says besides the distance. */
+export const STEREO_SAY = Object.freeze({
+  missing: 'Choose a left and a right picture first.',
+  baseline: 'Enter the distance between the two pictures, in metres, between 1 centimetre and 2 metres.',
+  sizes: 'The two pictures are not the same size: take both with the same camera and settings.',
+  unreadable: 'A picture could not be read. Choose a photo file.',
+  notFound: (colour) => `No ${colour} object found in both pictures. Choose the object's colour, or take pictures where it stands out.`,
+  swapped: 'The object does not shift the right way: the pictures may be swapped, or the object is too far for this baseline.',
+  measuring: 'Measuring.',
+  defaultCamera: 'This uses a default camera setting; calibrate for accuracy.',
+});
+
+/**
+ * The words for a stereo answer.
+ * @param {{distance_m: number, sigma_m: number, calibrated: boolean}} result the binding's
+ * @param {string} colour
+ */
+export function stereoWords(result, colour) {
+  const words = `The ${colour} object is ${distanceWords(result.distance_m, result.sigma_m)} away.`;
+  return result.calibrated ? words : `${words} ${STEREO_SAY.defaultCamera}`;
+}
+
+/** Decodes a picture file into RGBA at most `MAX_SIDE_PX` on its longer side. */
+async function decode(file) {
+  const probe = await createImageBitmap(file);
+  const scale = Math.min(1, MAX_SIDE_PX / Math.max(probe.width, probe.height));
+  const width = Math.max(1, Math.round(probe.width * scale));
+  const height = Math.max(1, Math.round(probe.height * scale));
+  probe.close();
+  const bitmap = await createImageBitmap(file, { resizeWidth: width, resizeHeight: height, resizeQuality: 'high' });
+  const canvas = new OffscreenCanvas(width, height);
+  const context = canvas.getContext('2d', { willReadFrequently: true });
+  context.drawImage(bitmap, 0, 0);
+  bitmap.close();
+  return { width, height, rgba: context.getImageData(0, 0, width, height).data };
+}
+
+/**
+ * The camera to use: the calibration's, else a focal length from the left picture's EXIF
+ * (`FocalLengthIn35mmFilm`), else undefined (the core's phone default).
+ */
+async function cameraFor(calibrated, file, width, height) {
+  if (calibrated) return calibrated;
+  const focal = exifFocalPerLongSide(new Uint8Array(await file.arrayBuffer()), width, height);
+  if (focal === null) return undefined;
+  return { focal_per_long_side: focal, principal_point_rel: [0.5, 0.5], calibrated: true, focal_rel_sigma: 0.03 };
+}
+
+/**
+ * Wires the section.
+ * @param {object} options
+ * @param {{left: HTMLInputElement, right: HTMLInputElement, baseline: HTMLInputElement,
+ *          colour: HTMLSelectElement, measure: HTMLButtonElement, result: HTMLElement}} options.ui
+ * @param {() => object|undefined} options.camera the calibration's `CameraIntrinsics`, if any
+ * @param {(text: string, level?: string) => void} options.say the page's feedback
+ * @param {(text: string) => void} options.unlock speaks inside the tap (unlocks speech)
+ * @param {() => Promise<{stereoColourBlob: Function}>} options.methods
+ */
+export function bindStereo({ ui, camera, say, unlock, methods }) {
+  const tell = (text, level = 'asked') => {
+    ui.result.textContent = text;
+    say(text, level);
+  };
+  ui.measure.addEventListener('click', async () => {
+    unlock(STEREO_SAY.measuring);
+    const [left, right] = [ui.left.files?.[0], ui.right.files?.[0]];
+    if (!left || !right) return tell(STEREO_SAY.missing);
+    const baseline_m = Number(ui.baseline.value);
+    if (!(baseline_m >= 0.01 && baseline_m <= 2)) return tell(STEREO_SAY.baseline);
+    const colour = ui.colour.value;
+    let pair;
+    try {
+      pair = await Promise.all([decode(left), decode(right)]);
+    } catch {
+      return tell(STEREO_SAY.unreadable);
+    }
+    const [l, r] = pair;
+    if (l.width !== r.width || l.height !== r.height) return tell(STEREO_SAY.sizes);
+    try {
+      const { stereoColourBlob } = await methods();
+      const cam = await cameraFor(camera(), left, l.width, l.height);
+      const result = stereoColourBlob(l.rgba, r.rgba, l.width, l.height, baseline_m, cam, colour);
+      ui.result.dataset.distanceM = String(result.distance_m);
+      ui.result.dataset.sigmaM = String(result.sigma_m);
+      tell(stereoWords(result, colour));
+    } catch (error) {
+      if (error?.name === 'NoMatch') return tell(STEREO_SAY.notFound(colour));
+      if (error?.name === 'BeyondRange') return tell(STEREO_SAY.swapped);
+      console.error(`Sightline stereo: ${error?.name}: ${error?.message}`);
+      tell(`The distance could not be measured (${error?.name ?? 'Error'}).`, 'alert');
+    }
+  });
+}
