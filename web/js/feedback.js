@@ -20,6 +20,7 @@ import { LiveRegionChannel } from './live.js';
 import { ClearWatch } from './clear.js';
 import { EarconScheduler, CUES } from './earcons.js';
 import { describeAhead } from './ahead.js';
+import { warningText, speechLang } from './verbosity.js';
 
 /** Words of the feedback itself (the page's other messages are in main.js). */
 export const FEEDBACK_SAY = Object.freeze({
@@ -64,17 +65,24 @@ export class Feedback {
     this.timer = null;
   }
 
-  /** Applies the channel, tones and repeat settings (they take effect at once). */
-  configure({ output, tones, repeat }) {
+  /**
+   * Applies the channel, tones, repeat, verbosity, voice (rate, name) and language settings
+   * (they take effect at once).
+   */
+  configure({ output, tones, repeat, verbosity = 'numbers', rate = 1.1, voice = '', language = 'en' }) {
     this.output = output;
     this.tonesWithSpeech = tones === 'on';
+    this.verbosity = verbosity;
+    this.language = language;
     this.voice.repeatMs = repeat * 1000;
+    this.voice.rate = rate;
+    this.voice.voiceName = voice;
     this.live.repeatMs = repeat * 1000;
   }
 
   /** Whether tones and vibration play now. */
   get tonesOn() {
-    return this.output === 'tones' || this.tonesWithSpeech || this.speechFailed;
+    return this.output === 'tones' || this.verbosity === 'tones' || this.tonesWithSpeech || this.speechFailed;
   }
 
   /**
@@ -141,13 +149,14 @@ export class Feedback {
     if (!this.running) return;
     this.scheduler.observe(report, nowMs);
     const warning = report.warning;
-    if (warning?.phrase) {
+    const text = warning?.phrase ? warningText(warning, this.verbosity, this.language) : null;
+    if (text) {
       const priority = warning.urgency === 'close' ? PRIORITY.close : PRIORITY.warning;
-      this.deliver({ text: warning.phrase, priority, kind: 'warning', interrupt: Boolean(warning.interrupt) });
+      this.deliver({ text, priority, kind: 'warning', interrupt: Boolean(warning.interrupt), lang: speechLang(this.language) });
     }
     if (this.clear.observe(report, nowMs)) {
       if (this.tonesOn) this.player.play(CUES.clear);
-      this.deliver({ text: FEEDBACK_SAY.clear, priority: PRIORITY.info, kind: 'warning' });
+      if (this.verbosity !== 'tones') this.deliver({ text: FEEDBACK_SAY.clear, priority: PRIORITY.info, kind: 'warning' });
     }
   }
 

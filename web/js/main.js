@@ -8,7 +8,7 @@
  * Every report is also dispatched as a `sightline:report` event on `window`, and every sound
  * played as `sightline:tone` (the tests listen to both).
  */
-import { resolveSettings, loadStored, engineConfig, withWording, workingSize, STORAGE_KEY } from './settings.js';
+import { resolveSettings, readStore, saveSettings, engineConfig, withWording, workingSize } from './settings.js';
 import { Feedback } from './feedback.js';
 import { TonePlayer } from './tones.js';
 import { openCamera, grabFrame, classifyCameraError } from './camera.js';
@@ -20,6 +20,7 @@ import { Watchdog } from './watchdog.js';
 import { FramePacer } from './pace.js';
 import { bindControls } from './controls.js';
 import { bindPanel } from './panel.js';
+import { bindCalibration } from './calibrate.js';
 import { focusReader } from './focus.js';
 import { bindXr } from './xr.js';
 import { bindStereo } from './stereo.js';
@@ -68,7 +69,8 @@ const ui = {
 };
 
 const storage = globalThis.localStorage;
-const stored = loadStored(storage);
+/** The store, validated: damaged values were reset to their defaults (`storeProblems` says which). */
+const { stored, problems: storeProblems } = readStore(storage);
 const { settings, errors: settingErrors, fromQuery } = resolveSettings(location.search, stored);
 rememberLinkSettings();
 
@@ -81,6 +83,7 @@ const feedback = new Feedback({
   player,
   show: (text) => (ui.said.textContent = text),
 });
+player.haptics = settings.haptics === 'on';
 const watchdog = new Watchdog();
 /** The running session, or null. */
 let session = null;
@@ -91,14 +94,16 @@ let toldNoWakeLock = false;
 /** Saves the settings a link gave (not `source`), so the installed app keeps them. */
 function rememberLinkSettings() {
   const keep = fromQuery.filter((key) => key !== 'source');
-  if (!keep.length) return;
-  try {
-    const saved = loadStored(storage);
-    for (const key of keep) saved[key] = settings[key];
-    storage.setItem(STORAGE_KEY, JSON.stringify(saved));
-  } catch {
-    // Private browsing without storage: the link still applies to this visit.
-  }
+  // Private browsing without storage: the link still applies to this visit.
+  if (keep.length) saveSettings(storage, Object.fromEntries(keep.map((key) => [key, settings[key]])));
+}
+
+/** Applies one changed setting to this visit (the feedback and tones at once). */
+function applySetting(key, value) {
+  settings[key] = value;
+  settings.close = Math.min(settings.close, settings.warn);
+  feedback.configure(settings);
+  player.haptics = settings.haptics === 'on';
 }
 
 /** Shows the state (and the button's label). */
@@ -114,6 +119,7 @@ function toggle() {
     stop(SAY.stopped);
     return;
   }
+  if (calibration.active()) calibration.stop();
   const motion = requestOrientationPermission();
   feedback.unlock(SAY.starting);
   setState('Starting…', true);
@@ -122,6 +128,7 @@ function toggle() {
 
 /** Starts the camera, or the sample when there is none or the link asks for it. */
 async function start(motion) {
+  for (const problem of storeProblems.splice(0)) feedback.say(problem);
   for (const error of settingErrors) feedback.say(`Setting ignored: ${error}.`);
   session = { source: null, stops: [], noPoseSince: null, toldNoPose: false };
   const current = session;
@@ -378,13 +385,35 @@ bindPanel({
   storage,
   settings,
   chosen: stored.output !== undefined || fromQuery.includes('output'),
-  ui: { firstRun: byId('first-run'), form: byId('settings-form'), note: byId('settings-note'), start: ui.start },
+  ui: { firstRun: byId('first-run'), form: byId('settings-form'), note: byId('settings-note'), start: ui.start, reset: byId('reset-all') },
   running: () => session !== null,
+  tell: (text) => feedback.say(text, 'asked'),
   onChange(key, value) {
-    settings[key] = value;
-    settings.close = Math.min(settings.close, settings.warn);
-    feedback.configure(settings);
+    applySetting(key, value);
     if (key === 'output') feedback.say(CHANNEL_SAY[value], 'asked');
+  },
+});
+const calibration = bindCalibration({
+  storage,
+  video: ui.video,
+  ui: {
+    form: byId('calib-form'),
+    begin: byId('calib-begin'),
+    check: byId('calib-check'),
+    checkDistance: byId('calib-check-distance'),
+    status: byId('calib-status'),
+    heightForm: byId('height-form'),
+    heightSave: byId('height-save'),
+    heightBody: byId('height-body-save'),
+    heightStatus: byId('height-status'),
+  },
+  say: (text) => feedback.say(text, 'asked'),
+  unlock: (text) => feedback.unlock(text),
+  beforeCamera: () => session && stop(SAY.stopped),
+  settings: () => settings,
+  onSaved(changes) {
+    // A value the link gave stays in force for this visit.
+    for (const [key, value] of Object.entries(changes)) if (!(value === null && fromQuery.includes(key))) applySetting(key, value);
   },
 });
 /** The other methods, each on its own tap: the AR anchor, the stereo pair. */
@@ -406,7 +435,7 @@ bindStereo({
 // and aloud at the first Start (speech needs a tap first).
 if (storeProblems.length) byId('settings-note').textContent = storeProblems.join(' ');
 const ready = storeProblems.length ? `Ready. ${storeProblems.join(' ')}` : 'Ready.';
-setState(settingErrors.length ? `Ready. Some settings were ignored: ${settingErrors.join('; ')}.` : 'Ready. Tap Start.', false);
+setState(settingErrors.length ? `${ready} Some settings were ignored: ${settingErrors.join('; ')}.` : `${ready} Tap Start.`, false);
 
 /** Offline after the first visit: the service worker precaches every file. */
 if ('serviceWorker' in navigator) {

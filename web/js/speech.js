@@ -52,6 +52,7 @@ export const PRIORITY = Object.freeze({
  * @property {ItemKind} kind
  * @property {boolean} [interrupt] the core's "closer than the last warning" flag
  * @property {boolean} [force] bypasses the repeat interval (user-asked repeats)
+ * @property {string} [lang] its language (BCP 47) when not the channel's
  */
 
 /** @typedef {{type: 'speak', item: SpeechItem} | {type: 'cancel'}} SpeechAction */
@@ -224,6 +225,8 @@ export class VoiceChannel {
     this.Utterance = Utterance;
     this.lang = lang;
     this.rate = rate;
+    /** The name of the voice to use (`getVoices()`); empty or not found: the browser's default. */
+    this.voiceName = '';
     this.onFailure = onFailure;
     this.now = now;
     this.queue = new SpeechQueue({ repeatMs });
@@ -285,8 +288,10 @@ export class VoiceChannel {
   /** Hands one item to the browser and listens for its end. */
   speak(item) {
     const utterance = new this.Utterance(item.text);
-    utterance.lang = this.lang;
+    utterance.lang = item.lang ?? this.lang;
     utterance.rate = this.rate;
+    const voice = this.voiceName ? this.synth.getVoices?.().find((v) => v.name === this.voiceName) : null;
+    if (voice) utterance.voice = voice;
     const done = () => {
       if (this.utterance === utterance) this.utterance = null;
       this.apply(this.queue.finished(item, this.now()));

@@ -22,6 +22,8 @@ export class TonePlayer {
   } = {}) {
     this.AudioContext = AudioContext;
     this.vibrate = vibrate;
+    /** Vibration with the tones (the `haptics` setting). */
+    this.haptics = true;
     this.onPlayed = onPlayed;
     this.context = null;
   }
@@ -43,7 +45,7 @@ export class TonePlayer {
    */
   play(sound) {
     this.onPlayed(sound);
-    if (sound.vibrate_ms.length && this.vibrate) {
+    if (sound.vibrate_ms.length && this.vibrate && this.haptics) {
       try {
         this.vibrate(sound.vibrate_ms);
       } catch {
