@@ -440,30 +440,39 @@ fn test() -> Outcome {
         "cargo test --workspace",
         cargo().args(["test", "--workspace"]),
     )?;
-    let step = "WASM boundary tests in headless Chromium (WASM_BINDGEN_USE_BROWSER=1)";
-    let output = run_capturing(
-        step,
-        cargo().env("WASM_BINDGEN_USE_BROWSER", "1").args([
-            "test",
-            "--target",
-            "wasm32-unknown-unknown",
-            "-p",
-            "sightline-web",
-        ]),
+    wasm_tests(
+        "WASM boundary tests in headless Chromium (WASM_BINDGEN_USE_BROWSER=1)",
+        "sightline-web",
+        true,
     )?;
-    let passed = passed_tests(&output);
-    if passed == 0 {
-        return Err(Failure {
-            step: step.into(),
-            reason: "ran 0 tests (is chromedriver on PATH? is the suite `run_in_browser`?)".into(),
-        });
-    }
-    eprintln!("{passed} WASM boundary tests passed in the browser");
+    // The SIMD128 paths of the vision kernels exist only on wasm32: test them there, in Node.
+    wasm_tests("WASM SIMD kernel tests in Node", "sightline-bench", false)?;
     build()?;
     run(
         "node --test --test-concurrency=1 tests/e2e/",
         tool("node").args(["--test", "--test-concurrency=1", "tests/e2e/"]),
     )
+}
+
+/// Runs the wasm32 tests of `package` (in headless Chromium when `in_browser`, else in Node)
+/// and fails when none ran: a runner that finds no browser or no tests must not look green.
+fn wasm_tests(step: &str, package: &str, in_browser: bool) -> Result<(), Failure> {
+    let mut command = cargo();
+    if in_browser {
+        command.env("WASM_BINDGEN_USE_BROWSER", "1");
+    }
+    command.args(["test", "--target", "wasm32-unknown-unknown", "-p", package]);
+    let output = run_capturing(step, &mut command)?;
+    let passed = passed_tests(&output);
+    if passed == 0 {
+        return Err(Failure {
+            step: step.into(),
+            reason: "ran 0 tests (is chromedriver on PATH? are the tests wasm_bindgen_test?)"
+                .into(),
+        });
+    }
+    eprintln!("{step}: {passed} passed");
+    Ok(())
 }
 
 #[cfg(test)]
