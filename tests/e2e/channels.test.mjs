@@ -133,7 +133,7 @@ test('settings: changes are checked, saved, and the channel applies at once', as
   assert.match(await page.textContent('#settings-note'), /^Saved/);
   await page.check('input[name="output"][value="reader"]');
   assert.ok(await waitFor(async () => (await live(page)).some((l) => l.text === 'Warnings will go to your screen reader.'), 2000));
-  const saved = await page.evaluate(() => JSON.parse(localStorage.getItem('sightline.settings.v1')));
+  const saved = await page.evaluate(() => JSON.parse(localStorage.getItem('sightline.settings')).values);
   assert.equal(saved.repeat, 10);
   assert.equal(saved.directions, 'clock');
   assert.equal(saved.output, 'reader');
