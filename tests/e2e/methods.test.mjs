@@ -9,6 +9,7 @@ import assert from 'node:assert/strict';
 import { writeFileSync, mkdirSync } from 'node:fs';
 import { join } from 'node:path';
 import { setUp, launch, spiedContext, openPage, spoken, reports, holdOrientation, waitFor, writeClip, boxAt, OUT } from './helpers.mjs';
+import AxeBuilder from '@axe-core/playwright';
 import { encodePng } from '../../web/sample/png.mjs';
 
 const env = setUp();
@@ -185,6 +186,8 @@ test('stereo pair: a red square shifted by 40 px at a 10 cm baseline is said to 
   const context = await spiedContext(env.browser, { serviceWorkers: 'block' });
   const { page, errors } = await openPage(context, `${env.server.url}?focal=2.5`);
   await page.click('#methods summary');
+  const { violations } = await new AxeBuilder({ page }).include('#methods').analyze();
+  assert.deepEqual(violations.map((v) => `${v.id}: ${v.nodes.map((n) => n.target).join(', ')}`), [], 'axe, the section open');
   const measure = async (l, r, baseline = '0.1') => {
     await page.setInputFiles('#stereo-left', l);
     await page.setInputFiles('#stereo-right', r);
@@ -208,4 +211,60 @@ test('stereo pair: a red square shifted by 40 px at a 10 cm baseline is said to 
   assert.match(await measure(left, right, '0'), /^Enter the distance between the two pictures/);
   assert.deepEqual(errors, []);
   await context.close();
+});
+
+/** Holds the emulated orientation at `state.alpha` (heading) and beta 90, nudged by 0.1° to keep events coming. */
+async function steadyOrientation(page, state) {
+  const cdp = await page.context().newCDPSession(page);
+  let nudge = 0;
+  const send = () =>
+    cdp.send('DeviceOrientation.setDeviceOrientationOverride', { alpha: state.alpha + nudge, beta: 90, gamma: 0 }).catch(() => {});
+  await send();
+  const timer = setInterval(() => {
+    nudge = nudge === 0 ? 0.1 : 0;
+    send();
+  }, 100);
+  return async () => {
+    clearInterval(timer);
+    await cdp.detach().catch(() => {});
+  };
+}
+
+test('two shots with one phone: guided by speech, a turn between the shots is caught', async () => {
+  const scene = { camera: { height_m: 1.4, pitch_deg: 0, hfov_deg: 65 }, box: boxAt(2.0, 0), wall_y_m: 10 };
+  const { path } = writeClip('two-shot', () => scene);
+  const browser = await launch({ clip: path });
+  try {
+    const context = await spiedContext(browser, { serviceWorkers: 'block' });
+    const { page, errors } = await openPage(context, `${env.server.url}?hfov=65`);
+    const heading = { alpha: 30 };
+    const release = await steadyOrientation(page, heading);
+    await page.click('#methods summary');
+    await page.fill('#stereo-baseline', '0.1');
+    const saidMatching = (pattern, ms = 8000) => waitFor(async () => (await spoken(page)).find((t) => pattern.test(t)), ms);
+    await page.click('#twoshot-second');
+    assert.ok(await saidMatching(/^Take the first picture first\.$/), 'the second shot needs a first one');
+    await page.click('#twoshot-first');
+    const guide = await saidMatching(/^First picture taken\./);
+    assert.equal(guide, 'First picture taken. Slide the phone 10 centimetres straight to the right, keep it facing the same way, then tap Take the second picture.');
+    // Turned by 8° while sliding: refused, and the first picture is kept for another try.
+    heading.alpha = 38;
+    await page.waitForTimeout(300);
+    await page.click('#twoshot-second');
+    assert.ok(await saidMatching(/^The phone turned\./), `said: ${JSON.stringify(await spoken(page))}`);
+    assert.equal(await page.getAttribute('#stereo-result', 'data-two-shot'), 'rotated_too_much');
+    // Turned back: steady, so the pair is measured (the fake camera did not move: no shift).
+    heading.alpha = 30;
+    await page.waitForTimeout(300);
+    await page.click('#twoshot-second');
+    const measured = await saidMatching(/^Second picture taken\./);
+    assert.ok(measured, `said: ${JSON.stringify(await spoken(page))}`);
+    console.log(`[two-shot] said: "${measured}"`);
+    assert.equal(await page.getAttribute('#stereo-result', 'data-two-shot'), 'steady');
+    await release();
+    assert.deepEqual(errors, []);
+    await context.close();
+  } finally {
+    await browser.close();
+  }
 });

@@ -24,6 +24,7 @@ import { bindCalibration } from './calibrate.js';
 import { focusReader } from './focus.js';
 import { bindXr } from './xr.js';
 import { bindStereo } from './stereo.js';
+import { bindTwoShot } from './stereo-two-shot.js';
 import { loadMethods } from './engine.js';
 
 /** Everything the page says, in one place: plain words, and what still works. */
@@ -435,6 +436,17 @@ bindStereo({
 // and aloud at the first Start (speech needs a tap first).
 if (storeProblems.length) byId('settings-note').textContent = storeProblems.join(' ');
 const ready = storeProblems.length ? `Ready. ${storeProblems.join(' ')}` : 'Ready.';
+bindTwoShot({
+  ...methodPage,
+  ui: {
+    first: byId('twoshot-first'),
+    second: byId('twoshot-second'),
+    baseline: byId('stereo-baseline'),
+    colour: byId('stereo-colour'),
+    result: byId('stereo-result'),
+  },
+  camera: () => engineConfig(settings, 1, 1).camera,
+});
 setState(settingErrors.length ? `${ready} Some settings were ignored: ${settingErrors.join('; ')}.` : `${ready} Tap Start.`, false);
 
 /** Offline after the first visit: the service worker precaches every file. */

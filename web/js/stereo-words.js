@@ -12,8 +12,11 @@ export function distanceWords(distance_m, sigma_m) {
   return `${amount(distance_m)}, give or take ${amount(Math.max(sigma_m, 0.01))}`;
 }
 
-/** A length in words: centimetres under a metre, else metres to one decimal. */
-function amount(metres) {
+/**
+ * A length in words: centimetres under a metre, else metres to one decimal.
+ * @param {number} metres
+ */
+export function amount(metres) {
   if (metres < 1) {
     const cm = Math.max(1, Math.round(metres * 100));
     return `${cm} ${cm === 1 ? 'centimetre' : 'centimetres'}`;

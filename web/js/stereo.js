@@ -34,6 +34,36 @@ export function stereoWords(result, colour) {
   return result.calibrated ? words : `${words} ${STEREO_SAY.defaultCamera}`;
 }
 
+/**
+ * Measures a pair and words the answer, or why there is none.
+ * @param {() => {distance_m: number, sigma_m: number, calibrated: boolean}} measure calls the binding
+ * @param {string} colour
+ * @returns {{text: string, level: 'asked'|'alert', result?: object}}
+ */
+export function stereoAnswer(measure, colour) {
+  try {
+    const result = measure();
+    return { text: stereoWords(result, colour), level: 'asked', result };
+  } catch (error) {
+    if (error?.name === 'NoMatch') return { text: STEREO_SAY.notFound(colour), level: 'asked' };
+    if (error?.name === 'BeyondRange') return { text: STEREO_SAY.swapped, level: 'asked' };
+    console.error(`Sightline stereo: ${error?.name}: ${error?.message}`);
+    return { text: `The distance could not be measured (${error?.name ?? 'Error'}).`, level: 'alert' };
+  }
+}
+
+/**
+ * The RGBA pixels of a bitmap (closed afterwards).
+ * @param {ImageBitmap} bitmap
+ */
+export function pixelsOf(bitmap) {
+  const { width, height } = bitmap;
+  const context = new OffscreenCanvas(width, height).getContext('2d', { willReadFrequently: true });
+  context.drawImage(bitmap, 0, 0);
+  bitmap.close();
+  return { width, height, rgba: context.getImageData(0, 0, width, height).data };
+}
+
 /** Decodes a picture file into RGBA at most `MAX_SIDE_PX` on its longer side. */
 async function decode(file) {
   const probe = await createImageBitmap(file);
@@ -41,12 +71,7 @@ async function decode(file) {
   const width = Math.max(1, Math.round(probe.width * scale));
   const height = Math.max(1, Math.round(probe.height * scale));
   probe.close();
-  const bitmap = await createImageBitmap(file, { resizeWidth: width, resizeHeight: height, resizeQuality: 'high' });
-  const canvas = new OffscreenCanvas(width, height);
-  const context = canvas.getContext('2d', { willReadFrequently: true });
-  context.drawImage(bitmap, 0, 0);
-  bitmap.close();
-  return { width, height, rgba: context.getImageData(0, 0, width, height).data };
+  return pixelsOf(await createImageBitmap(file, { resizeWidth: width, resizeHeight: height, resizeQuality: 'high' }));
 }
 
 /**
@@ -90,18 +115,16 @@ export function bindStereo({ ui, camera, say, unlock, methods }) {
     }
     const [l, r] = pair;
     if (l.width !== r.width || l.height !== r.height) return tell(STEREO_SAY.sizes);
-    try {
-      const { stereoColourBlob } = await methods();
-      const cam = await cameraFor(camera(), left, l.width, l.height);
-      const result = stereoColourBlob(l.rgba, r.rgba, l.width, l.height, baseline_m, cam, colour);
-      ui.result.dataset.distanceM = String(result.distance_m);
-      ui.result.dataset.sigmaM = String(result.sigma_m);
-      tell(stereoWords(result, colour));
-    } catch (error) {
-      if (error?.name === 'NoMatch') return tell(STEREO_SAY.notFound(colour));
-      if (error?.name === 'BeyondRange') return tell(STEREO_SAY.swapped);
-      console.error(`Sightline stereo: ${error?.name}: ${error?.message}`);
-      tell(`The distance could not be measured (${error?.name ?? 'Error'}).`, 'alert');
-    }
+    const { stereoColourBlob } = await methods();
+    const cam = await cameraFor(camera(), left, l.width, l.height).catch(() => undefined);
+    const answer = stereoAnswer(() => stereoColourBlob(l.rgba, r.rgba, l.width, l.height, baseline_m, cam, colour), colour);
+    showResult(ui.result, answer.result);
+    tell(answer.text, answer.level);
   });
+}
+
+/** Shows a result's figures on `element` (`data-distance-m`, `data-sigma-m`), or clears them. */
+export function showResult(element, result) {
+  element.dataset.distanceM = result ? String(result.distance_m) : '';
+  element.dataset.sigmaM = result ? String(result.sigma_m) : '';
 }
