@@ -11,6 +11,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
+import AxeBuilder from '@axe-core/playwright';
 import { encodeY4m } from '../../web/sample/y4m.mjs';
 import { setUp, launch, spiedContext, openPage, spoken, reports, waitFor, OUT } from './helpers.mjs';
 
@@ -167,10 +168,16 @@ test('known width: guidance says too small, cut off and tilted, and takes no sho
   }
 });
 
-test('camera height from body height: 1.75 m at the chest gives 1.26 m (0.72 × 1.75), stored and used', async () => {
+test('camera height from body height: 1.75 m at the chest gives 1.26 m (0.72 × 1.75), stored; the screen has no axe violations', async () => {
   const { path } = clipOf('calib-height', A4, 1.0);
   const { browser, page, errors } = await openWithCamera(path);
   try {
+    const { violations } = await new AxeBuilder({ page }).include('#calibration').analyze();
+    assert.deepEqual(violations.map((v) => `${v.id}: ${v.nodes.map((n) => n.target.join(' ')).join(', ')}`), [], 'axe on the calibration screen');
+    for (const id of ['calib-begin', 'calib-check', 'height-save', 'height-body-save']) {
+      const box = await page.locator(`#${id}`).boundingBox();
+      assert.ok(box.height >= 64, `${id} is a big button: ${box.height} px`);
+    }
     await page.fill('#height-body', '1.75');
     await page.selectOption('#height-hold', 'chest');
     await page.click('#height-body-save');
