@@ -4,7 +4,7 @@
  * baseline and facing the same way (two phones side by side, or one phone moved), picks the
  * object's colour, and hears its distance with the uncertainty. The core finds the object as an
  * HSV colour blob in both pictures and turns the disparity of its centroids into a depth, with
- * the focal length of the calibration (or the pictures' EXIF, or the phone default).
+ * the focal length of the pictures' EXIF (or the calibration's, or the phone default).
  */
 import { distanceWords } from './stereo-words.js';
 import { exifFocalPerLongSide } from './stereo-exif.js';
@@ -74,15 +74,18 @@ async function decode(file) {
   return pixelsOf(await createImageBitmap(file, { resizeWidth: width, resizeHeight: height, resizeQuality: 'high' }));
 }
 
+/** Relative SD of a focal length from EXIF: the 35 mm equivalent is rounded to whole millimetres. */
+const EXIF_FOCAL_REL_SIGMA = 0.03;
+
 /**
- * The camera to use: the calibration's, else a focal length from the left picture's EXIF
- * (`FocalLengthIn35mmFilm`), else undefined (the core's phone default).
+ * The camera to use: a focal length from the left picture's EXIF (`FocalLengthIn35mmFilm`),
+ * which describes that very photo, else the calibration's (made on the video stream, whose
+ * crop may differ from a photo's), else undefined (the core's phone default).
  */
 async function cameraFor(calibrated, file, width, height) {
-  if (calibrated) return calibrated;
   const focal = exifFocalPerLongSide(new Uint8Array(await file.arrayBuffer()), width, height);
-  if (focal === null) return undefined;
-  return { focal_per_long_side: focal, principal_point_rel: [0.5, 0.5], calibrated: true, focal_rel_sigma: 0.03 };
+  if (focal === null) return calibrated;
+  return { focal_per_long_side: focal, principal_point_rel: [0.5, 0.5], calibrated: true, focal_rel_sigma: EXIF_FOCAL_REL_SIGMA };
 }
 
 /**
@@ -116,7 +119,7 @@ export function bindStereo({ ui, camera, say, unlock, methods }) {
     const [l, r] = pair;
     if (l.width !== r.width || l.height !== r.height) return tell(STEREO_SAY.sizes);
     const { stereoColourBlob } = await methods();
-    const cam = await cameraFor(camera(), left, l.width, l.height).catch(() => undefined);
+    const cam = await cameraFor(camera(), left, l.width, l.height).catch(() => camera());
     const answer = stereoAnswer(() => stereoColourBlob(l.rgba, r.rgba, l.width, l.height, baseline_m, cam, colour), colour);
     showResult(ui.result, answer.result);
     tell(answer.text, answer.level);
