@@ -14,6 +14,7 @@ import { join } from 'node:path';
 import AxeBuilder from '@axe-core/playwright';
 import { encodeY4m } from '../../web/sample/y4m.mjs';
 import { setUp, launch, spiedContext, openPage, spoken, reports, waitFor, OUT } from './helpers.mjs';
+import { Steadiness, guidanceText, STEADY_FRAMES } from '../../web/js/calibrate.js';
 
 /** The fake camera's frame size (pixels) and the focal length the frames are drawn with. */
 const W = 640;
@@ -25,6 +26,21 @@ const A4 = { long_m: 0.297, short_m: 0.21 };
 const CARD = { long_m: 0.0856, short_m: 0.05398 };
 
 const env = setUp({ browser: false });
+
+test('steadiness: a shot after a run of found frames whose widths agree within 2 %; anything else restarts the run', () => {
+  const found = (width_px) => ({ outcome: 'found', width_px });
+  const run = (analyses) => {
+    const steadiness = new Steadiness();
+    return analyses.map((a) => steadiness.observe(a));
+  };
+  const steady = Array.from({ length: STEADY_FRAMES }, () => found(150));
+  assert.deepEqual(run(steady), [...Array(STEADY_FRAMES - 1).fill(false), true]);
+  assert.deepEqual(run([...steady, ...steady]).filter(Boolean).length, 2, 'the run starts again after a shot');
+  assert.ok(!run([found(150), found(150), { outcome: 'tilted' }, found(150)]).some(Boolean), 'broken by a tilted frame');
+  assert.ok(!run([found(150), found(155), found(150), found(155)]).some(Boolean), 'widths 3 % apart: not steady');
+  assert.equal(guidanceText({ outcome: 'cut_off_at_edge' }, 'card'), 'The card is cut off at the edge: centre it in the view.');
+  assert.match(guidanceText({ outcome: 'not_found' }, 'sheet'), /^No sheet found/);
+});
 
 /**
  * One RGBA frame: a rectangle `wPx × hPx` (long side horizontal) centred at `(cx, cy)`, drawn
