@@ -11,6 +11,8 @@ import {
   readStore, writeStore, saveSettings, resolveSettings, engineConfig, STORAGE_KEY, LEGACY_KEY, SCHEMA_VERSION, STORE_SAY, DEFAULTS,
 } from '../../web/js/settings.js';
 import { warningText } from '../../web/js/verbosity.js';
+import { Feedback } from '../../web/js/feedback.js';
+import { TonePlayer } from '../../web/js/tones.js';
 import { setUp, spiedContext, openPage, spoken, waitFor } from './helpers.mjs';
 
 /** A `Storage` over a plain object. */
@@ -93,6 +95,46 @@ test('verbosity: numbers as the core says them, bands from the urgency (EN, DE),
   assert.equal(warningText(warning('Hindernis, etwa 2,5 Meter, links', 'warning'), 'bands', 'de'), 'Hindernis, nah, links');
   assert.equal(warningText(warning('Hindernis, unter 1 Meter, auf 12 Uhr', 'close'), 'bands', 'de'), 'Hindernis, sehr nah, auf 12 Uhr');
   assert.equal(warningText(warning('Obstacle, about 2 metres, ahead', 'warning'), 'tones'), null);
+});
+
+test('feedback: the voice gets the rate, the chosen voice and the warning language; tones-only verbosity says no warning; haptics off', () => {
+  const utterances = [];
+  const voices = [{ name: 'Anna' }, { name: 'Daniel' }];
+  const synth = { speak: (u) => utterances.push(u), cancel() {}, getVoices: () => voices };
+  class Utterance extends EventTarget {
+    constructor(text) {
+      super();
+      this.text = text;
+    }
+  }
+  const sounds = [];
+  const feedback = new Feedback({
+    settings: { ...DEFAULTS, rate: 1.6, voice: 'Anna', language: 'de', verbosity: 'bands' },
+    regions: { polite: null, assertive: null },
+    player: { unlock() {}, play: (sound) => sounds.push(sound.kind) },
+    show() {},
+    speech: { synth, Utterance },
+    now: () => 0,
+  });
+  feedback.start({ warn_distance_m: 2.5, close_distance_m: 1 });
+  const report = { status: 'ok', obstacles: [{ distance_m: 2, bearing_deg: 0 }], warning: { phrase: 'Hindernis, etwa 2 Meter, geradeaus', urgency: 'warning', interrupt: false } };
+  feedback.report(report);
+  const [said] = utterances;
+  assert.deepEqual({ text: said.text, rate: said.rate, voice: said.voice?.name, lang: said.lang }, { text: 'Hindernis, nah, geradeaus', rate: 1.6, voice: 'Anna', lang: 'de-DE' });
+  said.dispatchEvent(new Event('end'));
+  feedback.configure({ ...DEFAULTS, verbosity: 'tones' });
+  assert.equal(feedback.tonesOn, true, 'tones-only verbosity plays the pulses');
+  feedback.report({ ...report, warning: { ...report.warning, phrase: 'Obstacle, about 1 and a half metres, ahead' } });
+  assert.equal(utterances.length, 1, 'no warning is said');
+  feedback.stop('Sightline stopped.');
+  assert.equal(utterances.at(-1).voice, undefined, 'back to the default voice');
+
+  const buzzes = [];
+  const player = new TonePlayer({ AudioContext: null, vibrate: (pattern) => buzzes.push(pattern) });
+  player.play({ kind: 'pulse', notes: [], pan: 0, vibrate_ms: [20] });
+  player.haptics = false;
+  player.play({ kind: 'pulse', notes: [], pan: 0, vibrate_ms: [20] });
+  assert.deepEqual(buzzes, [[20]], 'no vibration with haptics off');
 });
 
 const env = setUp();
