@@ -117,6 +117,7 @@ function fakeXr() {
     value: {
       isSessionSupported: async (mode) => mode === 'immersive-ar',
       requestSession: async (mode, options) => {
+        if (window.__xrRefuse) throw new DOMException('hit-test is not available', 'NotSupportedError');
         window.__xrOptions = { mode, ...options, domOverlay: options.domOverlay ? 'given' : undefined };
         return new FakeSession();
       },
@@ -160,6 +161,23 @@ test('AR distance with WebXR: offered, the anchor placed on a tap, its distance 
   await page.click('#ar-start');
   assert.ok(await waitFor(async () => (await spoken(page)).includes('AR distance ended.'), 5000));
   assert.deepEqual(errors, []);
+  await context.close();
+});
+
+test('AR distance where immersive-ar exists but hit-test is refused: said not supported, nothing left open', async () => {
+  const context = await spiedContext(env.browser, { serviceWorkers: 'block' });
+  await context.addInitScript(fakeXr);
+  await context.addInitScript(() => (window.__xrRefuse = true));
+  const { page, errors } = await openPage(context, env.server.url);
+  await page.waitForFunction(() => document.getElementById('ar-start').dataset.supported === 'true');
+  await page.click('#methods summary');
+  await page.click('#ar-start');
+  const said = await waitFor(async () => (await spoken(page)).includes('AR distance is not supported on this phone.'), 8000);
+  assert.ok(said, `said: ${JSON.stringify(await spoken(page))}`);
+  assert.equal(await page.textContent('#ar-start'), 'AR distance');
+  assert.equal(await page.isHidden('#ar-overlay'), true);
+  // The refusal is logged for a helper (console.error), and is the only page error.
+  assert.ok(errors.every((e) => /Sightline AR: NotSupportedError/.test(e)), errors.join(' | '));
   await context.close();
 });
 

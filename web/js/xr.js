@@ -78,10 +78,10 @@ const orientationOf = (t) => new Float64Array([t.orientation.x, t.orientation.y,
  */
 export async function bindXr({ button, note, status, overlay, say, unlock, methods, now = () => performance.now() }) {
   const xr = navigator.xr;
-  let supported = false;
+  const detection = arSupported(xr);
   let session = null;
-  button.addEventListener('click', () => {
-    if (!supported) {
+  button.addEventListener('click', async () => {
+    if (!(await detection)) {
       unlock(XR_SAY.unsupported);
       return;
     }
@@ -93,6 +93,7 @@ export async function bindXr({ button, note, status, overlay, say, unlock, metho
     start().catch((error) => {
       console.error(`Sightline AR: ${error?.name}: ${error?.message}`);
       session = null;
+      overlay.hidden = true;
       button.textContent = 'AR distance';
       say(error?.name === 'NotSupportedError' ? XR_SAY.unsupported : XR_SAY.failed, 'alert');
     });
@@ -100,7 +101,6 @@ export async function bindXr({ button, note, status, overlay, say, unlock, metho
 
   /** Starts the session, the hit test and the frame loop. */
   async function start() {
-    const { anchorDistance, anchorFromDepth } = await methods();
     const current = await xr.requestSession('immersive-ar', {
       requiredFeatures: ['hit-test'],
       optionalFeatures: ['depth-sensing', 'dom-overlay'],
@@ -110,6 +110,17 @@ export async function bindXr({ button, note, status, overlay, say, unlock, metho
     session = current;
     button.textContent = 'End AR distance';
     overlay.hidden = false;
+    try {
+      await track(current);
+    } catch (error) {
+      current.end().catch(() => {});
+      throw error;
+    }
+  }
+
+  /** Sets up the layer, the spaces and the hit test of `current`, then runs its frame loop. */
+  async function track(current) {
+    const { anchorDistance, anchorFromDepth } = await methods();
     const gl = document.createElement('canvas').getContext('webgl', { xrCompatible: true });
     const layer = new XRWebGLLayer(current, gl);
     current.updateRenderState({ baseLayer: layer });
@@ -165,7 +176,7 @@ export async function bindXr({ button, note, status, overlay, say, unlock, metho
     current.requestAnimationFrame(onFrame);
   }
 
-  supported = await arSupported(xr);
+  const supported = await detection;
   note.textContent = supported ? XR_SAY.offered : XR_SAY.unsupported;
   button.dataset.supported = String(supported);
   return supported;
