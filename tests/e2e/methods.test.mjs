@@ -226,6 +226,11 @@ test('stereo pair: a red square shifted by 40 px at a 10 cm baseline is said to 
   const distance = Number(await page.getAttribute('#stereo-result', 'data-distance-m'));
   assert.ok(Math.abs(distance - 2) < 0.02, `${distance}`);
   assert.match(await measure(right, left), /may be swapped/, 'swapped pictures are named, not measured');
+  // In the user's units: 2 m is 6.6 feet.
+  await page.goto(`${env.server.url}?focal=2.5&units=feet&output=voice`);
+  await page.waitForFunction(() => document.getElementById('state').textContent.startsWith('Ready'));
+  await page.click('#methods summary');
+  assert.equal(await measure(left, right), 'The red object is 6.6 feet, give or take 2 inches away.');
   assert.match(await measure(left, right, '0'), /^Enter the distance between the two pictures/);
   assert.deepEqual(errors, []);
   await context.close();

@@ -418,7 +418,12 @@ const calibration = bindCalibration({
   },
 });
 /** The other methods, each on its own tap: the AR anchor, the stereo pair. */
-const methodPage = { say: (text, level) => feedback.say(text, level), unlock: (text) => feedback.unlock(text), methods: loadMethods };
+const methodPage = {
+  say: (text, level) => feedback.say(text, level),
+  unlock: (text) => feedback.unlock(text),
+  methods: loadMethods,
+  wording: () => ({ units: settings.units, step_m: settings.step }),
+};
 bindXr({ ...methodPage, button: byId('ar-start'), note: byId('ar-note'), status: byId('ar-status'), overlay: byId('ar-overlay') });
 bindStereo({
   ...methodPage,

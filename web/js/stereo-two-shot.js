@@ -18,8 +18,8 @@ const SETTLE_MS = 600;
 
 /** What the mode says besides the core's check and the distance. */
 export const TWO_SHOT_SAY = Object.freeze({
-  first: (baseline_m) =>
-    `First picture taken. Slide the phone ${amount(baseline_m)} straight to the right, keep it facing the same way, then tap Take the second picture.`,
+  first: (baseline_m, wording) =>
+    `First picture taken. Slide the phone ${amount(baseline_m, wording)} straight to the right, keep it facing the same way, then tap Take the second picture.`,
   needFirst: 'Take the first picture first.',
   camera: 'The camera could not start, so no picture was taken.',
   baseline: 'Enter how far you will slide the phone, in metres, between 1 centimetre and 2 metres.',
@@ -39,8 +39,9 @@ export function freshSample(sample, nowMs) {
  * @param {(text: string, level?: string) => void} options.say
  * @param {(text: string) => void} options.unlock
  * @param {() => Promise<{stereoColourBlob: Function, twoShotCheck: Function}>} options.methods
+ * @param {() => {units: string, step_m: number}} [options.wording] the user's units and step (metres)
  */
-export function bindTwoShot({ ui, camera, say, unlock, methods }) {
+export function bindTwoShot({ ui, camera, say, unlock, methods, wording = () => ({}) }) {
   /** The open camera and the orientation listener, while the mode is in use. */
   let open = null;
   let latest = null;
@@ -100,7 +101,7 @@ export function bindTwoShot({ ui, camera, say, unlock, methods }) {
       return tell(TWO_SHOT_SAY.camera, 'alert');
     }
     showResult(ui.result, null);
-    tell(TWO_SHOT_SAY.first(baseline_m));
+    tell(TWO_SHOT_SAY.first(baseline_m, wording()));
   });
 
   ui.second.addEventListener('click', async () => {
@@ -127,6 +128,7 @@ export function bindTwoShot({ ui, camera, say, unlock, methods }) {
     const answer = stereoAnswer(
       () => stereoColourBlob(first.rgba, second.rgba, width, height, baseline_m, camera(), colour),
       colour,
+      wording(),
     );
     first = null;
     showResult(ui.result, answer.result);

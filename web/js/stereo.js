@@ -28,9 +28,10 @@ export const STEREO_SAY = Object.freeze({
  * The words for a stereo answer.
  * @param {{distance_m: number, sigma_m: number, calibrated: boolean}} result the binding's
  * @param {string} colour
+ * @param {{units?: string, step_m?: number}} [wording] the user's units and step (metres)
  */
-export function stereoWords(result, colour) {
-  const words = `The ${colour} object is ${distanceWords(result.distance_m, result.sigma_m)} away.`;
+export function stereoWords(result, colour, wording = {}) {
+  const words = `The ${colour} object is ${distanceWords(result.distance_m, result.sigma_m, wording)} away.`;
   return result.calibrated ? words : `${words} ${STEREO_SAY.defaultCamera}`;
 }
 
@@ -38,12 +39,13 @@ export function stereoWords(result, colour) {
  * Measures a pair and words the answer, or why there is none.
  * @param {() => {distance_m: number, sigma_m: number, calibrated: boolean}} measure calls the binding
  * @param {string} colour
+ * @param {{units?: string, step_m?: number}} [wording] the user's units and step (metres)
  * @returns {{text: string, level: 'asked'|'alert', result?: object}}
  */
-export function stereoAnswer(measure, colour) {
+export function stereoAnswer(measure, colour, wording = {}) {
   try {
     const result = measure();
-    return { text: stereoWords(result, colour), level: 'asked', result };
+    return { text: stereoWords(result, colour, wording), level: 'asked', result };
   } catch (error) {
     if (error?.name === 'NoMatch') return { text: STEREO_SAY.notFound(colour), level: 'asked' };
     if (error?.name === 'BeyondRange') return { text: STEREO_SAY.swapped, level: 'asked' };
@@ -97,8 +99,9 @@ async function cameraFor(calibrated, file, width, height) {
  * @param {(text: string, level?: string) => void} options.say the page's feedback
  * @param {(text: string) => void} options.unlock speaks inside the tap (unlocks speech)
  * @param {() => Promise<{stereoColourBlob: Function}>} options.methods
+ * @param {() => {units: string, step_m: number}} [options.wording] the user's units and step (metres)
  */
-export function bindStereo({ ui, camera, say, unlock, methods }) {
+export function bindStereo({ ui, camera, say, unlock, methods, wording = () => ({}) }) {
   const tell = (text, level = 'asked') => {
     ui.result.textContent = text;
     say(text, level);
@@ -120,7 +123,7 @@ export function bindStereo({ ui, camera, say, unlock, methods }) {
     if (l.width !== r.width || l.height !== r.height) return tell(STEREO_SAY.sizes);
     const { stereoColourBlob } = await methods();
     const cam = await cameraFor(camera(), left, l.width, l.height).catch(() => camera());
-    const answer = stereoAnswer(() => stereoColourBlob(l.rgba, r.rgba, l.width, l.height, baseline_m, cam, colour), colour);
+    const answer = stereoAnswer(() => stereoColourBlob(l.rgba, r.rgba, l.width, l.height, baseline_m, cam, colour), colour, wording());
     showResult(ui.result, answer.result);
     tell(answer.text, answer.level);
   });

@@ -73,10 +73,11 @@ const orientationOf = (t) => new Float64Array([t.orientation.x, t.orientation.y,
  * @param {(text: string, level?: string) => void} options.say the page's feedback
  * @param {(text: string) => void} options.unlock speaks inside the tap (unlocks speech)
  * @param {() => Promise<{anchorDistance: Function, anchorFromDepth: Function}>} options.methods
+ * @param {() => {units: string, step_m: number}} [options.wording] the user's units and step (metres)
  * @param {() => number} [options.now] the clock (ms)
  * @returns {Promise<boolean>} whether the mode is offered
  */
-export async function bindXr({ button, note, status, overlay, say, unlock, methods, now = () => performance.now() }) {
+export async function bindXr({ button, note, status, overlay, say, unlock, methods, wording = () => ({}), now = () => performance.now() }) {
   const xr = navigator.xr;
   const detection = arSupported(xr);
   let session = null;
@@ -163,7 +164,7 @@ export async function bindXr({ button, note, status, overlay, say, unlock, metho
       if (!anchor) return;
       try {
         const r = anchorDistance(positionOf(pose.transform), orientationOf(pose.transform), anchor.point, anchor.fromDepth);
-        const words = distanceWords(r.distance_m, r.sigma_m);
+        const words = distanceWords(r.distance_m, r.sigma_m, wording());
         status.textContent = `Anchor: ${words} (${r.horizontal_m.toFixed(2)} m along the floor, ${Math.round(r.bearing_deg)}° ${r.bearing_deg < 0 ? 'left' : 'right'}).`;
         if (pacer.due(now(), r.distance_m)) {
           say(`${anchor.fresh ? 'Anchor placed' : 'Anchor'}, ${words}.`, 'asked');

@@ -50,6 +50,14 @@ test('words: distances rounded, with their uncertainty', () => {
     'The red object is 2 metres, give or take 5 centimetres away.',
   );
   assert.match(stereoWords({ distance_m: 2, sigma_m: 0.2, calibrated: false }, 'blue'), /default camera setting/);
+  // In the user's units: feet (inches for a small SD), steps of their length.
+  assert.equal(distanceWords(2.4, 0.1, { units: 'feet' }), '7.9 feet, give or take 4 inches');
+  assert.equal(distanceWords(2.4, 0.5, { units: 'feet' }), '7.9 feet, give or take 1.6 feet');
+  assert.equal(distanceWords(2.38, 0.07, { units: 'steps', step_m: 0.7 }), '3.4 steps, give or take 0.1 steps');
+  assert.equal(
+    stereoWords({ distance_m: 0.3048, sigma_m: 0.0254, calibrated: true }, 'red', { units: 'feet' }),
+    'The red object is 1 foot, give or take 1 inch away.',
+  );
 });
 
 /** A JPEG's first bytes with an APP1 EXIF segment holding FocalLengthIn35mmFilm = `f35`. */
