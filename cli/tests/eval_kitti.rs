@@ -15,8 +15,8 @@ use run_cli::sightline;
 
 /// Median abs % error per band (0–10, 10–20, 20–30, 30–50 m) reached when the guard was set;
 /// the build fails when a figure gets worse by more than [`TOLERANCE_PCT`].
-const PINHOLE: [f64; 4] = [5.4, 4.8, 4.8, 5.8];
-const FUSED: [f64; 4] = [3.8, 4.1, 4.7, 6.4];
+const PINHOLE: [f64; 4] = [5.4, 4.8, 4.8, 6.2];
+const FUSED: [f64; 4] = [3.8, 4.1, 4.7, 6.0];
 const TOLERANCE_PCT: f64 = 0.3;
 
 fn medians(json: &serde_json::Value, method: &str) -> Vec<f64> {
@@ -68,6 +68,17 @@ fn truth_boxes_contract_and_regression_guard() {
         rows.iter().any(|r| r[3].is_empty()),
         "Misc objects have no size prior"
     );
+    // Every usable object of every band has a fused estimate: a figure over fewer objects than
+    // the band holds would hide the hard ones.
+    let fused = json["usable"]["nearest_face"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|m| m["method"] == "fused")
+        .unwrap();
+    for band in fused["bands"].as_array().unwrap() {
+        assert_eq!(band["n"], band["objects"], "{band}");
+    }
     for (method, reached) in [("pinhole", PINHOLE), ("fused", FUSED)] {
         let got = medians(&json, method);
         eprintln!("{method:<8} {got:.1?} (guard {reached:?} + {TOLERANCE_PCT})");
@@ -82,7 +93,7 @@ fn truth_boxes_contract_and_regression_guard() {
 
 /// Median abs % of the fused estimate on the detector's own boxes (issue 4: ≤ 1.5× the truth-box
 /// goal), reached when the guard was set; and the detector's recall.
-const FUSED_DETECTOR: [f64; 4] = [10.8, 5.4, 5.6, 6.0];
+const FUSED_DETECTOR: [f64; 4] = [10.8, 5.4, 5.6, 6.9];
 const RECALL: f64 = 0.958;
 
 #[test]

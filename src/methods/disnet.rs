@@ -347,7 +347,7 @@ mod tests {
             Err(NotApplicable::InvalidInput)
         );
         assert_eq!(
-            net.estimate(&[30.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
+            net.estimate(&[40.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
             Err(NotApplicable::BeyondRange)
         );
         assert_eq!(

@@ -84,9 +84,11 @@ pub enum NotApplicable {
 /// A method's answer: an estimate, or the reason there is none.
 pub type MethodResult = Result<Estimate, NotApplicable>;
 
-/// Farthest distance any method reports (metres); beyond it a walker needs no warning and every
-/// method's error dominates.
-pub const MAX_RANGE_M: f64 = 50.0;
+/// Farthest distance any method reports (metres); beyond it every method's error dominates.
+/// It lies well beyond the 50 m a walker could need, so that an object at 45 m estimated at
+/// 55 m still counts as an estimate with its error (and still informs the fusion), not as
+/// missing.
+pub const MAX_RANGE_M: f64 = 75.0;
 
 /// Checks that `value` is finite and strictly positive.
 pub(crate) fn positive(value: f64) -> Result<f64, NotApplicable> {
