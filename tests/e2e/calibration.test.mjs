@@ -158,21 +158,29 @@ test('known width: a check at 1.5 m says "Checked: … measured, 1.50 metres exp
   }
 });
 
-test('known width: guidance says too small, cut off and tilted, and takes no shot', async () => {
+test('known width: guidance says too small, cut off and tilted, and takes no shot (calibrating stops a walk first)', async () => {
   const cases = [
     { name: 'calib-card-small', object: CARD, distance_m: 1.0, kind: 'id1_card', pattern: /^The card is too small in the view: move it closer/ },
     { name: 'calib-a4-cut', object: A4, distance_m: 0.5, dx: -260, kind: 'a4', pattern: /^The sheet is cut off at the edge: centre it/ },
     { name: 'calib-a4-square', object: A4, distance_m: 1.0, aspect: A4.long_m / A4.short_m, kind: 'a4', pattern: /^The sheet is tilted: hold it flat/ },
   ];
-  for (const { name, object, distance_m, dx, aspect, kind, pattern } of cases) {
+  for (const [n, { name, object, distance_m, dx, aspect, kind, pattern }] of cases.entries()) {
     const { path } = clipOf(name, object, distance_m, { dx, aspect });
     const { browser, page, errors } = await openWithCamera(path);
     try {
+      if (n === 0) {
+        await page.click('#start');
+        assert.ok(await waitFor(async () => (await reports(page)).length > 0, 10000), 'walking');
+      }
       await page.selectOption('#calib-object', kind);
       await page.fill('#calib-distance', String(distance_m));
       await page.click('#calib-begin');
       const text = await heard(page, pattern, 15000, errors);
       console.log(`[${name}] said: "${text}"`);
+      if (n === 0) {
+        assert.equal(await page.textContent('#start'), 'Start', 'the walk was stopped for the calibration');
+        assert.ok((await spoken(page)).includes('Sightline stopped.'));
+      }
       await page.waitForTimeout(1500);
       const said = await spoken(page);
       assert.ok(!said.some((t) => /^Shot \d|^Calibrated/.test(t)), `no shot: ${JSON.stringify(said)}`);

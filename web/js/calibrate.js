@@ -6,7 +6,7 @@
  * at a measured distance and taps Begin. The camera opens; a few frames a second are analysed
  * on the main thread by the core (`Calibrator.analyse`: largest 4-cornered region, then
  * found / too small / cut off / tilted / not found), and the outcome is said when it changes
- * (and again every few seconds while it does not). Whenever the object has been found in
+ * (and a problem again every few seconds while it lasts). Whenever the object has been found in
  * `STEADY_FRAMES` frames in a row with widths agreeing within `STEADY_REL`, a shot is taken
  * (about one a second: the count is shown, not said, so that the guidance is heard);
  * after `SHOTS` shots the core combines them (outliers rejected) and the focal length is stored
@@ -171,7 +171,6 @@ export function bindCalibration({ storage, video, ui, say, unlock, beforeCamera,
    * @param {'calibrate'|'check'} mode
    */
   const capture = async (mode, object, onSteady) => {
-    beforeCamera();
     const current = { mode, timer: null, camera: null, calibrator: null };
     run = current;
     try {
@@ -198,7 +197,8 @@ export function bindCalibration({ storage, video, ui, say, unlock, beforeCamera,
           const now = performance.now();
           if (steadiness.observe(analysis) && onSteady(current.calibrator)) return;
           if (run !== current) return;
-          if (text !== said.text || now - said.at > REPEAT_GUIDANCE_MS) {
+          const repeat = analysis.outcome !== 'found' && now - said.at > REPEAT_GUIDANCE_MS;
+          if (text !== said.text || repeat) {
             said = { text, at: now };
             tell(text);
           }
@@ -230,6 +230,7 @@ export function bindCalibration({ storage, video, ui, say, unlock, beforeCamera,
     const distance_m = numberOf(ui.form.elements.distance_m);
     if (!object) return unlock(CALIBRATION_SAY.badCustom);
     if (!(distance_m >= 0.05 && distance_m <= 50)) return unlock(CALIBRATION_SAY.badDistance);
+    beforeCamera();
     unlock(CALIBRATION_SAY.begin);
     ui.status.textContent = CALIBRATION_SAY.begin;
     ui.begin.textContent = 'Stop calibration';
@@ -272,6 +273,7 @@ export function bindCalibration({ storage, video, ui, say, unlock, beforeCamera,
     if (!calibration) return unlock(CALIBRATION_SAY.noCalibration);
     if (!object) return unlock(CALIBRATION_SAY.badCustom);
     if (!(distance_m >= 0.05 && distance_m <= 50)) return unlock(CALIBRATION_SAY.badCheckDistance);
+    beforeCamera();
     unlock(CALIBRATION_SAY.checking);
     ui.status.textContent = CALIBRATION_SAY.checking;
     capture('check', object, (calibrator) => {
