@@ -76,7 +76,7 @@ struct AnchorReading {
 /// # Errors
 /// A JS `Error` named `InvalidInput` for arrays of the wrong length, non-finite values or a zero
 /// quaternion (and for an anchor straight above or below the camera), `BeyondRange` beyond the
-/// methods' 50 m.
+/// methods' range ([`sightline::methods::MAX_RANGE_M`]).
 #[wasm_bindgen]
 pub fn anchor_distance(
     camera_position_m: &[f64],

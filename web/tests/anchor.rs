@@ -5,6 +5,7 @@
 #![cfg(target_arch = "wasm32")]
 
 use js_sys::Reflect;
+use sightline::methods::MAX_RANGE_M;
 use sightline_web::anchor::{anchor_distance, anchor_from_depth};
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::{wasm_bindgen_test, wasm_bindgen_test_configure};
@@ -84,6 +85,8 @@ type Case<'a> = (&'a [f64], &'a [f64], &'a [f64], &'a str);
 
 #[wasm_bindgen_test]
 fn bad_shapes_and_values_are_named_errors_not_panics() {
+    // Straight ahead, a metre beyond the farthest distance any method reports.
+    const BEYOND: [f64; 3] = [0.0, 1.4, -(MAX_RANGE_M + 1.0)];
     let cases: [Case; 7] = [
         (&[0.0, 1.4], &IDENTITY, &[0.0, 0.0, -1.0], "InvalidInput"),
         (
@@ -106,7 +109,7 @@ fn bad_shapes_and_values_are_named_errors_not_panics() {
             &[0.0, f64::INFINITY, -1.0],
             "InvalidInput",
         ),
-        (&CAMERA_M, &IDENTITY, &[0.0, 1.4, -80.0], "BeyondRange"),
+        (&CAMERA_M, &IDENTITY, &BEYOND, "BeyondRange"),
     ];
     for (position, orientation, anchor, name) in cases {
         let err = anchor_distance(position, orientation, anchor, false).expect_err("refused");
