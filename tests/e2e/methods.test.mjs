@@ -97,9 +97,21 @@ function fakeXr() {
       return { cancel() {} };
     }
     requestAnimationFrame(callback) {
+      // `__xrSurface: false` finds no plane; `__xrDepth` (metres) is the depth-sensing reading.
+      const surface = window.__xrSurface !== false;
+      const depth = window.__xrDepth;
+      // A 90° square view, near 0.1 m, far 100 m (column-major, as XRView.projectionMatrix).
+      const projectionMatrix = new Float32Array([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, -100.1 / 99.9, -1, 0, 0, -20 / 99.9, 0]);
       const frame = {
-        getViewerPose: () => ({ transform: rigid(window.__xrCamera), views: [] }),
-        getHitTestResults: () => [{ getPose: () => ({ transform: rigid({ x: 1, y: 0, z: -3 }) }) }],
+        getViewerPose: () => ({
+          transform: rigid(window.__xrCamera),
+          views: [{ transform: rigid(window.__xrCamera), projectionMatrix }],
+        }),
+        getHitTestResults: () => (surface ? [{ getPose: () => ({ transform: rigid({ x: 1, y: 0, z: -3 }) }) }] : []),
+        getDepthInformation: () => {
+          if (depth === undefined) throw new DOMException('depth-sensing not granted', 'NotSupportedError');
+          return { getDepthInMeters: () => depth };
+        },
       };
       return setTimeout(() => {
         if (this.ended) return;
@@ -157,7 +169,7 @@ test('AR distance with WebXR: offered, the anchor placed on a tap, its distance 
   assert.ok(again, `said: ${JSON.stringify(await spoken(page))}`);
   const distances = (await spoken(page)).filter((text) => text.startsWith('Anchor'));
   assert.equal(distances.length, 2, `calm: ${JSON.stringify(distances)}`);
-  assert.match(await page.textContent('#ar-status'), /2\.3 metres.*along the floor/);
+  assert.match(await page.textContent('#ar-status'), /2\.3 metres.*along the floor, 34° right/);
   await page.click('#ar-start');
   assert.ok(await waitFor(async () => (await spoken(page)).includes('AR distance ended.'), 5000));
   assert.deepEqual(errors, []);
@@ -178,6 +190,30 @@ test('AR distance where immersive-ar exists but hit-test is refused: said not su
   assert.equal(await page.isHidden('#ar-overlay'), true);
   // The refusal is logged for a helper (console.error), and is the only page error.
   assert.ok(errors.every((e) => /Sightline AR: NotSupportedError/.test(e)), errors.join(' | '));
+  await context.close();
+});
+
+test('AR distance without a detected surface: said so on a tap, then anchored by depth sensing', async () => {
+  const context = await spiedContext(env.browser, { serviceWorkers: 'block' });
+  await context.addInitScript(fakeXr);
+  await context.addInitScript(() => (window.__xrSurface = false));
+  const { page, errors } = await openPage(context, env.server.url);
+  await page.waitForFunction(() => document.getElementById('ar-start').dataset.supported === 'true');
+  await page.click('#methods summary');
+  await page.click('#ar-start');
+  await page.waitForFunction(() => window.__xrFrames > 2);
+  await page.evaluate(() => window.__xrSession.dispatchEvent(new Event('select')));
+  const none = 'No surface found there yet. Move the phone slowly from side to side, then tap again.';
+  assert.ok(await waitFor(async () => (await spoken(page)).includes(none), 10000), `said: ${JSON.stringify(await spoken(page))}`);
+  // Depth sensing reports 2 m at the image centre: the anchor is 2 m straight ahead, with
+  // depth's error (2 cm and 1 cm·(d/1 m)²: 4 cm at 2 m).
+  await page.evaluate(() => (window.__xrDepth = 2));
+  await page.waitForTimeout(100);
+  await page.evaluate(() => window.__xrSession.dispatchEvent(new Event('select')));
+  const placed = 'Anchor placed, 2 metres, give or take 4 centimetres.';
+  assert.ok(await waitFor(async () => (await spoken(page)).includes(placed), 10000), `said: ${JSON.stringify(await spoken(page))}`);
+  assert.match(await page.textContent('#ar-status'), /2\.00 m along the floor, straight ahead/);
+  assert.deepEqual(errors, []);
   await context.close();
 });
 

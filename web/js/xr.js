@@ -59,6 +59,10 @@ export class SpeakPacer {
   }
 }
 
+/** "18° right", "5° left", "straight ahead" (within half a degree). */
+export const bearingText = (bearing_deg) =>
+  Math.abs(bearing_deg) < 0.5 ? 'straight ahead' : `${Math.round(Math.abs(bearing_deg))}° ${bearing_deg < 0 ? 'left' : 'right'}`;
+
 /** An `XRRigidTransform`'s position and orientation as plain arrays. */
 const positionOf = (t) => new Float64Array([t.position.x, t.position.y, t.position.z]);
 const orientationOf = (t) => new Float64Array([t.orientation.x, t.orientation.y, t.orientation.z, t.orientation.w]);
@@ -165,7 +169,7 @@ export async function bindXr({ button, note, status, overlay, say, unlock, metho
       try {
         const r = anchorDistance(positionOf(pose.transform), orientationOf(pose.transform), anchor.point, anchor.fromDepth);
         const words = distanceWords(r.distance_m, r.sigma_m, wording());
-        status.textContent = `Anchor: ${words} (${r.horizontal_m.toFixed(2)} m along the floor, ${Math.round(r.bearing_deg)}° ${r.bearing_deg < 0 ? 'left' : 'right'}).`;
+        status.textContent = `Anchor: ${words} (${r.horizontal_m.toFixed(2)} m along the floor, ${bearingText(r.bearing_deg)}).`;
         if (pacer.due(now(), r.distance_m)) {
           say(`${anchor.fresh ? 'Anchor placed' : 'Anchor'}, ${words}.`, 'asked');
           anchor.fresh = false;

@@ -2,7 +2,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { focusReader } from '../js/focus.js';
-import { arSupported, SpeakPacer, SPEAK_EVERY_MS, SPEAK_UNCHANGED_MS } from '../js/xr.js';
+import { arSupported, bearingText, SpeakPacer, SPEAK_EVERY_MS, SPEAK_UNCHANGED_MS } from '../js/xr.js';
 import { distanceWords } from '../js/stereo-words.js';
 import { stereoWords } from '../js/stereo.js';
 import { exifFocalPerLongSide, focal35mm } from '../js/stereo-exif.js';
@@ -30,6 +30,12 @@ test('AR: detected only where immersive-ar is supported', async () => {
   assert.equal(await arSupported({ isSessionSupported: async (mode) => mode === 'immersive-ar' }), true);
   assert.equal(await arSupported({ isSessionSupported: async () => false }), false);
   assert.equal(await arSupported({ isSessionSupported: async () => { throw new Error('SecurityError'); } }), false);
+});
+
+test('AR: the bearing on screen', () => {
+  assert.equal(bearingText(18.4), '18° right');
+  assert.equal(bearingText(-5.2), '5° left');
+  assert.equal(bearingText(0.3), 'straight ahead');
 });
 
 test('AR: the distance is said at a calm rate, sooner only when it changed', () => {
