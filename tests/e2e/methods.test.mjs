@@ -197,11 +197,16 @@ test('AR distance without a detected surface: said so on a tap, then anchored by
   const context = await spiedContext(env.browser, { serviceWorkers: 'block' });
   await context.addInitScript(fakeXr);
   await context.addInitScript(() => (window.__xrSurface = false));
-  const { page, errors } = await openPage(context, env.server.url);
+  const { page, errors } = await openPage(context, `${env.server.url}?source=sample`);
   await page.waitForFunction(() => document.getElementById('ar-start').dataset.supported === 'true');
+  // The obstacle warnings are running: AR distance takes the camera, so it stops them, and says so.
+  await page.click('#start');
+  await page.waitForFunction(() => document.body.dataset.state === 'running');
   await page.click('#methods summary');
   await page.click('#ar-start');
   await page.waitForFunction(() => window.__xrFrames > 2);
+  assert.equal(await page.evaluate(() => document.body.dataset.state), 'idle');
+  assert.ok((await spoken(page)).includes('Obstacle warnings stopped while AR distance runs. AR distance started. Aim at the floor where the object stands, then tap the screen.'));
   await page.evaluate(() => window.__xrSession.dispatchEvent(new Event('select')));
   const none = 'No surface found there yet. Move the phone slowly from side to side, then tap again.';
   assert.ok(await waitFor(async () => (await spoken(page)).includes(none), 10000), `said: ${JSON.stringify(await spoken(page))}`);
@@ -213,6 +218,11 @@ test('AR distance without a detected surface: said so on a tap, then anchored by
   const placed = 'Anchor placed, 2 metres, give or take 4 centimetres.';
   assert.ok(await waitFor(async () => (await spoken(page)).includes(placed), 10000), `said: ${JSON.stringify(await spoken(page))}`);
   assert.match(await page.textContent('#ar-status'), /2\.00 m along the floor, straight ahead/);
+  // Start again: the AR session ends (its "ended" cut off by "Starting"), the warnings run.
+  await page.click('#start');
+  await page.waitForFunction(() => window.__xrSession.ended);
+  assert.equal(await page.textContent('#ar-start'), 'AR distance');
+  await page.waitForFunction(() => document.body.dataset.state === 'running');
   assert.deepEqual(errors, []);
   await context.close();
 });

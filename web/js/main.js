@@ -121,6 +121,7 @@ function toggle() {
     return;
   }
   if (calibration.active()) calibration.stop();
+  if (xr.active()) xr.stop();
   const motion = requestOrientationPermission();
   feedback.unlock(SAY.starting);
   setState('Starting…', true);
@@ -424,7 +425,18 @@ const methodPage = {
   methods: loadMethods,
   wording: () => ({ units: settings.units, step_m: settings.step }),
 };
-bindXr({ ...methodPage, button: byId('ar-start'), note: byId('ar-note'), status: byId('ar-status'), overlay: byId('ar-overlay') });
+const xr = bindXr({
+  ...methodPage,
+  button: byId('ar-start'),
+  note: byId('ar-note'),
+  status: byId('ar-status'),
+  overlay: byId('ar-overlay'),
+  pauseWalking: () => {
+    if (!session) return false;
+    stop(SAY.stopped);
+    return true;
+  },
+});
 bindStereo({
   ...methodPage,
   ui: {

@@ -15,6 +15,7 @@ export const XR_SAY = Object.freeze({
   started: 'AR distance started. Aim at the floor where the object stands, then tap the screen.',
   noSurface: 'No surface found there yet. Move the phone slowly from side to side, then tap again.',
   ended: 'AR distance ended.',
+  paused: 'Obstacle warnings stopped while AR distance runs.',
   failed: 'AR distance could not start.',
 });
 
@@ -78,10 +79,16 @@ const orientationOf = (t) => new Float64Array([t.orientation.x, t.orientation.y,
  * @param {(text: string) => void} options.unlock speaks inside the tap (unlocks speech)
  * @param {() => Promise<{anchorDistance: Function, anchorFromDepth: Function}>} options.methods
  * @param {() => {units: string, step_m: number}} [options.wording] the user's units and step (metres)
+ * @param {() => boolean} [options.pauseWalking] stops the obstacle warnings (the camera is the
+ *   AR session's now); true when they were running
  * @param {() => number} [options.now] the clock (ms)
- * @returns {Promise<boolean>} whether the mode is offered
+ * @returns {{offered: Promise<boolean>, active: () => boolean, stop: () => void}} whether the
+ *   mode is offered (once detected), whether a session runs, and ends it
  */
-export async function bindXr({ button, note, status, overlay, say, unlock, methods, wording = () => ({}), now = () => performance.now() }) {
+export function bindXr({
+  button, note, status, overlay, say, unlock, methods,
+  wording = () => ({}), pauseWalking = () => false, now = () => performance.now(),
+}) {
   const xr = navigator.xr;
   const detection = arSupported(xr);
   let session = null;
@@ -94,7 +101,7 @@ export async function bindXr({ button, note, status, overlay, say, unlock, metho
       session.end();
       return;
     }
-    unlock(XR_SAY.started);
+    unlock(pauseWalking() ? `${XR_SAY.paused} ${XR_SAY.started}` : XR_SAY.started);
     start().catch((error) => {
       console.error(`Sightline AR: ${error?.name}: ${error?.message}`);
       session = null;
@@ -181,10 +188,16 @@ export async function bindXr({ button, note, status, overlay, say, unlock, metho
     current.requestAnimationFrame(onFrame);
   }
 
-  const supported = await detection;
-  note.textContent = supported ? XR_SAY.offered : XR_SAY.unsupported;
-  button.dataset.supported = String(supported);
-  return supported;
+  const offered = detection.then((supported) => {
+    note.textContent = supported ? XR_SAY.offered : XR_SAY.unsupported;
+    button.dataset.supported = String(supported);
+    return supported;
+  });
+  return {
+    offered,
+    active: () => session !== null,
+    stop: () => session?.end().catch(() => {}),
+  };
 }
 
 /**
