@@ -7,6 +7,11 @@
 //! 2. Label connected regions (4-connected) large enough to measure.
 //! 3. Each region's convex hull, and the largest-area quadrilateral on its vertices.
 //! 4. Keep regions the quadrilateral fills (a rectangle seen in perspective), return the largest.
+//! 5. Refine its sides to a fraction of a pixel: along each side's middle, the grey profile across
+//!    it is read and the point where it crosses half-way between its inner and outer levels is
+//!    found; a line fitted through those points per side, the corners are the lines' crossings.
+//!    The hull alone is about a pixel short per side (the blur rounds the corners, and the
+//!    threshold quantises), −1.4 % on a 150 px sheet.
 //!
 //! Allocates: it runs while the user holds the object up during calibration, a few frames a
 //! second, not on the walking path.
@@ -71,7 +76,133 @@ pub fn quad_from_plane(grey: &Plane) -> Option<Quad> {
             }
         }
     }
-    best.map(|(_, quad)| quad)
+    best.map(|(_, quad)| refine_sides(&quad, &blurred).unwrap_or(quad))
+}
+
+/// How far the grey profile across a side is read on either side of it (pixels).
+const PROFILE_HALF_PX: f64 = 3.0;
+/// Steps of the profile over `2 × PROFILE_HALF_PX`.
+const PROFILE_STEPS: usize = 24;
+/// Points read along each side, spread over its middle 60 % (the blur rounds the corners).
+const SIDE_SAMPLES: usize = 16;
+/// Smallest difference of the profile's inner and outer levels for an edge (grey levels).
+const MIN_EDGE_CONTRAST: f64 = 20.0;
+/// Largest move of a corner by the refinement (pixels): beyond it, it is not trusted.
+const MAX_CORNER_MOVE_PX: f64 = 3.0;
+
+/// The grey level at `(x, y)` by bilinear interpolation, in the corner coordinates of the quad
+/// (pixel `i` spans `[i, i + 1]`); `None` outside the pixel centres' grid.
+fn sample(plane: &Plane, x: f64, y: f64) -> Option<f64> {
+    let (u, v) = (x - 0.5, y - 0.5);
+    if !(u >= 0.0 && v >= 0.0) {
+        return None;
+    }
+    let (x0, y0) = (u.floor() as usize, v.floor() as usize);
+    if x0 + 1 >= plane.width() || y0 + 1 >= plane.height() {
+        return None;
+    }
+    let (fx, fy) = (u - x0 as f64, v - y0 as f64);
+    let g = |x: usize, y: usize| f64::from(plane.get(x, y));
+    let top = g(x0, y0) * (1.0 - fx) + g(x0 + 1, y0) * fx;
+    let bottom = g(x0, y0 + 1) * (1.0 - fx) + g(x0 + 1, y0 + 1) * fx;
+    Some(top * (1.0 - fy) + bottom * fy)
+}
+
+/// Where the profile from `p` along the outward unit normal `n` first crosses half-way between
+/// its inner and outer ends (pixels along `n`, 0 at `p`), if it is an edge.
+fn crossing(plane: &Plane, p: [f64; 2], n: [f64; 2]) -> Option<f64> {
+    let step = 2.0 * PROFILE_HALF_PX / PROFILE_STEPS as f64;
+    let at = |k: usize| -PROFILE_HALF_PX + k as f64 * step;
+    let mut values = [0.0; PROFILE_STEPS + 1];
+    for (k, value) in values.iter_mut().enumerate() {
+        *value = sample(plane, p[0] + n[0] * at(k), p[1] + n[1] * at(k))?;
+    }
+    let (inner, outer) = (values[0], values[PROFILE_STEPS]);
+    if (inner - outer).abs() < MIN_EDGE_CONTRAST {
+        return None;
+    }
+    let mid = 0.5 * (inner + outer);
+    values.windows(2).enumerate().find_map(|(k, pair)| {
+        let (a, b) = (pair[0] - mid, pair[1] - mid);
+        (a == 0.0 || a.signum() != b.signum()).then(|| at(k) + step * a / (a - b))
+    })
+}
+
+/// The least-squares line through `points`: a point on it and its unit direction.
+fn fit_line(points: &[[f64; 2]]) -> ([f64; 2], [f64; 2]) {
+    let n = points.len() as f64;
+    let m = [
+        points.iter().map(|p| p[0]).sum::<f64>() / n,
+        points.iter().map(|p| p[1]).sum::<f64>() / n,
+    ];
+    let (mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0);
+    for p in points {
+        let (dx, dy) = (p[0] - m[0], p[1] - m[1]);
+        sxx += dx * dx;
+        sxy += dx * dy;
+        syy += dy * dy;
+    }
+    let angle = 0.5 * (2.0 * sxy).atan2(sxx - syy);
+    (m, [angle.cos(), angle.sin()])
+}
+
+/// Where two lines (point, unit direction) cross, unless they are nearly parallel.
+fn intersect(a: ([f64; 2], [f64; 2]), b: ([f64; 2], [f64; 2])) -> Option<[f64; 2]> {
+    let ((p, d), (q, e)) = (a, b);
+    let denom = d[0] * e[1] - d[1] * e[0];
+    if denom.abs() < 1e-6 {
+        return None;
+    }
+    let t = ((q[0] - p[0]) * e[1] - (q[1] - p[1]) * e[0]) / denom;
+    Some([p[0] + t * d[0], p[1] + t * d[1]])
+}
+
+/// Step 5: `quad` (corners in order) with its sides moved to the grey edges of `blurred`, or
+/// `None` when a side has too few edge points or a corner would move too far.
+fn refine_sides(quad: &Quad, blurred: &Plane) -> Option<Quad> {
+    let c = [
+        quad.iter().map(|p| p[0]).sum::<f64>() / 4.0,
+        quad.iter().map(|p| p[1]).sum::<f64>() / 4.0,
+    ];
+    let mut lines = [([0.0; 2], [0.0; 2]); 4];
+    for (i, line) in lines.iter_mut().enumerate() {
+        let (a, b) = (quad[i], quad[(i + 1) % 4]);
+        let len = (b[0] - a[0]).hypot(b[1] - a[1]);
+        if len < 8.0 {
+            return None;
+        }
+        let d = [(b[0] - a[0]) / len, (b[1] - a[1]) / len];
+        let mid = [0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1])];
+        let outward = (mid[0] - c[0]) * -d[1] + (mid[1] - c[1]) * d[0] >= 0.0;
+        let n = if outward {
+            [-d[1], d[0]]
+        } else {
+            [d[1], -d[0]]
+        };
+        let mut points = [[0.0; 2]; SIDE_SAMPLES];
+        let mut count = 0;
+        for k in 0..SIDE_SAMPLES {
+            let t = 0.2 + 0.6 * (k as f64 + 0.5) / SIDE_SAMPLES as f64;
+            let p = [a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t];
+            if let Some(s) = crossing(blurred, p, n) {
+                points[count] = [p[0] + n[0] * s, p[1] + n[1] * s];
+                count += 1;
+            }
+        }
+        if count < SIDE_SAMPLES / 2 {
+            return None;
+        }
+        *line = fit_line(&points[..count]);
+    }
+    let mut refined = *quad;
+    for (i, corner) in refined.iter_mut().enumerate() {
+        let p = intersect(lines[(i + 3) % 4], lines[i])?;
+        if (p[0] - quad[i][0]).hypot(p[1] - quad[i][1]) > MAX_CORNER_MOVE_PX {
+            return None;
+        }
+        *corner = p;
+    }
+    Some(refined)
 }
 
 /// Otsu's threshold: the level maximising the between-class variance of the histogram.
@@ -267,6 +398,23 @@ mod tests {
                 width_px: sides.long_px
             }
         );
+    }
+
+    #[test]
+    fn a_sheet_facing_the_camera_is_measured_to_a_fraction_of_a_pixel() {
+        // A4's sides at 1 m, 2/3 m and 2 m with f = 512 px, edges drawn by area coverage; and
+        // the same turned by 0.3 rad.
+        for angle in [0.0, 0.3] {
+            for (long, short) in [(152.06, 107.52), (101.4, 71.7), (300.0, 212.0)] {
+                let plane = frame(640, 480, (320.0, 240.0, long, short, angle));
+                let quad = quad_from_plane(&plane).unwrap();
+                let sides = QuadSides::from_quad(&quad);
+                assert!(
+                    (sides.long_px - long).abs() <= 0.3 && (sides.short_px - short).abs() <= 0.3,
+                    "{long} × {short} at {angle} rad: {sides:?}"
+                );
+            }
+        }
     }
 
     #[test]

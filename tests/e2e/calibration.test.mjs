@@ -3,7 +3,7 @@
  * as a light rectangle on a darker background, its pixel size `f · W / D` for a chosen focal
  * length `f`, is played as the camera. The test walks through the flow as a user would (choose
  * the object, enter the distance, tap Begin, listen) and checks what is said and what is stored:
- * the stored `focal_per_long_side` must be within 3 % of the one the frames were drawn with, the
+ * the stored `focal_per_long_side` must be within 1 % of the one the frames were drawn with, the
  * engine must then run calibrated, and a check at another distance must say how far it measured.
  * The camera height from body height is checked against the core's chest fraction (0.72).
  */
@@ -96,7 +96,7 @@ async function heard(page, pattern, timeoutMs, errors) {
 /** The stored calibration of the first test, for the check (a new browser has a new profile). */
 let storedAfterCalibration = null;
 
-test('known width: an A4 sheet at 1 m is found, five shots are taken, and the stored focal length is the drawn one (±3 %)', async () => {
+test('known width: an A4 sheet at 1 m is found, five shots are taken, and the stored focal length is the drawn one (±1 %)', async () => {
   const { path, wPx } = clipOf('calib-a4-1m', A4, 1.0);
   const { browser, page, errors } = await openWithCamera(path);
   try {
@@ -115,7 +115,7 @@ test('known width: an A4 sheet at 1 m is found, five shots are taken, and the st
         `stored: ${calibration.focal_per_long_side.toFixed(4)} (${calibration.focal_px.toFixed(1)} px at ${calibration.width_px}×${calibration.height_px}), ` +
         `σ ${(calibration.focal_rel_sigma * 100).toFixed(2)} %, ${calibration.shots} shots; error ${(error * 100).toFixed(2)} %`,
     );
-    assert.ok(Math.abs(error) < 0.03, `stored focal ${calibration.focal_per_long_side} vs drawn ${FOCAL_PER_LONG_SIDE}`);
+    assert.ok(Math.abs(error) < 0.01, `stored focal ${calibration.focal_per_long_side} vs drawn ${FOCAL_PER_LONG_SIDE}`);
     assert.ok(calibration.focal_rel_sigma > 0 && calibration.focal_rel_sigma < 0.05, `sigma ${calibration.focal_rel_sigma}`);
     assert.equal(calibration.shots, 5);
     assert.equal(calibration.object, 'a4');

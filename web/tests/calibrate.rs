@@ -1,6 +1,6 @@
-//! The calibration boundary, in headless Chromium: a drawn sheet is found and measured, shots
-//! combine into the focal length it was drawn with, a check measures the distance back, and
-//! every bad input arrives as a named JS `Error` (never a panic).
+//! The calibration boundary, in headless Chromium: a drawn sheet is found and measured (±1 %),
+//! shots combine into the focal length it was drawn with, a check measures the distance back,
+//! and every bad input arrives as a named JS `Error` (never a panic).
 //!
 //! Run: `WASM_BINDGEN_USE_BROWSER=1 cargo test --target wasm32-unknown-unknown -p sightline-web`.
 #![cfg(target_arch = "wasm32")]
@@ -76,7 +76,7 @@ fn a_drawn_sheet_calibrates_to_the_focal_length_it_was_drawn_with() {
     );
     let width_px = number(&analysis, "width_px");
     assert!(
-        (width_px / (FOCAL_PX * A4.0) - 1.0).abs() < 0.03,
+        (width_px / (FOCAL_PX * A4.0) - 1.0).abs() < 0.01,
         "width {width_px}"
     );
     assert_eq!(js_sys::Array::from(&get(&analysis, "quad")).length(), 4);
@@ -86,7 +86,7 @@ fn a_drawn_sheet_calibrates_to_the_focal_length_it_was_drawn_with() {
     let result = calibrator.finish().expect("three shots");
     let focal = number(&result, "focal_per_long_side");
     let drawn = FOCAL_PX / f64::from(W);
-    assert!((focal / drawn - 1.0).abs() < 0.03, "{focal} vs {drawn}");
+    assert!((focal / drawn - 1.0).abs() < 0.01, "{focal} vs {drawn}");
     let sigma = number(&result, "focal_rel_sigma");
     assert!(sigma > 0.0 && sigma < 0.05, "sigma {sigma}");
     assert_eq!(number(&result, "width_px"), f64::from(W));
