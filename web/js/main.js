@@ -424,6 +424,12 @@ const methodPage = {
   unlock: (text) => feedback.unlock(text),
   methods: loadMethods,
   wording: () => ({ units: settings.units, step_m: settings.step }),
+  // AR distance and the two-shot pictures take the camera: the obstacle warnings stop first.
+  pauseWalking: () => {
+    if (!session) return false;
+    stop(SAY.stopped);
+    return true;
+  },
 };
 const xr = bindXr({
   ...methodPage,
@@ -431,11 +437,6 @@ const xr = bindXr({
   note: byId('ar-note'),
   status: byId('ar-status'),
   overlay: byId('ar-overlay'),
-  pauseWalking: () => {
-    if (!session) return false;
-    stop(SAY.stopped);
-    return true;
-  },
 });
 bindStereo({
   ...methodPage,

@@ -21,6 +21,7 @@ export const TWO_SHOT_SAY = Object.freeze({
   first: (baseline_m, wording) =>
     `First picture taken. Slide the phone ${amount(baseline_m, wording)} straight to the right, keep it facing the same way, then tap Take the second picture.`,
   needFirst: 'Take the first picture first.',
+  paused: 'Obstacle warnings stopped while you take the pictures.',
   camera: 'The camera could not start, so no picture was taken.',
   baseline: 'Enter how far you will slide the phone, in metres, between 1 centimetre and 2 metres.',
 });
@@ -40,8 +41,10 @@ export function freshSample(sample, nowMs) {
  * @param {(text: string) => void} options.unlock
  * @param {() => Promise<{stereoColourBlob: Function, twoShotCheck: Function}>} options.methods
  * @param {() => {units: string, step_m: number}} [options.wording] the user's units and step (metres)
+ * @param {() => boolean} [options.pauseWalking] stops the obstacle warnings (the camera is taken
+ *   for the pictures); true when they were running
  */
-export function bindTwoShot({ ui, camera, say, unlock, methods, wording = () => ({}) }) {
+export function bindTwoShot({ ui, camera, say, unlock, methods, wording = () => ({}), pauseWalking = () => false }) {
   /** The open camera and the orientation listener, while the mode is in use. */
   let open = null;
   let latest = null;
@@ -92,7 +95,8 @@ export function bindTwoShot({ ui, camera, say, unlock, methods, wording = () => 
     requestOrientationPermission();
     const baseline_m = baseline();
     if (baseline_m === null) return unlock(TWO_SHOT_SAY.baseline);
-    unlock('Taking the first picture. Hold still.');
+    const paused = pauseWalking() ? `${TWO_SHOT_SAY.paused} ` : '';
+    unlock(`${paused}Taking the first picture. Hold still.`);
     try {
       first = await shoot();
     } catch (error) {
