@@ -52,6 +52,7 @@ async function handle(message) {
       await loadWasm();
       engine?.free();
       engine = new EngineHandle(message.config);
+      optical = null;
       context = makeContext(engine.width, engine.height);
       return { type: 'ready', accepts: context ? 'bitmap' : 'pixels' };
     }
