@@ -432,6 +432,35 @@ mod tests {
     }
 
     #[test]
+    fn noise_of_any_size_never_panics_and_any_quad_is_finite_and_inside() {
+        let mut state = 0x2545_f491_u32;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 17;
+            state ^= state << 5;
+            state
+        };
+        for (w, h) in [(3, 3), (4, 17), (31, 9), (64, 48), (97, 61)] {
+            for blocky in [1, 3, 8] {
+                let data = (0..w * h)
+                    .map(|i| {
+                        let cell = (i % w) / blocky + 1000 * ((i / w) / blocky);
+                        (next() % 256) as u8 / if cell % 2 == 0 { 1 } else { 2 }
+                    })
+                    .collect();
+                let plane = Plane::from_vec(w, h, data).unwrap();
+                if let Some(quad) = quad_from_plane(&plane) {
+                    for [x, y] in quad {
+                        assert!(x.is_finite() && y.is_finite(), "{w}×{h}: {quad:?}");
+                        assert!((-1.0..=w as f64 + 1.0).contains(&x), "{w}×{h}: {quad:?}");
+                        assert!((-1.0..=h as f64 + 1.0).contains(&y), "{w}×{h}: {quad:?}");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
     fn a_disc_is_not_a_card() {
         let (w, h) = (200, 160);
         let data = (0..w * h)
