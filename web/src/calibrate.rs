@@ -1,5 +1,5 @@
 //! Calibration at the JS boundary (issue 3): one [`Calibrator`] handle for the known-width flow
-//! (seed 001) and two functions for the camera height, over `sightline::calibrate`.
+//! (seed 001) and three functions for the camera height, over `sightline::calibrate`.
 //!
 //! The page feeds RGBA frames of the calibration view; each is judged by the core
 //! ([`quad_from_plane`], then [`guidance_from_quad`]) and the page speaks the outcome. Shots are
@@ -12,8 +12,11 @@
 //! `CalibrationNoObject` when a shot is asked for while the object is not found. Nothing here
 //! panics on any input.
 
-use serde::Serialize;
-use sightline::calibrate::height::{height_entered, height_from_body, CameraHeight, HoldPosition};
+use serde::{Deserialize, Serialize};
+use sightline::calibrate::height::{
+    height_entered, height_from_body, height_from_floor_aims, CameraHeight, FloorAim, HeightSource,
+    HoldPosition,
+};
 use sightline::calibrate::known_width::{
     calibrate_known_width, guidance_from_quad, validate_known_width, Guidance, Quad,
     ReferenceObject, Shot, ShotNoise, Validation,
@@ -21,6 +24,7 @@ use sightline::calibrate::known_width::{
 use sightline::calibrate::quad::quad_from_plane;
 use sightline::calibrate::CalibrationError;
 use sightline::camera::{CameraIntrinsics, CameraModel};
+use sightline::pose::OrientationSample;
 use sightline::vision::gray::gray_from_rgba;
 use sightline::vision::Plane;
 use wasm_bindgen::prelude::*;
@@ -283,6 +287,65 @@ pub fn camera_height_from_body(body_height_m: f64, hold: &str) -> Result<JsValue
         }
     };
     height(height_from_body(body_height_m, hold))
+}
+
+/// The result of [`camera_height_from_floor_aims`], flat like the other heights.
+#[derive(Serialize)]
+struct Aimed {
+    /// The camera height (metres): the mean over the inlier aims.
+    height_m: f64,
+    /// Its standard deviation (metres).
+    sigma_m: f64,
+    /// `floor_aims`.
+    source: HeightSource,
+    /// The height from each aim (metres), in the order given.
+    per_aim_height_m: Vec<f64>,
+    /// Whether each aim was used (false: rejected as an outlier).
+    used: Vec<bool>,
+    /// The orientation sensor's noise within aims (degrees).
+    pitch_noise_deg: f64,
+}
+
+/// One aim at a floor mark, as the page records it.
+#[derive(Deserialize)]
+struct AimInput {
+    /// Horizontal distance from the camera to the mark (metres).
+    distance_m: f64,
+    /// The orientation samples recorded while the user held the aim (the core's JSON shape).
+    samples: Vec<OrientationSample>,
+}
+
+/// The camera height from aims at floor marks: `aims` is `[{ distance_m, samples }]`, each the
+/// mark's horizontal distance (metres, 0.3–10) and the `OrientationSample`s recorded while the
+/// centre of the view was held on it (at least 15). Returns `{ height_m, sigma_m, source,
+/// per_aim_height_m, used, pitch_noise_deg }` (metres; the sensor's noise in degrees).
+///
+/// # Errors
+/// A JS `Error` named `CalibrationInvalidInput` for a malformed list, a distance, aim angle or
+/// height out of range; `CalibrationTooFewMeasurements` for no aim or too few samples in one.
+#[wasm_bindgen]
+pub fn camera_height_from_floor_aims(aims: JsValue) -> Result<JsValue, JsValue> {
+    let aims: Vec<AimInput> = serde_wasm_bindgen::from_value(aims)
+        .map_err(|err| named_error("CalibrationInvalidInput", &format!("floor aims: {err}")))?;
+    let aims: Vec<FloorAim<'_>> = aims
+        .iter()
+        .map(|aim| FloorAim {
+            distance_m: aim.distance_m,
+            samples: &aim.samples,
+        })
+        .collect();
+    // The view centre's ray is the optical axis (principal point centred): any focal will do.
+    let camera = CameraModel::new(&CameraIntrinsics::default(), 640, 480)
+        .map_err(|err| calibration_error(&err.into()))?;
+    let result = height_from_floor_aims(&aims, &camera).map_err(|err| calibration_error(&err))?;
+    to_js(&Aimed {
+        height_m: result.height.height_m,
+        sigma_m: result.height.sigma_m,
+        source: result.height.source,
+        per_aim_height_m: result.per_aim_height_m,
+        used: result.used,
+        pitch_noise_deg: result.pitch_noise_deg,
+    })
 }
 
 /// A height result as a plain object, or its error.

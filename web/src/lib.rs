@@ -24,7 +24,9 @@ use sightline::SightlineError;
 use wasm_bindgen::prelude::*;
 
 mod calibrate;
-pub use calibrate::{camera_height_entered, camera_height_from_body, Calibrator};
+pub use calibrate::{
+    camera_height_entered, camera_height_from_body, camera_height_from_floor_aims, Calibrator,
+};
 
 /// Installs the panic hook the first time an engine is made.
 static PANIC_HOOK: Once = Once::new();

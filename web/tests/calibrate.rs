@@ -6,7 +6,9 @@
 #![cfg(target_arch = "wasm32")]
 
 use js_sys::{Reflect, JSON};
-use sightline_web::{camera_height_entered, camera_height_from_body, Calibrator};
+use sightline_web::{
+    camera_height_entered, camera_height_from_body, camera_height_from_floor_aims, Calibrator,
+};
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::{wasm_bindgen_test, wasm_bindgen_test_configure};
 
@@ -167,5 +169,61 @@ fn camera_height_entered_or_from_body_height() {
         camera_height_entered(f64::NAN).expect_err("not a number"),
     ] {
         assert_eq!(error_name(&err), "CalibrationInvalidInput");
+    }
+}
+
+/// An aim at a mark `distance_m` away with the phone pitched `pitch_deg` down: 20 samples
+/// (`deviceorientation` beta = 90° − pitch, ±0.5° of alternating noise).
+fn aim_json(distance_m: f64, pitch_deg: f64) -> String {
+    let samples: Vec<String> = (0..20)
+        .map(|k| {
+            let noise = if k % 2 == 0 { 0.5 } else { -0.5 };
+            format!(
+                r#"{{"t_ms": {}, "reading": {{"kind": "euler", "alpha_deg": 0, "beta_deg": {}, "gamma_deg": 0}}}}"#,
+                k * 50,
+                90.0 - pitch_deg + noise
+            )
+        })
+        .collect();
+    format!(
+        r#"{{"distance_m": {distance_m}, "samples": [{}]}}"#,
+        samples.join(",")
+    )
+}
+
+#[wasm_bindgen_test]
+fn camera_height_from_floor_aims_is_the_tilt_method_inverted() {
+    // h = d · tan(pitch): 2 m at 35° and 1 m at 54.46° both give 1.40 m.
+    let aims = format!("[{}, {}]", aim_json(2.0, 35.0), aim_json(1.0, 54.46));
+    let result = camera_height_from_floor_aims(json(&aims)).expect("valid aims");
+    let height_m = number(&result, "height_m");
+    assert!(
+        (height_m - 2.0 * 35f64.to_radians().tan()).abs() < 0.01,
+        "{height_m}"
+    );
+    assert_eq!(
+        get(&result, "source").as_string().as_deref(),
+        Some("floor_aims")
+    );
+    let noise = number(&result, "pitch_noise_deg");
+    assert!((noise - 0.5).abs() < 0.1, "noise {noise}");
+    assert!(number(&result, "sigma_m") > 0.0);
+    for (bad, name) in [
+        ("[]".to_owned(), "CalibrationTooFewMeasurements"),
+        (
+            "[{\"distance_m\": 2}]".to_owned(),
+            "CalibrationInvalidInput",
+        ),
+        (
+            format!("[{}]", aim_json(20.0, 35.0)),
+            "CalibrationInvalidInput",
+        ),
+        (
+            "[{\"distance_m\": 2, \"samples\": []}]".to_owned(),
+            "CalibrationTooFewMeasurements",
+        ),
+    ] {
+        let err = camera_height_from_floor_aims(json(&bad)).expect_err("bad aims");
+        assert_eq!(error_name(&err), name, "{bad}");
     }
 }
