@@ -13,7 +13,7 @@ import { mkdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import AxeBuilder from '@axe-core/playwright';
 import { encodeY4m } from '../../web/sample/y4m.mjs';
-import { setUp, launch, spiedContext, openPage, spoken, reports, waitFor, OUT } from './helpers.mjs';
+import { setUp, launch, spiedContext, openPage, spoken, reports, waitFor, holdOrientation, OUT } from './helpers.mjs';
 import { Steadiness, guidanceText, STEADY_FRAMES } from '../../web/js/calibrate.js';
 
 /** The fake camera's frame size (pixels) and the focal length the frames are drawn with. */
@@ -218,6 +218,35 @@ test('camera height from body height: 1.75 m at the chest gives 1.26 m (0.72 × 
     await page.click('#height-save');
     await heard(page, /^Camera height saved: 1\.30 metres, give or take 2 centimetres/, 5000, errors);
     assert.equal((await storeOf(page)).values.camera_height.source, 'entered');
+  } finally {
+    await browser.close();
+  }
+});
+
+test('camera height from floor aims: marks 2 m away at 35° down and 1 m away at 54.5° down give 1.40 m (h = d · tan α)', async () => {
+  const { path } = clipOf('calib-aims', A4, 1.0);
+  const { browser, page, errors } = await openWithCamera(path);
+  try {
+    const aims = [
+      { distance_m: 2, pitch_deg: 35 },
+      { distance_m: 1, pitch_deg: 54.46 },
+    ];
+    for (const [n, { distance_m, pitch_deg }] of aims.entries()) {
+      const release = await holdOrientation(page, { beta: 90 - pitch_deg });
+      await page.fill('#height-mark', String(distance_m));
+      await page.click('#height-aim');
+      await heard(page, new RegExp(`^Aim ${n + 1} recorded`), 6000, errors);
+      await release();
+    }
+    await page.click('#height-aims-save');
+    const text = await heard(page, /^Camera height saved: /, 5000, errors);
+    console.log(`[aims] said: "${text}"`);
+    const { values } = await storeOf(page);
+    const expected = 2 * Math.tan((35 * Math.PI) / 180);
+    console.log(`[aims] stored ${values.height.toFixed(3)} m (σ ${values.camera_height.sigma_m.toFixed(3)} m), expected ${expected.toFixed(3)} m`);
+    assert.ok(Math.abs(values.height - expected) < 0.02, `height ${values.height}`);
+    assert.equal(values.camera_height.source, 'floor_aims');
+    assert.match(text, /^Camera height saved: 1\.(39|40|41) metres, from 2 floor aims/);
   } finally {
     await browser.close();
   }

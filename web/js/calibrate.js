@@ -14,13 +14,16 @@
  * Check measures the object at another distance with the stored calibration and says
  * "Checked: 1.02 metres measured, 1.00 metres expected".
  *
- * Camera height: typed in, or the core's `height_from_body` (body height × the hold's
- * fraction), stored as `height` and the `camera_height` record (with its SD).
+ * Camera height: typed in, the core's `height_from_body` (body height × the hold's fraction),
+ * or `height_from_floor_aims` (the view's centre held on floor marks at known distances for
+ * `AIM_MS` each, `h = d · tan α`), stored as `height` and the `camera_height` record (with its
+ * SD).
  *
  * The flow's decisions (`guidanceText`, `Steadiness`) are pure and tested without a browser.
  */
-import { loadWasm, Calibrator, camera_height_entered, camera_height_from_body } from './engine.js';
+import { loadWasm, Calibrator, camera_height_entered, camera_height_from_body, camera_height_from_floor_aims } from './engine.js';
 import { openCamera, grabFrame } from './camera.js';
+import { listenOrientation, requestOrientationPermission } from './orientation.js';
 import { saveSettings } from './settings.js';
 
 /** Shots per calibration. */
@@ -37,6 +40,10 @@ const REPEAT_GUIDANCE_MS = 4000;
 export const CHECK_TOLERANCE = 0.05;
 /** Frames are analysed at most this long on their long side (pixels). */
 const MAX_LONG_SIDE = 640;
+/** How long one floor aim records the orientation (ms). */
+export const AIM_MS = 2000;
+/** Fewest orientation samples an aim needs (the core's `MIN_SAMPLES_PER_AIM`). */
+const MIN_AIM_SAMPLES = 15;
 
 /** The presets' words, for what is said. */
 const OBJECT_WORDS = { id1_card: 'card', a4: 'sheet', us_letter: 'sheet', custom: 'rectangle' };
@@ -123,6 +130,7 @@ function analysisSize(width, height) {
  * @param {{form: HTMLFormElement, begin: HTMLButtonElement, check: HTMLButtonElement,
  *          checkDistance: HTMLInputElement, status: HTMLElement, heightForm: HTMLFormElement,
  *          heightSave: HTMLButtonElement, heightBody: HTMLButtonElement,
+ *          heightAim: HTMLButtonElement, heightAims: HTMLButtonElement,
  *          heightStatus: HTMLElement}} options.ui
  * @param {(text: string) => void} options.say says an answer to the user (any channel)
  * @param {(text: string) => void} options.unlock inside a tap: unlocks speech and says `text`
@@ -295,9 +303,10 @@ export function bindCalibration({ storage, video, ui, say, unlock, beforeCamera,
       await loadWasm();
       const record = compute();
       const saved = store({ height: record.height_m, camera_height: record });
-      const sigmaCm = Math.round(record.sigma_m * 100);
+      const sigmaCm = Math.max(1, Math.round(record.sigma_m * 100));
       tell(
-        `Camera height ${saved ? 'saved' : 'set for this visit'}: ${metres(record.height_m)}${how}, give or take ${sigmaCm} centimetres. ` +
+        `Camera height ${saved ? 'saved' : 'set for this visit'}: ${metres(record.height_m)}${how}, ` +
+          `give or take ${sigmaCm} centimetre${sigmaCm === 1 ? '' : 's'}. ` +
           'It applies when you next tap Start.',
         status,
       );
@@ -319,6 +328,36 @@ export function bindCalibration({ storage, video, ui, say, unlock, beforeCamera,
     if (!(body_m >= 0.5 && body_m <= 2.6)) return unlock('Enter your body height, 0.5 to 2.6 metres, then tap again.');
     unlock('Working out the camera height.');
     saveHeight(() => camera_height_from_body(body_m, hold), `, from your body height at ${hold} height`);
+  });
+
+  /** The floor aims recorded so far: `{distance_m, samples}` each. */
+  let aims = [];
+
+  ui.heightAim.addEventListener('click', () => {
+    const distance_m = numberOf(ui.heightForm.elements.mark_m);
+    if (!(distance_m >= 0.3 && distance_m <= 10)) return unlock("Enter the floor mark's distance, 0.3 to 10 metres, then tap again.");
+    const permission = requestOrientationPermission(); // inside the tap (iOS)
+    unlock('Hold the centre of the view on the mark, and keep still.');
+    (async () => {
+      if ((await permission) === 'denied') return tell('Motion permission refused, so no aim can be recorded.', ui.heightStatus);
+      const samples = [];
+      const stopListening = listenOrientation((sample) => samples.push(sample));
+      await new Promise((done) => setTimeout(done, AIM_MS));
+      stopListening();
+      if (samples.length < MIN_AIM_SAMPLES) {
+        return tell(`Aim not recorded: only ${samples.length} readings came from the motion sensors.`, ui.heightStatus);
+      }
+      aims.push({ distance_m, samples });
+      tell(`Aim ${aims.length} recorded. Aim at another mark, or tap Work it out from my aims.`, ui.heightStatus);
+    })();
+  });
+
+  ui.heightAims.addEventListener('click', () => {
+    if (!aims.length) return unlock('Record an aim at a floor mark first.');
+    unlock('Working out the camera height.');
+    const recorded = aims;
+    aims = [];
+    saveHeight(() => camera_height_from_floor_aims(recorded), `, from ${recorded.length} floor aim${recorded.length === 1 ? '' : 's'}`);
   });
 
   const height = settings().height;

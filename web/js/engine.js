@@ -7,7 +7,7 @@
 import init, { Engine, anchor_distance, anchor_from_depth, stereo_colour_blob, two_shot_check } from '../pkg/sightline_web.js';
 
 /** The calibration bindings (known-width `Calibrator`, camera height), after `loadWasm()`. */
-export { Calibrator, camera_height_entered, camera_height_from_body } from '../pkg/sightline_web.js';
+export { Calibrator, camera_height_entered, camera_height_from_body, camera_height_from_floor_aims } from '../pkg/sightline_web.js';
 
 /** The instantiated module's exports (memory), once loaded. */
 let wasm = null;

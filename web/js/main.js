@@ -407,6 +407,8 @@ const calibration = bindCalibration({
     heightForm: byId('height-form'),
     heightSave: byId('height-save'),
     heightBody: byId('height-body-save'),
+    heightAim: byId('height-aim'),
+    heightAims: byId('height-aims-save'),
     heightStatus: byId('height-status'),
   },
   say: (text) => feedback.say(text, 'asked'),
