@@ -25,26 +25,16 @@ pub fn run(args: &[String]) -> Result<String, String> {
     let flags = Flags::parse(args, &["iters", "model"])?;
     let iters = flags.get::<usize>("iters")?.unwrap_or(20).max(1);
     let mut detector = load_detector(&model_path(flags.get("model")?))?;
-    // The same frame as the Node script: gradients and blocks, 300×300.
-    let rgba: Vec<u8> = (0..300usize * 300)
-        .flat_map(|i| {
-            let (x, y) = (i % 300, i / 300);
-            let block = ((x >> 5) + (y >> 5)) & 1 == 1;
-            [
-                (x % 256) as u8,
-                (y % 256) as u8,
-                if block { 200 } else { 40 },
-                255,
-            ]
-        })
-        .collect();
-    let plan = TilePlan::new(300, 300, None, false);
+    // The same frame as the Node script.
+    let rgba = sightline_ssd::bench_frame();
+    let side = sightline_ssd::BENCH_SIDE;
+    let plan = TilePlan::new(side, side, None, false);
     let mut out = Vec::new();
     let mut times = Vec::with_capacity(iters);
     for i in 0..iters + 3 {
         let started = Instant::now();
         detector
-            .detect(&rgba, 300, 300, &plan, 0.4, &mut out)
+            .detect(&rgba, side, side, &plan, 0.4, &mut out)
             .map_err(|e| e.to_string())?;
         if i >= 3 {
             times.push(started.elapsed().as_secs_f64() * 1000.0);

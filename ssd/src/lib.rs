@@ -122,6 +122,28 @@ impl SsdModel {
     }
 }
 
+/// Side of the benchmark frame (pixels): one network input, one tile.
+pub const BENCH_SIDE: usize = INPUT_SIDE;
+
+/// The deterministic `BENCH_SIDE × BENCH_SIDE` RGBA frame the detector's benchmarks time:
+/// gradients and blocks (the content does not change the cost). `web/tools/bench-ssd.mjs` makes
+/// the same frame in JS, so the WASM and native times are of the same work.
+#[must_use]
+pub fn bench_frame() -> Vec<u8> {
+    (0..BENCH_SIDE * BENCH_SIDE)
+        .flat_map(|i| {
+            let (x, y) = (i % BENCH_SIDE, i / BENCH_SIDE);
+            let block = ((x >> 5) + (y >> 5)) & 1 == 1;
+            [
+                (x % 256) as u8,
+                (y % 256) as u8,
+                if block { 200 } else { 40 },
+                255,
+            ]
+        })
+        .collect()
+}
+
 /// The detector: the network plus the core's decoder, run over the tiles of a frame.
 #[derive(Debug)]
 pub struct SsdDetector {
