@@ -166,11 +166,6 @@ impl Calibrator {
         self.shots.len()
     }
 
-    /// Forgets every shot (the user starts again).
-    pub fn clear_shots(&mut self) {
-        self.shots.clear();
-    }
-
     /// Combines the shots (outliers rejected by median / MAD, the rest averaged) into
     /// `{ focal_per_long_side, focal_rel_sigma, focal_px, focal_px_per_shot, used, width_px,
     /// height_px }`; noise per shot: 1 px of width, 1 cm of distance.
