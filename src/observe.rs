@@ -121,11 +121,16 @@ fn obstacle_of_detection(
     } else {
         (estimates.fused?, estimates.pinhole.ok())
     };
-    let mut obstacle =
-        Obstacle::from_box(estimate, d.box_px, setup.camera, setup.pose, Some(d.label))?;
+    let label = (d.score >= NAMING_MIN_SCORE).then_some(d.label);
+    let mut obstacle = Obstacle::from_box(estimate, d.box_px, setup.camera, setup.pose, label)?;
     obstacle.methods_disagree = !cut_off && estimates.disagree;
     Some((obstacle, pinhole))
 }
+
+/// Lowest detector score at which an obstacle is called by the detector's class ("Person, …");
+/// below it the box still counts (as a distance), but it is an "Obstacle": a wrong name costs
+/// more trust than a plain one. The tests' synthetic box scores 0.40–0.53 as a "Laptop".
+pub const NAMING_MIN_SCORE: f32 = 0.6;
 
 /// Share of the narrower of two boxes' column ranges that they share.
 fn column_overlap(a: &[f64; 4], b: &[f64; 4]) -> f64 {
@@ -149,18 +154,25 @@ pub fn merge_detections(
     if (t_ms - detections.t_ms).abs() > DETECTIONS_STALE_MS {
         return;
     }
+    // The ground-plane obstacles come first; each merges with at most one detection.
+    let ground = observations.len().min(MAX_OBSTACLES);
+    let mut merged = [false; MAX_OBSTACLES];
     for d in &detections.items {
         let Some((seen, pinhole)) = obstacle_of_detection(d, setup) else {
             continue;
         };
-        let same = observations.iter().position(|o| {
-            let sigma = o.estimate.sigma_m.hypot(seen.estimate.sigma_m);
-            o.label.is_none()
-                && column_overlap(&o.box_px, &seen.box_px) >= SAME_OBJECT_OVERLAP
-                && (o.estimate.distance_m - seen.estimate.distance_m).abs() <= 3.0 * sigma + 0.3
-        });
+        let same = observations[..ground]
+            .iter()
+            .enumerate()
+            .position(|(i, o)| {
+                let sigma = o.estimate.sigma_m.hypot(seen.estimate.sigma_m);
+                !merged[i]
+                    && column_overlap(&o.box_px, &seen.box_px) >= SAME_OBJECT_OVERLAP
+                    && (o.estimate.distance_m - seen.estimate.distance_m).abs() <= 3.0 * sigma + 0.3
+            });
         match same {
             Some(i) => {
+                merged[i] = true;
                 let ground = &mut observations[i];
                 let both = pinhole.map(|p| [ground.estimate, p]);
                 let merged = both.map_or(Some(ground.estimate), |b| fuse(&b));
@@ -252,8 +264,12 @@ mod tests {
     }
 
     fn detections(b: [f64; 4], t_ms: f64) -> Detections {
+        scored_detections(b, t_ms, 0.9)
+    }
+
+    fn scored_detections(b: [f64; 4], t_ms: f64, score: f32) -> Detections {
         let mut d = Detections::default();
-        let person = Detection::from_class(4, 0.9, b).unwrap();
+        let person = Detection::from_class(4, score, b).unwrap();
         d.set(t_ms, &[person], 320.0, 240.0);
         d
     }
@@ -283,6 +299,35 @@ mod tests {
             o.estimate.distance_m
         );
         assert!(!o.methods_disagree);
+    }
+
+    #[test]
+    fn an_unsure_detection_gives_its_distance_but_not_its_name_and_merges_once() {
+        let (cam, pose) = (camera(), Pose::from_pitch_roll(0.0, 0.0));
+        let setup = FrameSetup {
+            camera: &cam,
+            pose: &pose,
+            camera_height_m: 1.4,
+            noise: &NOISE,
+            sizes: &SizeTable::default(),
+        };
+        let b = person_box(&cam, 4.0);
+        let mut seen = vec![ground_obstacle(&cam, &pose, b)];
+        let unsure = scored_detections(b, 0.0, NAMING_MIN_SCORE - 0.1);
+        merge_detections(&mut seen, &unsure, 100.0, &setup);
+        assert_eq!(seen.len(), 1);
+        assert_eq!(
+            (seen[0].label, seen[0].estimate.method),
+            (None, crate::methods::Method::Fused)
+        );
+        // Two boxes of one object in one frame: the second does not fuse its pinhole in again.
+        let mut seen = vec![ground_obstacle(&cam, &pose, b)];
+        let mut two = Detections::default();
+        let box_of = |score| Detection::from_class(4, score, b).unwrap();
+        two.set(0.0, &[box_of(0.5), box_of(0.45)], 320.0, 240.0);
+        merge_detections(&mut seen, &two, 100.0, &setup);
+        assert_eq!(seen.len(), 2, "{seen:?}");
+        assert!(seen.iter().all(|o| o.label.is_none()));
     }
 
     #[test]
