@@ -188,7 +188,11 @@ export function bindCalibration({ storage, video, ui, say, unlock, beforeCamera,
       current.camera = camera;
       const size = analysisSize(camera.width, camera.height);
       current.calibrator = new Calibrator(object.spec, size.width, size.height);
-      const canvas = new OffscreenCanvas(size.width, size.height);
+      // OffscreenCanvas where there is one (Safari before 16.4 has none).
+      const canvas =
+        typeof OffscreenCanvas === 'function'
+          ? new OffscreenCanvas(size.width, size.height)
+          : Object.assign(document.createElement('canvas'), { width: size.width, height: size.height });
       const context = canvas.getContext('2d', { willReadFrequently: true });
       const steadiness = new Steadiness();
       let said = { text: '', at: -Infinity };
