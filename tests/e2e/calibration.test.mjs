@@ -210,6 +210,7 @@ test('camera height from body height: 1.75 m at the chest gives 1.26 m (0.72 × 
     const { values } = await storeOf(page);
     assert.ok(Math.abs(values.height - 0.72 * 1.75) < 1e-9, `height ${values.height}`);
     assert.equal(values.camera_height.source, 'body_height');
+    assert.equal(await page.inputValue('#height-entered'), '1.26', 'the height field shows it');
     await page.fill('#height-entered', '3');
     await page.click('#height-save');
     await heard(page, /^Enter the camera height, 0\.2 to 2\.5 metres/, 3000, errors);

@@ -307,6 +307,7 @@ export function bindCalibration({ storage, video, ui, say, unlock, beforeCamera,
       await loadWasm();
       const record = compute();
       const saved = store({ height: record.height_m, camera_height: record });
+      ui.heightForm.elements.height_m.value = record.height_m.toFixed(2);
       const sigmaCm = Math.max(1, Math.round(record.sigma_m * 100));
       tell(
         `Camera height ${saved ? 'saved' : 'set for this visit'}: ${metres(record.height_m)}${how}, ` +
