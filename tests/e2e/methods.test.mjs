@@ -271,6 +271,7 @@ test('stereo pair: a red square shifted by 40 px at a 10 cm baseline is said to 
   assert.equal(said, 'The red object is 2 metres, give or take 6 centimetres away.');
   const distance = Number(await page.getAttribute('#stereo-result', 'data-distance-m'));
   assert.ok(Math.abs(distance - 2) < 0.02, `${distance}`);
+  assert.equal(await page.getAttribute('#stereo-result', 'data-way'), 'points', "seed 003's matched points");
   assert.match(await measure(right, left), /may be swapped/, 'swapped pictures are named, not measured');
   // In the user's units: 2 m is 6.6 feet.
   await page.goto(`${env.server.url}?focal=2.5&units=feet&output=voice`);

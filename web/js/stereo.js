@@ -129,8 +129,12 @@ export function bindStereo({ ui, camera, say, unlock, methods, wording = () => (
   });
 }
 
-/** Shows a result's figures on `element` (`data-distance-m`, `data-sigma-m`), or clears them. */
+/**
+ * Shows a result's figures on `element` (`data-distance-m`, `data-sigma-m`, `data-way`: seed
+ * 003's `points`, a whole-`region` match or the `centroid`s), or clears them.
+ */
 export function showResult(element, result) {
   element.dataset.distanceM = result ? String(result.distance_m) : '';
   element.dataset.sigmaM = result ? String(result.sigma_m) : '';
+  element.dataset.way = result ? result.way : '';
 }

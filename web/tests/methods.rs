@@ -101,13 +101,27 @@ fn a_coloured_square_shifted_by_20_px_is_2_m_away() {
     // Z = B·f/d = 0.1 m · 400 px / 20 px.
     let (left, right) = (square(80, 20, RED), square(60, 20, RED));
     let r = stereo_colour_blob(&left, &right, W, H, 0.1, camera(), "red").expect("found");
-    assert!((number(&r, "disparity_px") - 20.0).abs() < 1e-9);
+    assert!((number(&r, "disparity_px") - 20.0).abs() < 0.1);
     assert!((number(&r, "focal_px") - 400.0).abs() < 1e-9);
     let z = number(&r, "distance_m");
-    assert!((z - 2.0).abs() < 1e-9, "{z}");
-    // σ: disparity 0.3 px → Z²·0.3/(B·f) = 0.03 m; focal 2 %; baseline 2 mm of 10 cm.
-    let want = 0.03f64.hypot(z * 0.02f64.hypot(BASELINE_SIGMA_M / 0.1));
-    assert!((number(&r, "sigma_m") - want).abs() < 1e-9);
+    // Seed 003's way: the points matched inside the blob (its vertical edges) give the depth.
+    let way = get(&r, "way").as_string().expect("a way");
+    assert_eq!(way, "points");
+    assert!(
+        number(&r, "points_used") >= 10.0,
+        "{}",
+        number(&r, "points_used")
+    );
+    assert!((z - 2.0).abs() < 0.01, "{z}");
+    assert!((number(&r, "centroid_distance_m") - 2.0).abs() < 1e-9);
+    // σ: disparity at least 0.3 px → Z²·0.3/(B·f) = 0.03 m (more with the points' spread);
+    // focal 2 %; baseline 2 mm of 10 cm.
+    let least = 0.03f64.hypot(z * 0.02f64.hypot(BASELINE_SIGMA_M / 0.1));
+    let sigma = number(&r, "sigma_m");
+    assert!(
+        sigma > least * 0.999 && sigma < least * 1.1,
+        "{sigma} vs {least}"
+    );
     assert_eq!(get(&r, "calibrated").as_bool(), Some(true));
     // Without a calibration: the phone default (f ≈ 0.75 × long side), flagged, and less sure.
     let d = stereo_colour_blob(&left, &right, W, H, 0.1, JsValue::UNDEFINED, "red").expect("ok");
@@ -117,7 +131,7 @@ fn a_coloured_square_shifted_by_20_px_is_2_m_away() {
     // The colour chosen is the one found: a blue square is no red object.
     let (bl, br) = (square(80, 20, BLUE), square(70, 20, BLUE));
     let b = stereo_colour_blob(&bl, &br, W, H, 0.1, camera(), "blue").expect("blue found");
-    assert!((number(&b, "distance_m") - 4.0).abs() < 1e-9);
+    assert!((number(&b, "distance_m") - 4.0).abs() < 0.02);
     let err = stereo_colour_blob(&bl, &br, W, H, 0.1, camera(), "red").expect_err("no red");
     assert_eq!(error_name(&err), "NoMatch");
 }
