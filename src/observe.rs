@@ -250,6 +250,26 @@ mod tests {
         .unwrap()
     }
 
+    /// The tests' camera, a level pose and the built-in size table.
+    fn scene() -> (CameraModel, Pose, SizeTable) {
+        (
+            camera(),
+            Pose::from_pitch_roll(0.0, 0.0),
+            SizeTable::default(),
+        )
+    }
+
+    /// A frame set-up over `scene()`'s parts: camera 1.4 m high, the tests' noise.
+    fn setup_of<'a>(cam: &'a CameraModel, pose: &'a Pose, sizes: &'a SizeTable) -> FrameSetup<'a> {
+        FrameSetup {
+            camera: cam,
+            pose,
+            camera_height_m: 1.4,
+            noise: &NOISE,
+            sizes,
+        }
+    }
+
     /// The box of a 1.70 m person standing `d` m straight ahead, seen level from 1.4 m.
     fn person_box(cam: &CameraModel, d: f64) -> [f64; 4] {
         let foot = cam.cy_px + cam.focal_px * 1.4 / d;
@@ -276,14 +296,8 @@ mod tests {
 
     #[test]
     fn a_detection_over_a_ground_obstacle_names_it_and_fuses_its_distance() {
-        let (cam, pose) = (camera(), Pose::from_pitch_roll(0.0, 0.0));
-        let setup = FrameSetup {
-            camera: &cam,
-            pose: &pose,
-            camera_height_m: 1.4,
-            noise: &NOISE,
-            sizes: &SizeTable::default(),
-        };
+        let (cam, pose, sizes) = scene();
+        let setup = setup_of(&cam, &pose, &sizes);
         let b = person_box(&cam, 4.0);
         let mut seen = vec![ground_obstacle(&cam, &pose, b)];
         merge_detections(&mut seen, &detections(b, 0.0), 100.0, &setup);
@@ -303,14 +317,8 @@ mod tests {
 
     #[test]
     fn an_unsure_detection_gives_its_distance_but_not_its_name_and_merges_once() {
-        let (cam, pose) = (camera(), Pose::from_pitch_roll(0.0, 0.0));
-        let setup = FrameSetup {
-            camera: &cam,
-            pose: &pose,
-            camera_height_m: 1.4,
-            noise: &NOISE,
-            sizes: &SizeTable::default(),
-        };
+        let (cam, pose, sizes) = scene();
+        let setup = setup_of(&cam, &pose, &sizes);
         let b = person_box(&cam, 4.0);
         let mut seen = vec![ground_obstacle(&cam, &pose, b)];
         let unsure = scored_detections(b, 0.0, NAMING_MIN_SCORE - 0.1);
@@ -332,14 +340,8 @@ mod tests {
 
     #[test]
     fn a_detection_alone_becomes_an_obstacle_and_stale_ones_are_ignored() {
-        let (cam, pose) = (camera(), Pose::from_pitch_roll(0.0, 0.0));
-        let setup = FrameSetup {
-            camera: &cam,
-            pose: &pose,
-            camera_height_m: 1.4,
-            noise: &NOISE,
-            sizes: &SizeTable::default(),
-        };
+        let (cam, pose, sizes) = scene();
+        let setup = setup_of(&cam, &pose, &sizes);
         let b = person_box(&cam, 6.0);
         let mut seen = vec![];
         merge_detections(&mut seen, &detections(b, 0.0), 100.0, &setup);
@@ -362,14 +364,8 @@ mod tests {
     #[test]
     fn contradicting_methods_are_flagged() {
         // A person box whose foot says 4 m but whose height says 2 m (a child, or a poster).
-        let (cam, pose) = (camera(), Pose::from_pitch_roll(0.0, 0.0));
-        let setup = FrameSetup {
-            camera: &cam,
-            pose: &pose,
-            camera_height_m: 1.4,
-            noise: &NOISE,
-            sizes: &SizeTable::default(),
-        };
+        let (cam, pose, sizes) = scene();
+        let setup = setup_of(&cam, &pose, &sizes);
         let mut b = person_box(&cam, 4.0);
         b[1] = b[3] - cam.focal_px * 1.7 / 2.0;
         let mut seen = vec![ground_obstacle(&cam, &pose, b)];
@@ -403,14 +399,8 @@ mod tests {
 
     #[test]
     fn a_box_cut_off_by_the_frame_keeps_only_the_bottom_row_bound() {
-        let (cam, pose) = (camera(), Pose::from_pitch_roll(0.0, 0.0));
-        let setup = FrameSetup {
-            camera: &cam,
-            pose: &pose,
-            camera_height_m: 1.4,
-            noise: &NOISE,
-            sizes: &SizeTable::default(),
-        };
+        let (cam, pose, sizes) = scene();
+        let setup = setup_of(&cam, &pose, &sizes);
         let mut b = person_box(&cam, 1.5);
         b[3] = 240.0;
         let mut seen = vec![];
