@@ -10,6 +10,7 @@ use crate::detect::ground::{GroundParams, GroundPlaneDetector, Scene};
 use crate::detect::ssd::Detection;
 use crate::detect::{Obstacle, MAX_OBSTACLES};
 use crate::error::{check_range, SightlineError};
+use crate::methods::disnet::{DisNet, DisNetModel};
 use crate::methods::optical::FocusReading;
 use crate::methods::tilt::TiltNoise;
 use crate::observe::{merge_detections, merge_focus, Detections, Focus, FrameSetup};
@@ -49,6 +50,10 @@ pub struct EngineConfig {
     /// The language of the phrases (a BCP 47 tag of [`crate::phrase::LOCALES`]: "en", "de").
     #[serde(default = "default_language")]
     pub language: String,
+    /// DisNet weights (seed 002 §3.5) for the learned detector's boxes; none: DisNet does not
+    /// apply. The app passes the shipped ones ([`crate::methods::disnet::SHIPPED_JSON`]).
+    #[serde(default)]
+    pub disnet: Option<DisNetModel>,
 }
 
 fn default_language() -> String {
@@ -83,6 +88,7 @@ impl EngineConfig {
             warn: WarnSettings::default(),
             language: default_language(),
             size_priors: SizeTable::default(),
+            disnet: None,
         }
     }
 
@@ -124,6 +130,9 @@ impl EngineConfig {
         self.warn.validate()?;
         self.locale()?;
         self.size_priors.validate()?;
+        if let Some(model) = &self.disnet {
+            model.validate()?;
+        }
         CameraModel::new(&self.camera, self.width_px, self.height_px)
     }
 }
@@ -222,6 +231,7 @@ pub struct Engine {
     detector: GroundPlaneDetector,
     observations: Vec<Obstacle>,
     detections: Detections,
+    disnet: Option<DisNet>,
     focus: Option<Focus>,
     tracker: Tracker,
     policy: WarnPolicy,
@@ -248,6 +258,7 @@ impl Engine {
             detector: GroundPlaneDetector::new(w, h, GroundParams::default()),
             observations: Vec::with_capacity(MAX_OBSTACLES),
             detections: Detections::default(),
+            disnet: config.disnet.clone().map(DisNet::new).transpose()?,
             focus: None,
             tracker: Tracker::new(TrackParams::default(), MAX_OBSTACLES),
             policy: WarnPolicy::new(config.warn, config.locale()?)?,
@@ -362,7 +373,13 @@ impl Engine {
             noise: &self.noise,
             sizes: &self.config.size_priors,
         };
-        merge_detections(&mut self.observations, &self.detections, t_ms, &setup);
+        merge_detections(
+            &mut self.observations,
+            &self.detections,
+            t_ms,
+            &setup,
+            self.disnet.as_mut(),
+        );
         merge_focus(
             &mut self.observations,
             self.focus.as_ref(),

@@ -2,7 +2,8 @@
 //! detector's boxes, each with every distance method that applies, fused.
 //!
 //! 1. Each fresh detection with a size prior gets tilt (from its foot), pinhole (from its
-//!    height and the class height) and their fusion (`estimate`). A box touching the frame's
+//!    height and the class height), DisNet where a model is loaded, and their fusion
+//!    (`estimate`). A box touching the frame's
 //!    bottom edge has its foot out of view: its height is cut, so pinhole does not apply, and the
 //!    bottom row's floor distance is an upper bound — kept as the tilt estimate, as for the
 //!    ground-plane detector.
@@ -20,6 +21,7 @@ use crate::detect::ssd::Detection;
 use crate::detect::{Obstacle, MAX_OBSTACLES};
 use crate::estimate::{estimate_box, MonoSetup, SizeAxis};
 use crate::fuse::{fuse, methods_disagree};
+use crate::methods::disnet::DisNet;
 use crate::methods::optical::{estimate_from_focus, FocusReading, Lens};
 use crate::methods::tilt::TiltNoise;
 use crate::methods::Estimate;
@@ -104,6 +106,7 @@ pub struct FrameSetup<'a> {
 fn obstacle_of_detection(
     d: &Detection,
     setup: &FrameSetup<'_>,
+    disnet: Option<&mut DisNet>,
 ) -> Option<(Obstacle, Option<Estimate>)> {
     let prior = setup.sizes.get(d.label)?;
     let mono = MonoSetup {
@@ -114,7 +117,7 @@ fn obstacle_of_detection(
         box_sigma_px: BOX_EDGE_SIGMA_PX,
         axis: SizeAxis::Height,
     };
-    let estimates = estimate_box(&mono, &d.box_px, Some(&prior), None);
+    let estimates = estimate_box(&mono, &d.box_px, Some(&prior), disnet);
     let cut_off = d.box_px[3] >= f64::from(setup.camera.height_px) - 1.0;
     let (estimate, pinhole) = if cut_off {
         (estimates.tilt.ok()?, None)
@@ -144,12 +147,13 @@ fn column_overlap(a: &[f64; 4], b: &[f64; 4]) -> f64 {
 }
 
 /// Steps 2–3: merges `detections` into `observations` (the ground-plane obstacles), keeping at
-/// most [`MAX_OBSTACLES`].
+/// most [`MAX_OBSTACLES`]; `disnet`, where given, joins the fusion of detections of their own.
 pub fn merge_detections(
     observations: &mut Vec<Obstacle>,
     detections: &Detections,
     t_ms: f64,
     setup: &FrameSetup<'_>,
+    mut disnet: Option<&mut DisNet>,
 ) {
     if (t_ms - detections.t_ms).abs() > DETECTIONS_STALE_MS {
         return;
@@ -158,7 +162,7 @@ pub fn merge_detections(
     let ground = observations.len().min(MAX_OBSTACLES);
     let mut merged = [false; MAX_OBSTACLES];
     for d in &detections.items {
-        let Some((seen, pinhole)) = obstacle_of_detection(d, setup) else {
+        let Some((seen, pinhole)) = obstacle_of_detection(d, setup, disnet.as_deref_mut()) else {
             continue;
         };
         let same = observations[..ground]
@@ -300,7 +304,7 @@ mod tests {
         let setup = setup_of(&cam, &pose, &sizes);
         let b = person_box(&cam, 4.0);
         let mut seen = vec![ground_obstacle(&cam, &pose, b)];
-        merge_detections(&mut seen, &detections(b, 0.0), 100.0, &setup);
+        merge_detections(&mut seen, &detections(b, 0.0), 100.0, &setup, None);
         assert_eq!(seen.len(), 1);
         let o = seen[0];
         assert_eq!(
@@ -322,7 +326,7 @@ mod tests {
         let b = person_box(&cam, 4.0);
         let mut seen = vec![ground_obstacle(&cam, &pose, b)];
         let unsure = scored_detections(b, 0.0, NAMING_MIN_SCORE - 0.1);
-        merge_detections(&mut seen, &unsure, 100.0, &setup);
+        merge_detections(&mut seen, &unsure, 100.0, &setup, None);
         assert_eq!(seen.len(), 1);
         assert_eq!(
             (seen[0].label, seen[0].estimate.method),
@@ -333,7 +337,7 @@ mod tests {
         let mut two = Detections::default();
         let box_of = |score| Detection::from_class(4, score, b).unwrap();
         two.set(0.0, &[box_of(0.5), box_of(0.45)], 320.0, 240.0);
-        merge_detections(&mut seen, &two, 100.0, &setup);
+        merge_detections(&mut seen, &two, 100.0, &setup, None);
         assert_eq!(seen.len(), 2, "{seen:?}");
         assert!(seen.iter().all(|o| o.label.is_none()));
     }
@@ -344,7 +348,7 @@ mod tests {
         let setup = setup_of(&cam, &pose, &sizes);
         let b = person_box(&cam, 6.0);
         let mut seen = vec![];
-        merge_detections(&mut seen, &detections(b, 0.0), 100.0, &setup);
+        merge_detections(&mut seen, &detections(b, 0.0), 100.0, &setup, None);
         assert_eq!(seen.len(), 1);
         assert!(
             (seen[0].estimate.distance_m - 6.0).abs() < 0.3,
@@ -357,8 +361,25 @@ mod tests {
             &detections(b, 0.0),
             DETECTIONS_STALE_MS + 1.0,
             &setup,
+            None,
         );
         assert!(none.is_empty());
+    }
+
+    #[test]
+    fn disnet_joins_the_fusion_of_a_detection_of_its_own() {
+        let (cam, pose, sizes) = scene();
+        let setup = setup_of(&cam, &pose, &sizes);
+        let b = person_box(&cam, 6.0);
+        let mut without = vec![];
+        merge_detections(&mut without, &detections(b, 0.0), 0.0, &setup, None);
+        let mut net = DisNet::new(crate::methods::disnet::DisNetModel::shipped().unwrap()).unwrap();
+        let mut with = vec![];
+        merge_detections(&mut with, &detections(b, 0.0), 0.0, &setup, Some(&mut net));
+        let (a, b) = (without[0].estimate, with[0].estimate);
+        assert_ne!(a, b, "DisNet changes the fused estimate");
+        assert!(b.sigma_m < a.sigma_m, "{a:?} vs {b:?}");
+        assert!((b.distance_m - 6.0).abs() < 0.6, "{b:?}");
     }
 
     #[test]
@@ -369,7 +390,7 @@ mod tests {
         let mut b = person_box(&cam, 4.0);
         b[1] = b[3] - cam.focal_px * 1.7 / 2.0;
         let mut seen = vec![ground_obstacle(&cam, &pose, b)];
-        merge_detections(&mut seen, &detections(b, 0.0), 0.0, &setup);
+        merge_detections(&mut seen, &detections(b, 0.0), 0.0, &setup, None);
         assert!(seen.iter().any(|o| o.methods_disagree), "{seen:?}");
     }
 
@@ -404,7 +425,7 @@ mod tests {
         let mut b = person_box(&cam, 1.5);
         b[3] = 240.0;
         let mut seen = vec![];
-        merge_detections(&mut seen, &detections(b, 0.0), 0.0, &setup);
+        merge_detections(&mut seen, &detections(b, 0.0), 0.0, &setup, None);
         assert_eq!(seen[0].estimate.method, crate::methods::Method::Tilt);
         // The bottom row's floor distance, an upper bound of the truth.
         let bottom = 1.4 * cam.focal_px / (240.0 - cam.cy_px);

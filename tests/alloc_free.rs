@@ -13,7 +13,9 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use common::{BoxObstacle, Scene};
 use sightline::camera::{CameraIntrinsics, CameraModel};
+use sightline::detect::ssd::Detection;
 use sightline::engine::{Engine, EngineConfig};
+use sightline::methods::disnet::DisNetModel;
 use sightline::pose::{OrientationSample, Pose, Reading};
 use sightline::warn::WarnSettings;
 
@@ -51,6 +53,7 @@ fn process_frame_allocates_nothing_after_warm_up() {
             repeat_interval_ms: 1000.0,
             ..WarnSettings::default()
         },
+        disnet: Some(DisNetModel::shipped().unwrap()),
         ..EngineConfig::new(160, 120)
     };
     let camera = CameraModel::new(&config.camera, 160, 120).unwrap();
@@ -81,6 +84,9 @@ fn process_frame_allocates_nothing_after_warm_up() {
             },
         };
         let _ = engine.push_orientation(&sample);
+        // A person seen by the learned detector: the detection path, DisNet included, runs too.
+        let person = Detection::from_class(4, 0.9, [40.0, 20.0, 60.0, 80.0]).unwrap();
+        engine.push_detections(t, &[person]);
         engine
             .input_rgba_mut()
             .copy_from_slice(&frames[i % frames.len()]);

@@ -14,9 +14,6 @@ use sightline::methods::disnet::DisNet;
 use crate::datasets::read_text;
 use crate::flags::Flags;
 
-/// The shipped DisNet weights (trained without KITTI fold 0 and exit-sign places a, d), built
-/// into the tool so that `eval` needs no model path.
-const SHIPPED_DISNET: &str = include_str!("../../models/disnet.json");
 /// The same training without fold 1, then without fold 2: with the shipped model, every KITTI
 /// frame has a model that never saw it.
 const FOLD_DISNETS: [&str; 2] = [
@@ -69,7 +66,10 @@ fn disnet(flags: &Flags) -> Result<Models, String> {
             folds: Vec::new(),
         }),
         None => Ok(Models {
-            shipped: load("models/disnet.json", SHIPPED_DISNET)?,
+            shipped: load(
+                "models/disnet.json",
+                sightline::methods::disnet::SHIPPED_JSON,
+            )?,
             folds: FOLD_DISNETS
                 .iter()
                 .map(|json| load("models/disnet_fold*.json", json))

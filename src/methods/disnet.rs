@@ -131,6 +131,18 @@ pub struct DisNetModel {
 }
 
 impl DisNetModel {
+    /// The shipped weights, [`SHIPPED_JSON`].
+    ///
+    /// # Errors
+    /// [`SightlineError::InvalidConfig`] if the built-in file does not parse or validate (a
+    /// build defect, tested).
+    pub fn shipped() -> Result<Self, SightlineError> {
+        let model: Self = serde_json::from_str(SHIPPED_JSON)
+            .map_err(|e| SightlineError::config("disnet", e, "a sightline-disnet weights file"))?;
+        model.validate()?;
+        Ok(model)
+    }
+
     /// Checks the format, the shapes (each layer's inputs are the previous layer's outputs; one
     /// output), that every number is finite, the SDs positive and the layers at most
     /// [`MAX_UNITS`] wide.
@@ -234,6 +246,11 @@ fn check_layer(i: usize, layer: &Layer, inputs: usize) -> Result<(), SightlineEr
     Ok(())
 }
 
+/// The shipped weights (`models/disnet.json`: trained without KITTI frames ≡ 0 mod 3 and without
+/// exit-sign locations a and d; see `models/README.md` for how, and for the licence they inherit
+/// from KITTI, CC BY-NC-SA 3.0). The app's engine uses them for detected boxes.
+pub const SHIPPED_JSON: &str = include_str!("../../models/disnet.json");
+
 /// A DisNet ready to run: a validated model and its activations, allocated once.
 #[derive(Debug, Clone)]
 pub struct DisNet {
@@ -333,6 +350,17 @@ mod tests {
         // The same box at twice the resolution (twice the focal length) gives the same features.
         assert_eq!(features(100.0, 200.0, 2000.0, &person).unwrap(), v);
         assert!(features(0.0, 100.0, 1000.0, &person).is_err());
+    }
+
+    #[test]
+    fn the_shipped_weights_load_and_give_a_person_at_10_m_about_10_m() {
+        let mut net = DisNet::new(DisNetModel::shipped().unwrap()).unwrap();
+        // A 1.70 m person 10 m away seen with a 1000 px focal length: a 170 × 55 px box.
+        let person = built_in("Person").unwrap();
+        let v = features(55.0, 170.0, 1000.0, &person).unwrap();
+        let e = net.estimate(&v).unwrap();
+        assert!((e.distance_m - 10.0).abs() < 1.5, "{e:?}");
+        assert!(e.sigma_m > 0.0);
     }
 
     #[test]
