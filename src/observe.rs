@@ -12,7 +12,9 @@
 //!    it takes the detection's label and box. Two tilt estimates of one foot are not both fused:
 //!    they are one measurement.
 //! 3. Other detections become obstacles of their own (people and cars far away, beyond the
-//!    ground-plane detector's reach).
+//!    ground-plane detector's reach) — unless their own methods contradict each other: a box
+//!    whose class size and foot point disagree is not an object of that class standing on the
+//!    floor (the SSD's whole-tile false boxes are such), and nothing else vouches for it.
 
 use serde::Serialize;
 
@@ -184,7 +186,9 @@ pub fn merge_detections(
                 ground.estimate = merged.unwrap_or(ground.estimate);
                 ground.label = seen.label;
             }
-            None if observations.len() < MAX_OBSTACLES => observations.push(seen),
+            None if observations.len() < MAX_OBSTACLES && !seen.methods_disagree => {
+                observations.push(seen);
+            }
             None => {}
         }
     }
@@ -380,6 +384,19 @@ mod tests {
         assert_ne!(a, b, "DisNet changes the fused estimate");
         assert!(b.sigma_m < a.sigma_m, "{a:?} vs {b:?}");
         assert!((b.distance_m - 6.0).abs() < 0.6, "{b:?}");
+    }
+
+    #[test]
+    fn a_contradicting_detection_alone_is_not_an_obstacle() {
+        // A "person" box whose foot says 5 m and whose height says 2.5 m. Nothing on the floor
+        // vouches for it, so it is dropped.
+        let (cam, pose, sizes) = scene();
+        let setup = setup_of(&cam, &pose, &sizes);
+        let mut b = person_box(&cam, 5.0);
+        b[1] = b[3] - cam.focal_px * 1.7 / 2.5;
+        let mut seen = vec![];
+        merge_detections(&mut seen, &detections(b, 0.0), 0.0, &setup, None);
+        assert!(seen.is_empty(), "{seen:?}");
     }
 
     #[test]

@@ -142,14 +142,18 @@ impl TilePlan {
     /// Square tiles covering a `width × height` frame: side = the short side, evenly spaced along
     /// the long side with overlap. With `horizon_row` (pixels, from the pose or the camera model),
     /// `zoom_rows` rows of tiles of half that side are added across the frame, centred on the
-    /// horizon, where distant objects appear small.
+    /// horizon, where distant objects appear small — only when the horizon is in the frame: a
+    /// camera pitched down far enough to put it above the top sees no distant objects, and
+    /// magnified tiles of the near floor and walls only invite false detections (the e2e
+    /// scene's wall, zoomed, scored 0.76 as a "Laptop").
     #[must_use]
     pub fn new(width: usize, height: usize, horizon_row: Option<f64>, zoom: bool) -> Self {
         let (w, h) = (width as f64, height as f64);
         let side = w.min(h);
         let mut tiles = Vec::with_capacity(Self::MAX_TILES);
         push_row_of_tiles(&mut tiles, w, h, side, 0.0, 0.2);
-        if let (true, Some(horizon)) = (zoom, horizon_row.filter(|r| r.is_finite())) {
+        let in_frame = |r: &f64| r.is_finite() && (0.0..h).contains(r);
+        if let (true, Some(horizon)) = (zoom, horizon_row.filter(in_frame)) {
             let small = side / 2.0;
             let y0 = (horizon - small * 0.5).clamp(0.0, (h - small).max(0.0));
             push_row_of_tiles(&mut tiles, w, h, small, y0, 0.25);
@@ -500,6 +504,11 @@ mod tests {
                     .all(|t| t.y0 <= 180.0 && t.y0 + t.side >= 180.0)
         );
         assert!(wide.tiles.len() <= TilePlan::MAX_TILES);
+        // A horizon above or below the frame adds no zoomed tiles.
+        for outside in [-56.0, 375.0, 900.0] {
+            let plan = TilePlan::new(1242, 375, Some(outside), true);
+            assert!(plan.tiles.iter().all(|t| t.side == 375.0), "{outside}");
+        }
         let tall = TilePlan::new(240, 320, None, false);
         assert_eq!(tall.tiles.len(), 2);
         assert!((tall.tiles[1].y0 - 80.0).abs() < 1e-9);
