@@ -12,10 +12,30 @@ export { Calibrator, camera_height_entered, camera_height_from_body, camera_heig
 /** The instantiated module's exports (memory), once loaded. */
 let wasm = null;
 
-/** Loads and instantiates the WASM module (once). */
+/** The shipped DisNet weights (`models/disnet.json`), or null where they could not be read. */
+let disnet = null;
+
+/** Loads and instantiates the WASM module and reads the DisNet weights (once). */
 export async function loadWasm() {
-  if (!wasm) wasm = await init({ module_or_path: new URL('../pkg/sightline_web_bg.wasm', import.meta.url) });
+  if (!wasm) {
+    const [module, weights] = await Promise.all([
+      init({ module_or_path: new URL('../pkg/sightline_web_bg.wasm', import.meta.url) }),
+      readDisnet(),
+    ]);
+    wasm = module;
+    disnet = weights;
+  }
   return wasm;
+}
+
+/** The DisNet weights file, or null: without it DisNet does not apply and the rest goes on. */
+async function readDisnet() {
+  try {
+    const response = await fetch(new URL('../../models/disnet.json', import.meta.url));
+    return response.ok ? await response.json() : null;
+  } catch {
+    return null;
+  }
 }
 
 /** One engine instance. Any exception it throws means the instance is dead: make a new one. */
@@ -28,7 +48,7 @@ export class EngineHandle {
     if (!wasm) throw new Error('loadWasm() must finish before an engine is made');
     this.width = config.width_px;
     this.height = config.height_px;
-    this.engine = new Engine(config);
+    this.engine = new Engine(disnet && !config.disnet ? { ...config, disnet } : config);
   }
 
   /**

@@ -17,7 +17,6 @@ use std::sync::Once;
 
 use sightline::detect::ssd::Detection;
 use sightline::engine::{Engine as CoreEngine, EngineConfig};
-use sightline::methods::disnet::DisNetModel;
 use sightline::methods::optical::{estimate_from_focus, FocusReading, Lens};
 use sightline::observe::MAX_DETECTIONS;
 use sightline::pose::{OrientationSample, Reading, SampleOutcome};
@@ -80,8 +79,9 @@ pub struct Engine {
 #[wasm_bindgen]
 impl Engine {
     /// Makes an engine from a configuration object shaped like the core's `EngineConfig`
-    /// (`{ width_px, height_px, camera?, camera_height_m?, warn?, disnet? }`); without `disnet`
-    /// it runs the shipped DisNet weights on the learned detector's boxes.
+    /// (`{ width_px, height_px, camera?, camera_height_m?, warn?, disnet? }`); `disnet` is a
+    /// DisNet weights file's object (the page passes `models/disnet.json`), without it DisNet
+    /// does not apply.
     ///
     /// # Errors
     /// A JS `Error` named `InvalidConfig` when the object does not deserialize or a value is
@@ -89,11 +89,8 @@ impl Engine {
     #[wasm_bindgen(constructor)]
     pub fn new(config: JsValue) -> Result<Engine, JsValue> {
         PANIC_HOOK.call_once(console_error_panic_hook::set_once);
-        let mut config: EngineConfig = serde_wasm_bindgen::from_value(config)
+        let config: EngineConfig = serde_wasm_bindgen::from_value(config)
             .map_err(|err| named_error("InvalidConfig", &format!("configuration: {err}")))?;
-        if config.disnet.is_none() {
-            config.disnet = Some(DisNetModel::shipped().map_err(|err| js_error(&err))?);
-        }
         let inner = CoreEngine::new(config).map_err(|err| js_error(&err))?;
         Ok(Engine {
             inner,

@@ -311,3 +311,19 @@ fn a_valid_frame_returns_a_report_of_the_documented_shape() {
     let text = JSON::stringify(&report).expect("stringify");
     assert!(String::from(text).contains("\"status\":\"ok\""));
 }
+
+#[wasm_bindgen_test]
+fn disnet_weights_pass_as_the_page_reads_them_and_broken_ones_are_refused() {
+    // What the page does: the weights file's JSON as an object in the configuration.
+    let config = config_json(&format!(r#"{{"width_px": {W}, "height_px": {H}}}"#));
+    let weights = config_json(sightline::methods::disnet::SHIPPED_JSON);
+    Reflect::set(&config, &"disnet".into(), &weights).expect("set");
+    assert!(Engine::new(config).is_ok());
+    // The same file with its layers removed.
+    let config = config_json(&format!(r#"{{"width_px": {W}, "height_px": {H}}}"#));
+    let broken = config_json(sightline::methods::disnet::SHIPPED_JSON);
+    Reflect::set(&broken, &"layers".into(), &Array::new()).expect("set");
+    Reflect::set(&config, &"disnet".into(), &broken).expect("set");
+    let err = Engine::new(config).err().expect("broken weights refused");
+    assert_eq!(error_name(&err), "InvalidConfig");
+}

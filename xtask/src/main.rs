@@ -146,6 +146,7 @@ fn app_files() -> Result<Vec<String>, Failure> {
         "web/pkg/sightline_web.js".into(),
         "web/pkg/sightline_web_bg.wasm".into(),
         "web/sample/walk/recording.json".into(),
+        "models/disnet.json".into(),
     ];
     for (dir, ext) in [
         ("icons", "png"),
