@@ -17,7 +17,7 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Through
 use imageproc::distance_transform::Norm;
 use sightline::detect::colour::ColourDetector;
 use sightline::detect::contour::{QuadDetector, QuadParams};
-use sightline::vision::blur::{gaussian_blur5_border, Border};
+use sightline::vision::blur::{gaussian_blur5_border, Border, BINOMIAL5};
 use sightline::vision::canny::Canny;
 use sightline::vision::gray::gray_from_rgba;
 use sightline::vision::hsv::{mask_from_rgba, HsvRange};
@@ -95,13 +95,6 @@ fn gray(c: &mut Criterion) {
 
 fn blur(c: &mut Criterion) {
     let mut group = c.benchmark_group("blur5_reflect101");
-    let kernel = [
-        1.0f32 / 16.0,
-        4.0 / 16.0,
-        6.0 / 16.0,
-        4.0 / 16.0,
-        1.0 / 16.0,
-    ];
     for (w, h) in SIZES {
         let d = planes(&frame(w, h), w, h);
         let (mut out, mut row) = (Plane::new(w, h), Vec::new());
@@ -111,7 +104,7 @@ fn blur(c: &mut Criterion) {
         });
         let img = gray_image(d.grey());
         group.bench_function(BenchmarkId::new("imageproc", label(w, h)), |b| {
-            b.iter(|| imageproc::filter::separable_filter_equal(&img, &kernel));
+            b.iter(|| imageproc::filter::separable_filter_equal(&img, &BINOMIAL5));
         });
     }
     group.finish();

@@ -91,17 +91,23 @@ fn sightline(args: &[&str]) -> std::process::Output {
         .unwrap()
 }
 
-#[test]
-fn replay_prints_the_warnings_of_an_approach() {
-    let dir = std::env::temp_dir().join(format!("sightline-replay-{}", std::process::id()));
-    let recording = write_approach(&dir);
+/// `sightline replay DIR`, which must succeed: its output and its JSON.
+fn replay(dir: &std::path::Path) -> (std::process::Output, serde_json::Value) {
     let out = sightline(&["replay", dir.to_str().unwrap()]);
     assert!(
         out.status.success(),
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let json = serde_json::from_slice(&out.stdout).unwrap();
+    (out, json)
+}
+
+#[test]
+fn replay_prints_the_warnings_of_an_approach() {
+    let dir = std::env::temp_dir().join(format!("sightline-replay-{}", std::process::id()));
+    let recording = write_approach(&dir);
+    let (out, json) = replay(&dir);
     assert_eq!(json["frames"], 31);
     let warnings = json["warnings"].as_array().unwrap();
     assert!(warnings.len() >= 3, "{json}");
@@ -152,13 +158,7 @@ fn two_obstacles_are_tracked_and_warned_about_in_turn() {
     let near = |walked: f64| BoxObstacle::standard(-0.35, 2.4 - walked);
     let far = |walked: f64| BoxObstacle::standard(0.45, 4.2 - walked);
     write_walk(&dir, 30, |walked| vec![near(walked), far(walked)]);
-    let out = sightline(&["replay", dir.to_str().unwrap()]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let (_, json) = replay(&dir);
     let warnings = json["warnings"].as_array().unwrap();
     let side = |w: &serde_json::Value| w["bearing_deg"].as_f64().unwrap().signum();
     let first_right = warnings

@@ -37,6 +37,10 @@ impl Border {
     }
 }
 
+/// The kernel [`gaussian_blur5`] applies along each axis: binomial `[1, 4, 6, 4, 1] / 16`,
+/// what OpenCV's `GaussianBlur` uses for a 5-tap kernel with σ = 0.
+pub const BINOMIAL5: [f32; 5] = [1.0 / 16.0, 4.0 / 16.0, 6.0 / 16.0, 4.0 / 16.0, 1.0 / 16.0];
+
 /// Blurs `src` into `dst` (same size) with replicated borders, using `scratch` (any length;
 /// resized once to a row and reused, so repeated calls never allocate).
 ///
@@ -160,14 +164,7 @@ mod tests {
             src.data().to_vec(),
         )
         .unwrap();
-        let kernel = [
-            1.0f32 / 16.0,
-            4.0 / 16.0,
-            6.0 / 16.0,
-            4.0 / 16.0,
-            1.0 / 16.0,
-        ];
-        imageproc::filter::separable_filter_equal(&img, &kernel).into_raw()
+        imageproc::filter::separable_filter_equal(&img, &BINOMIAL5).into_raw()
     }
 
     proptest! {
