@@ -367,10 +367,7 @@ impl Engine {
         self.detector
             .detect(&self.input, &scene, &mut self.observations)?;
         let setup = FrameSetup {
-            camera: &self.camera,
-            pose: &pose,
-            camera_height_m: self.config.camera_height_m,
-            noise: &self.noise,
+            scene,
             sizes: &self.config.size_priors,
         };
         merge_detections(

@@ -19,15 +19,14 @@
 use serde::Serialize;
 
 use crate::camera::CameraModel;
+use crate::detect::ground::Scene;
 use crate::detect::ssd::Detection;
 use crate::detect::{Obstacle, MAX_OBSTACLES};
 use crate::estimate::{estimate_box, MonoSetup, SizeAxis};
 use crate::fuse::{fuse, methods_disagree};
 use crate::methods::disnet::DisNet;
 use crate::methods::optical::{estimate_from_focus, FocusReading, Lens};
-use crate::methods::tilt::TiltNoise;
 use crate::methods::Estimate;
-use crate::pose::Pose;
 use crate::priors::SizeTable;
 
 /// Most detections kept from one run of the learned detector.
@@ -88,17 +87,11 @@ impl Detections {
     }
 }
 
-/// The camera, pose and noise one frame's observations are made with.
+/// The camera, pose and noise one frame's observations are made with, and the class sizes.
 #[derive(Debug, Clone, Copy)]
 pub struct FrameSetup<'a> {
-    /// The camera at the working resolution.
-    pub camera: &'a CameraModel,
-    /// The pose at the frame's time.
-    pub pose: &'a Pose,
-    /// Camera height (metres).
-    pub camera_height_m: f64,
-    /// Noise of the tilt inputs.
-    pub noise: &'a TiltNoise,
+    /// The camera, pose, camera height and tilt noise of the frame.
+    pub scene: Scene<'a>,
     /// Class size priors (built in, with the user's changes).
     pub sizes: &'a SizeTable,
 }
@@ -112,22 +105,28 @@ fn obstacle_of_detection(
 ) -> Option<(Obstacle, Option<Estimate>)> {
     let prior = setup.sizes.get(d.label)?;
     let mono = MonoSetup {
-        camera: *setup.camera,
-        pose: Some(*setup.pose),
-        camera_height_m: setup.camera_height_m,
-        tilt_noise: *setup.noise,
+        camera: *setup.scene.camera,
+        pose: Some(*setup.scene.pose),
+        camera_height_m: setup.scene.camera_height_m,
+        tilt_noise: *setup.scene.noise,
         box_sigma_px: BOX_EDGE_SIGMA_PX,
         axis: SizeAxis::Height,
     };
     let estimates = estimate_box(&mono, &d.box_px, Some(&prior), disnet);
-    let cut_off = d.box_px[3] >= f64::from(setup.camera.height_px) - 1.0;
+    let cut_off = d.box_px[3] >= f64::from(setup.scene.camera.height_px) - 1.0;
     let (estimate, pinhole) = if cut_off {
         (estimates.tilt.ok()?, None)
     } else {
         (estimates.fused?, estimates.pinhole.ok())
     };
     let label = (d.score >= NAMING_MIN_SCORE).then_some(d.label);
-    let mut obstacle = Obstacle::from_box(estimate, d.box_px, setup.camera, setup.pose, label)?;
+    let mut obstacle = Obstacle::from_box(
+        estimate,
+        d.box_px,
+        setup.scene.camera,
+        setup.scene.pose,
+        label,
+    )?;
     obstacle.methods_disagree = !cut_off && estimates.disagree;
     Some((obstacle, pinhole))
 }
@@ -241,7 +240,8 @@ pub fn merge_focus(
 mod tests {
     use super::*;
     use crate::camera::CameraIntrinsics;
-    use crate::methods::tilt::estimate_at_pixel;
+    use crate::methods::tilt::{estimate_at_pixel, TiltNoise};
+    use crate::pose::Pose;
 
     const NOISE: TiltNoise = TiltNoise {
         pitch_sigma_rad: 0.017,
@@ -270,10 +270,12 @@ mod tests {
     /// A frame set-up over `scene()`'s parts: camera 1.4 m high, the tests' noise.
     fn setup_of<'a>(cam: &'a CameraModel, pose: &'a Pose, sizes: &'a SizeTable) -> FrameSetup<'a> {
         FrameSetup {
-            camera: cam,
-            pose,
-            camera_height_m: 1.4,
-            noise: &NOISE,
+            scene: Scene {
+                camera: cam,
+                pose,
+                camera_height_m: 1.4,
+                noise: &NOISE,
+            },
             sizes,
         }
     }
