@@ -32,7 +32,7 @@ pub const MIN_INTERRUPT_GAP_MS: f64 = 1500.0;
 pub struct WarnSettings {
     /// Obstacles nearer than this are warned of (metres, 0.5–8).
     pub warn_distance_m: f64,
-    /// Obstacles nearer than this are urgent (metres, 0.3–8, below `warn_distance_m`).
+    /// Obstacles nearer than this are urgent (metres, 0.5–8, at most `warn_distance_m`).
     pub close_distance_m: f64,
     /// An identical warning is not repeated sooner than this (milliseconds, 1000–60000).
     pub repeat_interval_ms: f64,
@@ -76,9 +76,9 @@ impl WarnSettings {
         check_range(
             "warn.close_distance_m",
             self.close_distance_m,
-            0.3,
+            0.5,
             self.warn_distance_m,
-            "0.3 m up to the warning distance",
+            "0.5 m up to the warning distance",
         )?;
         check_range(
             "warn.path_width_m",

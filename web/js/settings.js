@@ -9,7 +9,7 @@
  * | `hfov` | field of view across the image's longer side | degrees | 20–150 |
  * | `focal` | focal length / longer image side (`focal_per_long_side`) | — | 0.2–5 |
  * | `warn` | warn of obstacles nearer than this | m | 0.5–8 |
- * | `close` | "close" urgency below this | m | 0.3–8 (≤ warn) |
+ * | `close` | "close" urgency below this | m | 0.5–8 (≤ warn) |
  * | `repeat` | repeat an unchanged warning after | s | 2–30 |
  * | `output` | how warnings reach the user: `voice` (the app's), `reader` (the screen reader, through `aria-live`), `tones` (tones and vibration only) | | |
  * | `tones` | tones and vibration alongside speech: `on`, `off` | | |
@@ -73,7 +73,7 @@ const RANGES = {
   hfov: [20, 150, 'field of view in degrees'],
   focal: [0.2, 5, 'focal length over the long side'],
   warn: [0.5, 8, 'warning distance in metres'],
-  close: [0.3, 8, 'close distance in metres'],
+  close: [0.5, 8, 'close distance in metres'],
   repeat: [2, 30, 'repeat interval in seconds'],
   rate: [0.5, 2, 'speech rate'],
   step: [0.3, 1.5, 'step length in metres'],
