@@ -93,8 +93,8 @@ fn truth_boxes_contract_and_regression_guard() {
 
 /// Median abs % of the fused estimate on the detector's own boxes (issue 4: ≤ 1.5× the truth-box
 /// goal), reached when the guard was set; and the detector's recall.
-const FUSED_DETECTOR: [f64; 4] = [10.8, 5.4, 5.6, 6.9];
-const RECALL: f64 = 0.958;
+const FUSED_DETECTOR: [f64; 4] = [7.8, 4.8, 5.6, 7.5];
+const RECALL: f64 = 0.970;
 
 #[test]
 fn detector_boxes_recall_and_regression_guard() {

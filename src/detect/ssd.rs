@@ -11,7 +11,10 @@
 //!    0.2–0.95, strides 16…512, aspect ratios 1, 2, ½, 3, ⅓ plus one interpolated scale, a
 //!    reduced lowest layer, offset 0.5 → 1917 anchors), box decoding (`x, y` scaled by 10,
 //!    `h, w` by 5 and exponentiated), sigmoid class scores, class 0 ("???") ignored.
-//! 4. [`non_max_suppression`]: greedy, per class, over all tiles of a frame.
+//! 4. [`non_max_suppression`]: greedy, per class, over all tiles of a frame. A box reaching a
+//!    tile edge that lies inside the frame is the visible part of an object that may go on
+//!    beyond the tile (a near person cut at the knees by a horizon-zoom tile): it yields to a
+//!    box of the same class from another tile that holds most of it, however they score.
 //!
 //! The settings follow MediaPipe's `object_detection_oid_v4_cpu.pbtxt` (Apache-2.0).
 
@@ -70,6 +73,10 @@ pub struct Detection {
     /// Box `[x1, y1, x2, y2]` in pixels of the frame the tiles were cut from.
     #[serde(rename = "box")]
     pub box_px: [f64; 4],
+    /// The sides (left, top, right, bottom) at which the box reaches an edge of its tile that
+    /// lies inside the frame: there the object may go on beyond what the tile showed.
+    #[serde(skip)]
+    pub cut_edges: [bool; 4],
 }
 
 impl Detection {
@@ -86,6 +93,7 @@ impl Detection {
             class,
             score,
             box_px,
+            cut_edges: [false; 4],
         })
     }
 
@@ -126,6 +134,52 @@ pub struct Tile {
     pub y0: f64,
     /// Side (pixels).
     pub side: f64,
+    /// Which edges (left, top, right, bottom) lie inside the frame, so that an object reaching
+    /// them may continue beyond the tile.
+    #[serde(skip)]
+    pub inner_edges: [bool; 4],
+}
+
+/// How close to a tile's edge a box must come to count as reaching it (fraction of the side).
+const EDGE_MARGIN: f64 = 0.03;
+/// Fraction of a tile-cut box that a box of the same class must cover to stand for it.
+const CUT_COVERAGE: f64 = 0.6;
+/// How far past a cut side another box must reach to show the object going on (fraction of the
+/// cut box's extent across that side).
+const CUT_BEYOND: f64 = 0.1;
+
+impl Tile {
+    /// A tile of `side` at `(x0, y0)` in a `width × height` frame (pixels).
+    #[must_use]
+    pub fn in_frame(x0: f64, y0: f64, side: f64, width: f64, height: f64) -> Self {
+        let inside = |edge: f64, len: f64| edge > 0.5 && edge < len - 0.5;
+        Self {
+            x0,
+            y0,
+            side,
+            inner_edges: [
+                inside(x0, width),
+                inside(y0, height),
+                inside(x0 + side, width),
+                inside(y0 + side, height),
+            ],
+        }
+    }
+
+    /// The sides (left, top, right, bottom) at which box `b` (frame pixels) reaches one of the
+    /// tile's inner edges.
+    #[must_use]
+    pub fn cut_edges(&self, b: &[f64; 4]) -> [bool; 4] {
+        let margin = EDGE_MARGIN * self.side;
+        let edges = [self.x0, self.y0, self.x0 + self.side, self.y0 + self.side];
+        let reaches = [
+            b[0] <= edges[0] + margin,
+            b[1] <= edges[1] + margin,
+            b[2] >= edges[2] - margin,
+            b[3] >= edges[3] - margin,
+        ];
+        std::array::from_fn(|i| self.inner_edges[i] && reaches[i])
+    }
 }
 
 /// The crops fed to the network for one frame size.
@@ -188,7 +242,7 @@ fn push_row_of_tiles(tiles: &mut Vec<Tile>, w: f64, h: f64, side: f64, y0: f64, 
             } else {
                 (h - side) * j as f64 / (ny - 1) as f64
             };
-            tiles.push(Tile { x0, y0: y, side });
+            tiles.push(Tile::in_frame(x0, y, side, w, h));
         }
     }
 }
@@ -347,16 +401,18 @@ impl SsdDecoder {
             let h = (raw[2] / WH_SCALE).exp() * anchor.h;
             let w = (raw[3] / WH_SCALE).exp() * anchor.w;
             let to_px = |v: f32, origin: f64| origin + f64::from(v) * side;
+            let box_px = [
+                to_px(cx - w / 2.0, tile.x0),
+                to_px(cy - h / 2.0, tile.y0),
+                to_px(cx + w / 2.0, tile.x0),
+                to_px(cy + h / 2.0, tile.y0),
+            ];
             out.push(Detection {
                 label: LABELS[class],
                 class,
                 score: 1.0 / (1.0 + (-logit).exp()),
-                box_px: [
-                    to_px(cx - w / 2.0, tile.x0),
-                    to_px(cy - h / 2.0, tile.y0),
-                    to_px(cx + w / 2.0, tile.x0),
-                    to_px(cy + h / 2.0, tile.y0),
-                ],
+                box_px,
+                cut_edges: tile.cut_edges(&box_px),
             });
         }
         Ok(())
@@ -378,9 +434,51 @@ pub fn iou(a: &[f64; 4], b: &[f64; 4]) -> f64 {
     }
 }
 
-/// Greedy non-maximum suppression, per class: keeps the best-scoring box and drops boxes of the
-/// same class overlapping it by more than `iou_threshold`, in place (no allocation).
+/// The fraction of box `part`'s area that box `whole` covers.
+fn coverage(part: &[f64; 4], whole: &[f64; 4]) -> f64 {
+    let iw = (part[2].min(whole[2]) - part[0].max(whole[0])).max(0.0);
+    let ih = (part[3].min(whole[3]) - part[1].max(whole[1])).max(0.0);
+    let area = (part[2] - part[0]).max(0.0) * (part[3] - part[1]).max(0.0);
+    if area > 0.0 {
+        iw * ih / area
+    } else {
+        0.0
+    }
+}
+
+/// True when `whole` covers most of the tile-cut box `part` and reaches past one of its cut
+/// sides: the object goes on where `part`'s tile stopped.
+fn continues(part: &Detection, whole: &[f64; 4]) -> bool {
+    let b = &part.box_px;
+    let (w, h) = (b[2] - b[0], b[3] - b[1]);
+    let beyond = [
+        b[0] - whole[0] >= CUT_BEYOND * w,
+        b[1] - whole[1] >= CUT_BEYOND * h,
+        whole[2] - b[2] >= CUT_BEYOND * w,
+        whole[3] - b[3] >= CUT_BEYOND * h,
+    ];
+    coverage(b, whole) >= CUT_COVERAGE && (0..4).any(|i| part.cut_edges[i] && beyond[i])
+}
+
+/// Greedy non-maximum suppression, per class, in place (no allocation). First every box cut by
+/// its tile is dropped where another box of its class shows the object going on past the cut,
+/// whatever the two score; then, best score first, each box is dropped when a kept box of its
+/// class overlaps it by more than `iou_threshold`.
 pub fn non_max_suppression(detections: &mut Vec<Detection>, iou_threshold: f64) {
+    let mut i = 0;
+    while i < detections.len() {
+        let part = detections[i];
+        let continued = part.cut_edges.contains(&true)
+            && detections
+                .iter()
+                .enumerate()
+                .any(|(j, d)| j != i && d.class == part.class && continues(&part, &d.box_px));
+        if continued {
+            detections.swap_remove(i);
+        } else {
+            i += 1;
+        }
+    }
     detections.sort_unstable_by(|a, b| b.score.total_cmp(&a.score));
     let mut kept = 0;
     for i in 0..detections.len() {
@@ -425,11 +523,7 @@ mod tests {
         let d = SsdDecoder::new();
         let index = 1083 + 45 * 6; // layer 1, cell (5, 4), first aspect ratio
         let (boxes, logits) = raw_for(index, 4, 2.0);
-        let tile = Tile {
-            x0: 100.0,
-            y0: 20.0,
-            side: 600.0,
-        };
+        let tile = Tile::in_frame(100.0, 20.0, 600.0, 1000.0, 1000.0);
         let mut out = vec![];
         d.decode(&boxes, &logits, &tile, 0.5, &mut out).unwrap();
         assert_eq!(out.len(), 1);
@@ -457,6 +551,7 @@ mod tests {
             class,
             score,
             box_px: [x, 0.0, x + 10.0, 10.0],
+            cut_edges: [false; 4],
         };
         let mut d = vec![
             det(4, 0.6, 0.0),
@@ -468,6 +563,43 @@ mod tests {
         let kept: Vec<(usize, f32)> = d.iter().map(|d| (d.class, d.score)).collect();
         assert_eq!(kept, [(4, 0.9), (4, 0.8), (23, 0.7)]);
         assert!((iou(&[0.0, 0.0, 2.0, 2.0], &[1.0, 1.0, 3.0, 3.0]) - 1.0 / 7.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_box_cut_by_its_tile_yields_to_the_whole_object_from_another() {
+        // KITTI frame 000015: a person 133–317 px tall seen whole by a full-height tile, and
+        // cut at the knees (row 274) by a horizon-zoom tile, where it scored higher.
+        let (w, h) = (1242.0, 375.0);
+        let full = Tile::in_frame(867.0, 0.0, 375.0, w, h);
+        let zoom = Tile::in_frame(932.0, 87.0, 187.0, w, h);
+        assert_eq!(full.inner_edges, [true, false, false, false]);
+        assert_eq!(zoom.inner_edges, [true, true, true, true]);
+        let whole = [1021.0, 133.0, 1101.0, 317.0];
+        let knees = [1025.0, 135.0, 1098.0, 278.0];
+        assert_eq!(full.cut_edges(&whole), [false; 4]);
+        assert_eq!(zoom.cut_edges(&knees), [false, false, false, true]);
+        let det = |score: f32, box_px: [f64; 4], tile: &Tile| Detection {
+            cut_edges: tile.cut_edges(&box_px),
+            ..Detection::from_class(4, score, box_px).unwrap()
+        };
+        let mut d = vec![det(0.9, knees, &zoom), det(0.7, whole, &full)];
+        non_max_suppression(&mut d, 0.5);
+        assert_eq!(d.len(), 1);
+        assert_eq!(d[0].box_px, whole);
+        // Without a box standing for the whole object, the cut one is kept.
+        let mut alone = vec![det(0.9, knees, &zoom)];
+        non_max_suppression(&mut alone, 0.5);
+        assert_eq!(alone.len(), 1);
+        // Nor when the other box ends where it does: a small far car near a zoom tile's side,
+        // whose sharper, better-scoring zoomed box wins the plain NMS.
+        let near_side = [1108.0, 170.0, 1118.0, 180.0];
+        let coarse = [1107.0, 169.0, 1118.5, 181.0];
+        assert_eq!(zoom.cut_edges(&near_side), [false, false, true, false]);
+        let mut far = vec![det(0.6, near_side, &zoom), det(0.5, coarse, &full)];
+        non_max_suppression(&mut far, 0.5);
+        assert_eq!((far.len(), far[0].box_px), (1, near_side));
+        // A box at the frame's own edge is not cut by the tile.
+        assert_eq!(full.cut_edges(&[1100.0, 200.0, 1242.0, 375.0]), [false; 4]);
     }
 
     #[test]
@@ -523,11 +655,7 @@ mod tests {
             &rgba,
             w,
             h,
-            &Tile {
-                x0: 0.0,
-                y0: 0.0,
-                side: 4.0,
-            },
+            &Tile::in_frame(0.0, 0.0, 4.0, 4.0, 4.0),
             &mut dst,
         )
         .unwrap();
@@ -538,11 +666,7 @@ mod tests {
             &rgba[4..],
             w,
             h,
-            &Tile {
-                x0: 0.0,
-                y0: 0.0,
-                side: 4.0
-            },
+            &Tile::in_frame(0.0, 0.0, 4.0, 4.0, 4.0),
             &mut dst
         )
         .is_err());
