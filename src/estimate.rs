@@ -116,6 +116,7 @@ fn horizontal(setup: &MonoSetup, e: Estimate, u_px: f64, v_px: f64) -> MethodRes
         .truncate()
         .length();
     crate::methods::estimate(e.distance_m * factor, e.sigma_m * factor, e.method)
+        .map(|h| h.sharing_size_prior(e.size_prior_share))
 }
 
 /// Fills the unused slots of the fixed-size list handed to the fusion (never read).
@@ -123,6 +124,7 @@ const PLACEHOLDER: Estimate = Estimate {
     distance_m: f64::NAN,
     sigma_m: f64::NAN,
     method: Method::Fused,
+    size_prior_share: 0.0,
 };
 
 /// The box's extent along the prior's axis (pixels) and the prior's size and SD (metres).
@@ -145,6 +147,7 @@ fn with_class_spread(setup: &MonoSetup, prior: &SizePrior, e: Estimate) -> Estim
         sigma_m: e.sigma_m.hypot(e.distance_m * size_sigma / size),
         ..e
     }
+    .sharing_size_prior(size_sigma / size)
 }
 
 /// Rule of 57 on the box's angular extent.

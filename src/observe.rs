@@ -384,7 +384,10 @@ mod tests {
         merge_detections(&mut with, &detections(b, 0.0), 0.0, &setup, Some(&mut net));
         let (a, b) = (without[0].estimate, with[0].estimate);
         assert_ne!(a, b, "DisNet changes the fused estimate");
-        assert!(b.sigma_m < a.sigma_m, "{a:?} vs {b:?}");
+        // DisNet assumes the person's mean height as pinhole does: that part of its error is
+        // pinhole's too, so joining does not narrow the fused SD as an independent method would.
+        assert!(b.size_prior_share > a.size_prior_share, "{a:?} vs {b:?}");
+        assert!(b.sigma_m > 0.95 * a.sigma_m, "{a:?} vs {b:?}");
         assert!((b.distance_m - 6.0).abs() < 0.6, "{b:?}");
     }
 

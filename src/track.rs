@@ -292,6 +292,7 @@ mod tests {
                 distance_m,
                 sigma_m: 0.05 * distance_m,
                 method: Method::Tilt,
+                size_prior_share: 0.0,
             },
             bearing_deg,
             lateral_m: [0.0; 2],

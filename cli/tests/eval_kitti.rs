@@ -19,15 +19,33 @@ const PINHOLE: [f64; 4] = [5.4, 4.8, 4.8, 6.2];
 const FUSED: [f64; 4] = [3.8, 4.1, 4.7, 6.0];
 const TOLERANCE_PCT: f64 = 0.3;
 
-fn medians(json: &serde_json::Value, method: &str) -> Vec<f64> {
+/// Least share of the fused estimates whose truth lies within 2 SD of them, in every band (an
+/// honest SD gives 0.95), on truth and on detector boxes. Counting the shared size prior once
+/// raised them from 0.83–0.94 and 0.76–0.83 to 0.89–0.99 and 0.86–0.92.
+const FUSED_WITHIN_2_SIGMA: f64 = 0.87;
+const FUSED_DETECTOR_WITHIN_2_SIGMA: f64 = 0.84;
+
+/// `field` of each band of `method`'s row, every usable object, against the nearest face.
+fn per_band(json: &serde_json::Value, method: &str, field: &str) -> Vec<f64> {
     let table = json["usable"]["nearest_face"].as_array().unwrap();
     let row = table.iter().find(|m| m["method"] == method).unwrap();
     row["bands"]
         .as_array()
         .unwrap()
         .iter()
-        .map(|b| b["median_abs_pct"].as_f64().unwrap())
+        .map(|b| b[field].as_f64().unwrap())
         .collect()
+}
+
+fn medians(json: &serde_json::Value, method: &str) -> Vec<f64> {
+    per_band(json, method, "median_abs_pct")
+}
+
+/// Fails unless the fused SD covers the truth in at least `least` of the cases in every band.
+fn assert_honest_sigma(json: &serde_json::Value, least: f64) {
+    let got = per_band(json, "fused", "within_2_sigma");
+    eprintln!("fused within 2 SD {got:.2?} (guard {least})");
+    assert!(got.iter().all(|g| *g >= least), "{got:?} < {least}");
 }
 
 #[test]
@@ -89,6 +107,7 @@ fn truth_boxes_contract_and_regression_guard() {
             );
         }
     }
+    assert_honest_sigma(&json, FUSED_WITHIN_2_SIGMA);
 }
 
 /// Median abs % of the fused estimate on the detector's own boxes (issue 4: ≤ 1.5× the truth-box
@@ -136,6 +155,7 @@ fn detector_boxes_recall_and_regression_guard() {
             "fused: {got:?} worse than {FUSED_DETECTOR:?}"
         );
     }
+    assert_honest_sigma(&json, FUSED_DETECTOR_WITHIN_2_SIGMA);
 }
 
 #[test]

@@ -368,6 +368,7 @@ impl GroundPlaneDetector {
             distance_m,
             sigma_m: sigma / n as f64,
             method: crate::methods::Method::Tilt,
+            size_prior_share: 0.0,
         };
         let box_px = [start as f64, top as f64, end as f64, foot as f64 + 1.0];
         Obstacle::from_box(estimate, box_px, scene.camera, scene.pose, None)

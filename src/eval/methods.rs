@@ -26,6 +26,7 @@ pub fn method_tables(scored: &[(f64, &BoxEstimates)], bands: &[Band]) -> Vec<Met
                 .map(|(truth_m, e)| Sample {
                     truth_m: *truth_m,
                     estimate_m: e.get(m).map(|e| e.distance_m),
+                    sigma_m: e.get(m).map(|e| e.sigma_m),
                 })
                 .collect();
             MethodBands {

@@ -54,6 +54,8 @@ pub struct Sample {
     pub truth_m: f64,
     /// The estimate (metres), if any.
     pub estimate_m: Option<f64>,
+    /// The SD the method gave its estimate (metres), if any.
+    pub sigma_m: Option<f64>,
 }
 
 /// The statistics of one band.
@@ -75,6 +77,9 @@ pub struct BandStats {
     pub sd_pct: Option<f64>,
     /// Median absolute error (% of the truth).
     pub median_abs_pct: Option<f64>,
+    /// Share of the estimates with an SD whose truth lies within 2 SD of them (0–1): 0.95 for
+    /// an honest, normal uncertainty; less when the method claims to know better than it does.
+    pub within_2_sigma: Option<f64>,
 }
 
 /// Mean and population SD of `values`, or `None` for none.
@@ -114,6 +119,13 @@ pub fn band_stats(samples: &[Sample], band: &Band) -> BandStats {
     let estimates: Vec<f64> = pairs.iter().map(|(_, e)| *e).collect();
     let errors: Vec<f64> = pairs.iter().map(|(t, e)| 100.0 * (e - t) / t).collect();
     let mut abs: Vec<f64> = errors.iter().map(|e| e.abs()).collect();
+    let (mut with_sigma, mut covered) = (0, 0);
+    for s in &inside {
+        if let (Some(e), Some(sigma)) = (s.estimate_m, s.sigma_m) {
+            with_sigma += 1;
+            covered += usize::from((e - s.truth_m).abs() <= 2.0 * sigma);
+        }
+    }
     let by_estimate = mean_sd(&estimates);
     let by_error = mean_sd(&errors);
     BandStats {
@@ -125,6 +137,7 @@ pub fn band_stats(samples: &[Sample], band: &Band) -> BandStats {
         mean_pct: by_error.map(|m| m.0),
         sd_pct: by_error.map(|m| m.1),
         median_abs_pct: median(&mut abs),
+        within_2_sigma: (with_sigma > 0).then(|| covered as f64 / with_sigma as f64),
     }
 }
 
@@ -140,15 +153,16 @@ mod tests {
 
     #[test]
     fn statistics_of_a_band() {
-        let s = |truth_m, estimate_m| Sample {
+        let s = |truth_m, estimate_m, sigma_m| Sample {
             truth_m,
             estimate_m,
+            sigma_m,
         };
         let samples = [
-            s(5.0, Some(5.5)),
-            s(8.0, Some(7.6)),
-            s(9.0, None),
-            s(12.0, Some(12.0)),
+            s(5.0, Some(5.5), Some(0.2)),
+            s(8.0, Some(7.6), Some(0.3)),
+            s(9.0, None, None),
+            s(12.0, Some(12.0), None),
         ];
         let near = band_stats(&samples, &KITTI_BANDS[0]);
         assert_eq!((near.objects, near.n), (3, 2));
@@ -157,6 +171,9 @@ mod tests {
         assert!((near.sd_pct.unwrap() - 7.5).abs() < 1e-9);
         assert!((near.median_abs_pct.unwrap() - 7.5).abs() < 1e-9);
         assert!((near.mean_m.unwrap() - 6.55).abs() < 1e-9);
+        // 0.5 m off at σ 0.2 is outside 2σ; 0.4 m off at σ 0.3 inside.
+        assert_eq!(near.within_2_sigma, Some(0.5));
+        assert_eq!(band_stats(&samples, &KITTI_BANDS[1]).within_2_sigma, None);
         let far = band_table(&samples, &KITTI_BANDS)[3].clone();
         assert_eq!((far.objects, far.n, far.median_abs_pct), (0, 0, None));
         assert_eq!(KITTI_BANDS[1].label(), "10-20 m");

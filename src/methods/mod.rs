@@ -59,6 +59,25 @@ pub struct Estimate {
     pub sigma_m: f64,
     /// The method that produced it.
     pub method: Method,
+    /// The part of the relative SD (`sigma_m / distance_m`, a fraction) that comes from a class
+    /// size prior; 0 when none was used. Estimates from the same prior (pinhole, DisNet) err
+    /// together when the object is larger or smaller than its class's mean, so the fusion
+    /// counts this part once instead of averaging it away.
+    #[serde(skip)]
+    pub size_prior_share: f64,
+}
+
+impl Estimate {
+    /// This estimate, with `share` (a fraction of the distance) of its SD owed to a class size
+    /// prior — at most its whole relative SD.
+    #[must_use]
+    pub fn sharing_size_prior(self, share: f64) -> Self {
+        let relative = self.sigma_m / self.distance_m;
+        Self {
+            size_prior_share: share.clamp(0.0, relative),
+            ..self
+        }
+    }
 }
 
 /// Why a method gives no estimate.
@@ -111,5 +130,6 @@ pub(crate) fn estimate(distance_m: f64, sigma_m: f64, method: Method) -> MethodR
         distance_m,
         sigma_m,
         method,
+        size_prior_share: 0.0,
     })
 }

@@ -170,6 +170,7 @@ mod tests {
                 distance_m: 2.0,
                 sigma_m: 0.1,
                 method: Method::Pinhole,
+                size_prior_share: 0.0,
             },
         ])
         .unwrap();

@@ -24,6 +24,7 @@ pub fn estimate_known_size(
         .hypot(extent_sigma_px / extent)
         .hypot(camera.focal_rel_sigma);
     methods::estimate(distance, distance * relative, Method::Pinhole)
+        .map(|e| e.sharing_size_prior(size_sigma_m / size))
 }
 
 /// The focal length (pixels) that makes an object of real size `size_m` at `distance_m` span

@@ -63,6 +63,7 @@ pub fn estimate_exact(
     let from_size = distance * size_sigma_m / size_m;
     let from_angle = size_m * angle_sigma_rad / (4.0 * half_sin * half_sin);
     estimate(distance, from_size.hypot(from_angle), Method::Rule57)
+        .map(|e| e.sharing_size_prior(size_sigma_m / size_m))
 }
 
 #[cfg(test)]

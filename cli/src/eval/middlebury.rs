@@ -83,6 +83,7 @@ fn scene_samples(
         samples.push(Sample {
             truth_m: n(regions, r, "depth_median_mm")? / 1000.0,
             estimate_m: estimate.map(|e| e.estimate.distance_m),
+            sigma_m: estimate.map(|e| e.estimate.sigma_m),
         });
     }
     Ok(samples)
