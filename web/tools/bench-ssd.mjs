@@ -1,7 +1,7 @@
 #!/usr/bin/env node
 /**
  * The learned detector's time per 300×300 inference in WASM (Node, SIMD) against native code in
- * the same run: `node web/tools/bench-ssd.mjs [--iters 20] [--native target/release/sightline]`.
+ * the same run: `node web/tools/bench-ssd.mjs [--iters 20] [--rounds 5] [--native target/release/sightline]`.
  * Both run the same model on the same synthetic frame; the ratio is what matters (absolute times
  * drift between runs and machines). Prints one JSON line.
  */
@@ -37,19 +37,36 @@ const { default: init, Detector } = await import(join(root, 'web/pkg-ssd/sightli
 const wasm = await init({ module_or_path: readFileSync(join(root, 'web/pkg-ssd/sightline_web_ssd_bg.wasm')) });
 const detector = new Detector(readFileSync(join(root, 'web/models/ssd_mobilenetv2_oidv4.onnx')), 300, 300);
 new Uint8Array(wasm.memory.buffer, detector.input_ptr(), detector.input_len()).set(frame());
-const times = [];
-for (let i = 0; i < iters + 3; i++) {
-  const t0 = performance.now();
-  detector.detect(undefined, 0.4);
-  if (i >= 3) times.push(performance.now() - t0);
+// Rounds alternate WASM and native, so that both see the same machine load; the ratio is taken
+// per round and its median reported with its range.
+const rounds = Number(arg('rounds', '5'));
+const wasmRound = () => {
+  const times = [];
+  for (let i = 0; i < iters; i++) {
+    const t0 = performance.now();
+    detector.detect(undefined, 0.4);
+    times.push(performance.now() - t0);
+  }
+  return median(times);
+};
+const nativeRound = () =>
+  JSON.parse(execFileSync(native, ['bench-ssd', '--iters', String(iters)], { encoding: 'utf8' })).median_ms;
+for (let i = 0; i < 3; i++) detector.detect(undefined, 0.4); // warm-up
+const wasmMs = [];
+const nativeMs = [];
+for (let r = 0; r < rounds; r++) {
+  wasmMs.push(wasmRound());
+  nativeMs.push(nativeRound());
 }
-const wasmMs = median(times);
-const nativeOut = JSON.parse(execFileSync(native, ['bench-ssd', '--iters', String(iters)], { encoding: 'utf8' }));
+const ratios = wasmMs.map((w, r) => w / nativeMs[r]);
+const fixed = (v) => Number(v.toFixed(2));
 console.log(
   JSON.stringify({
     iters,
-    wasm_ms: Number(wasmMs.toFixed(2)),
-    native_ms: Number(nativeOut.median_ms.toFixed(2)),
-    wasm_over_native: Number((wasmMs / nativeOut.median_ms).toFixed(2)),
+    rounds,
+    wasm_ms: fixed(median(wasmMs)),
+    native_ms: fixed(median(nativeMs)),
+    wasm_over_native: fixed(median(ratios)),
+    ratio_range: [fixed(Math.min(...ratios)), fixed(Math.max(...ratios))],
   }),
 );
