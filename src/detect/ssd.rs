@@ -422,13 +422,26 @@ impl SsdDecoder {
 /// Intersection over union of two boxes `[x1, y1, x2, y2]`.
 #[must_use]
 pub fn iou(a: &[f64; 4], b: &[f64; 4]) -> f64 {
+    let inter = intersection(a, b);
+    ratio(inter, area(a) + area(b) - inter)
+}
+
+/// Area of box `r` (pixels²), 0 for an empty box.
+fn area(r: &[f64; 4]) -> f64 {
+    (r[2] - r[0]).max(0.0) * (r[3] - r[1]).max(0.0)
+}
+
+/// Area shared by boxes `a` and `b` (pixels²).
+fn intersection(a: &[f64; 4], b: &[f64; 4]) -> f64 {
     let iw = (a[2].min(b[2]) - a[0].max(b[0])).max(0.0);
     let ih = (a[3].min(b[3]) - a[1].max(b[1])).max(0.0);
-    let inter = iw * ih;
-    let area = |r: &[f64; 4]| (r[2] - r[0]).max(0.0) * (r[3] - r[1]).max(0.0);
-    let union = area(a) + area(b) - inter;
-    if union > 0.0 {
-        inter / union
+    iw * ih
+}
+
+/// `part / whole`, or 0 when `whole` is not positive.
+fn ratio(part: f64, whole: f64) -> f64 {
+    if whole > 0.0 {
+        part / whole
     } else {
         0.0
     }
@@ -436,14 +449,7 @@ pub fn iou(a: &[f64; 4], b: &[f64; 4]) -> f64 {
 
 /// The fraction of box `part`'s area that box `whole` covers.
 fn coverage(part: &[f64; 4], whole: &[f64; 4]) -> f64 {
-    let iw = (part[2].min(whole[2]) - part[0].max(whole[0])).max(0.0);
-    let ih = (part[3].min(whole[3]) - part[1].max(whole[1])).max(0.0);
-    let area = (part[2] - part[0]).max(0.0) * (part[3] - part[1]).max(0.0);
-    if area > 0.0 {
-        iw * ih / area
-    } else {
-        0.0
-    }
+    ratio(intersection(part, whole), area(part))
 }
 
 /// True when `whole` covers most of the tile-cut box `part` and reaches past one of its cut
