@@ -107,6 +107,21 @@ mod tests {
         let half = |method| e(10.0, 1.0, method).sharing_size_prior(0.5f64.sqrt() / 10.0);
         let partly = fuse(&[half(Method::Pinhole), half(Method::Disnet)]).unwrap();
         assert!((partly.sigma_m - 0.75f64.sqrt()).abs() < 1e-12);
+        // Nonsense in gives no share, not a panic.
+        for bad in [f64::NAN, -0.1, f64::INFINITY] {
+            assert_eq!(
+                e(10.0, 1.0, Method::Pinhole)
+                    .sharing_size_prior(bad)
+                    .size_prior_share,
+                0.0
+            );
+        }
+        assert_eq!(
+            e(0.0, 1.0, Method::Pinhole)
+                .sharing_size_prior(0.1)
+                .size_prior_share,
+            0.0
+        );
         // A share is at most the whole relative SD.
         assert!(
             (e(10.0, 1.0, Method::Pinhole)

@@ -69,12 +69,19 @@ pub struct Estimate {
 
 impl Estimate {
     /// This estimate, with `share` (a fraction of the distance) of its SD owed to a class size
-    /// prior — at most its whole relative SD.
+    /// prior — at most its whole relative SD; 0 when either is not a finite, non-negative number
+    /// (never a panic or a NaN carried into the fusion).
     #[must_use]
     pub fn sharing_size_prior(self, share: f64) -> Self {
         let relative = self.sigma_m / self.distance_m;
+        let valid = |v: f64| v.is_finite() && v >= 0.0;
+        let share = if valid(share) && valid(relative) {
+            share.min(relative)
+        } else {
+            0.0
+        };
         Self {
-            size_prior_share: share.clamp(0.0, relative),
+            size_prior_share: share,
             ..self
         }
     }
