@@ -6,7 +6,9 @@
 //!    (`estimate`). A box touching the frame's
 //!    bottom edge has its foot out of view: its height is cut, so pinhole does not apply, and the
 //!    bottom row's floor distance is an upper bound — kept as the tilt estimate, as for the
-//!    ground-plane detector.
+//!    ground-plane detector. A box touching the top edge has its foot in view but its height cut:
+//!    tilt alone gives its distance, and its name stands only if the visible part is not already
+//!    too big for the class.
 //! 2. A ground-plane obstacle overlapping a detection (most of the narrower one's columns, and a
 //!    consistent distance) is the same object: its tilt and the detection's pinhole are fused, and
 //!    it takes the detection's label and box. Two tilt estimates of one foot are not both fused:
@@ -96,8 +98,48 @@ pub struct FrameSetup<'a> {
     pub sizes: &'a SizeTable,
 }
 
+/// Share of the frame's height within which a box edge counts as at the frame's edge.
+const FRAME_EDGE_MARGIN: f64 = 0.01;
+
+/// Which of a box's vertical extremes the frame cuts off.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct FrameCut {
+    /// The box reaches the frame's top: the object may go on above it.
+    top: bool,
+    /// The box reaches the frame's bottom: the foot is out of view.
+    bottom: bool,
+}
+
+impl FrameCut {
+    /// The cut of `box_px` in a frame `height_px` tall (within [`FRAME_EDGE_MARGIN`] of it, at
+    /// least a pixel).
+    fn of(box_px: &[f64; 4], height_px: u32) -> Self {
+        let h = f64::from(height_px);
+        let margin = (FRAME_EDGE_MARGIN * h).max(1.0);
+        Self {
+            top: box_px[1] <= margin,
+            bottom: box_px[3] >= h - margin,
+        }
+    }
+}
+
+/// True when a box cut off at the top is already too tall for its class: pinhole from the
+/// visible height can only over-read the distance (the whole object is taller), so a pinhole
+/// distance more than three combined SDs nearer than the foot's says the class is wrong — a
+/// wall filling the view is not a laptop.
+fn too_big_for_its_class(pinhole: &Estimate, tilt: &Estimate) -> bool {
+    let sigma = pinhole.sigma_m.hypot(tilt.sigma_m);
+    pinhole.distance_m + 3.0 * sigma < tilt.distance_m
+}
+
 /// Step 1: a detection as an obstacle with its methods fused, or `None` for a class without a
 /// size prior or a box no method can measure.
+///
+/// A box cut off by the frame's top or bottom has lost part of its height, so only its foot's
+/// tilt distance is used (for a cut bottom, the bottom row's floor distance, an upper bound).
+/// It is named only when its size can be checked against its class and fits: a whole box whose
+/// methods agree, or a box cut at the top that is not already too big for its class. A box cut
+/// at the bottom keeps its name as scored: nothing in view can contradict it.
 fn obstacle_of_detection(
     d: &Detection,
     setup: &FrameSetup<'_>,
@@ -113,13 +155,19 @@ fn obstacle_of_detection(
         axis: SizeAxis::Height,
     };
     let estimates = estimate_box(&mono, &d.box_px, Some(&prior), disnet);
-    let cut_off = d.box_px[3] >= f64::from(setup.scene.camera.height_px) - 1.0;
-    let (estimate, pinhole) = if cut_off {
-        (estimates.tilt.ok()?, None)
+    let cut = FrameCut::of(&d.box_px, setup.scene.camera.height_px);
+    let (estimate, pinhole, disagree) = if cut.bottom {
+        (estimates.tilt.ok()?, None, false)
+    } else if cut.top {
+        let tilt = estimates.tilt.ok()?;
+        let too_big = estimates
+            .pinhole
+            .is_ok_and(|p| too_big_for_its_class(&p, &tilt));
+        (tilt, None, too_big)
     } else {
-        (estimates.fused?, estimates.pinhole.ok())
+        (estimates.fused?, estimates.pinhole.ok(), estimates.disagree)
     };
-    let label = (d.score >= NAMING_MIN_SCORE).then_some(d.label);
+    let label = (d.score >= NAMING_MIN_SCORE && !disagree).then_some(d.label);
     let mut obstacle = Obstacle::from_box(
         estimate,
         d.box_px,
@@ -127,13 +175,14 @@ fn obstacle_of_detection(
         setup.scene.pose,
         label,
     )?;
-    obstacle.methods_disagree = !cut_off && estimates.disagree;
+    obstacle.methods_disagree = disagree;
     Some((obstacle, pinhole))
 }
 
 /// Lowest detector score at which an obstacle is called by the detector's class ("Person, …");
 /// below it the box still counts (as a distance), but it is an "Obstacle": a wrong name costs
-/// more trust than a plain one. The tests' synthetic box scores 0.40–0.53 as a "Laptop".
+/// more trust than a plain one. The tests' synthetic box scores 0.40–0.53 as a "Laptop" from
+/// afar, and up to 0.71 as a "Laptop" filling the view when near ([`too_big_for_its_class`]).
 pub const NAMING_MIN_SCORE: f32 = 0.6;
 
 /// Share of the narrower of two boxes' column ranges that they share.
@@ -406,11 +455,11 @@ mod tests {
 
     #[test]
     fn contradicting_methods_are_flagged() {
-        // A person box whose foot says 4 m but whose height says 2 m (a child, or a poster).
+        // A person box whose foot says 4 m but whose height says 2.5 m (a poster, or a giant).
         let (cam, pose, sizes) = scene();
         let setup = setup_of(&cam, &pose, &sizes);
         let mut b = person_box(&cam, 4.0);
-        b[1] = b[3] - cam.focal_px * 1.7 / 2.0;
+        b[1] = b[3] - cam.focal_px * 1.7 / 2.5;
         let mut seen = vec![ground_obstacle(&cam, &pose, b)];
         merge_detections(&mut seen, &detections(b, 0.0), 0.0, &setup, None);
         assert!(seen.iter().any(|o| o.methods_disagree), "{seen:?}");
@@ -438,6 +487,86 @@ mod tests {
         merge_focus(&mut again, Some(&focus(0.3)), 100.0, &cam);
         merge_focus(&mut again, None, 100.0, &cam);
         assert_eq!(again[0].estimate, before);
+    }
+
+    /// A detection of class `class` (an index into the detector's labels) scoring 0.9.
+    fn class_detections(class: usize, b: [f64; 4]) -> Detections {
+        let mut d = Detections::default();
+        d.set(
+            0.0,
+            &[Detection::from_class(class, 0.9, b).unwrap()],
+            320.0,
+            240.0,
+        );
+        d
+    }
+
+    #[test]
+    fn a_person_cut_at_the_top_is_named_and_measured_from_the_foot() {
+        // 2 m away, the camera pitched 35° down onto the foot: the head is above the frame,
+        // and the visible height would put pinhole farther than the person is, so the
+        // distance is the foot's alone.
+        let (cam, _, sizes) = scene();
+        let pose = Pose::from_pitch_roll(35f64.to_radians(), 0.0);
+        let setup = setup_of(&cam, &pose, &sizes);
+        // World: x east, y north, z up; the camera 1.4 m above the floor, looking north.
+        let pixel = |north: f64, up: f64| {
+            let world = glam::DVec3::new(0.0, north, up);
+            let axes = [glam::DVec3::X, glam::DVec3::Y, glam::DVec3::Z].map(|a| pose.to_world(a));
+            cam.project(glam::DVec3::new(
+                world.dot(axes[0]),
+                world.dot(axes[1]),
+                world.dot(axes[2]),
+            ))
+            .unwrap()
+        };
+        let (foot, head) = (pixel(2.0, -1.4), pixel(2.0, 0.3));
+        assert!(head.1 < 0.0 && foot.1 < 230.0, "{head:?} {foot:?}");
+        let half = cam.focal_px * 0.25 / 2.0;
+        let b = [foot.0 - half, 0.0, foot.0 + half, foot.1];
+        let mut seen = vec![];
+        merge_detections(&mut seen, &detections(b, 0.0), 0.0, &setup, None);
+        assert_eq!(seen.len(), 1, "{seen:?}");
+        let o = seen[0];
+        assert_eq!(
+            (o.label, o.estimate.method),
+            (Some("Person"), crate::methods::Method::Tilt)
+        );
+        assert!((o.estimate.distance_m - 2.0).abs() < 0.05, "{o:?}");
+    }
+
+    #[test]
+    fn a_box_filling_the_view_is_not_named_by_a_class_too_small_for_it() {
+        // A "Laptop" (0.24 m tall) whose visible part, cut by the frame's top, would be 3 m
+        // tall at its foot's 4 m: a wall or a large box, not a laptop. Over a ground obstacle
+        // it is an unnamed obstacle at the foot's distance; alone, nothing vouches for it.
+        let (cam, pose, sizes) = scene();
+        let setup = setup_of(&cam, &pose, &sizes);
+        let foot = cam.cy_px + cam.focal_px * 1.4 / 4.0;
+        let b = [10.0, 0.0, 310.0, foot];
+        let laptop = crate::detect::ssd::LABELS
+            .iter()
+            .position(|l| *l == "Laptop")
+            .unwrap();
+        let mut seen = vec![ground_obstacle(&cam, &pose, b)];
+        let before = seen[0].estimate;
+        merge_detections(&mut seen, &class_detections(laptop, b), 0.0, &setup, None);
+        assert_eq!(seen.len(), 1, "{seen:?}");
+        assert_eq!((seen[0].label, seen[0].estimate), (None, before));
+        let mut alone = vec![];
+        merge_detections(&mut alone, &class_detections(laptop, b), 0.0, &setup, None);
+        assert!(alone.is_empty(), "{alone:?}");
+        // The same box uncut, 1.2 m tall in full: still too big, and named neither.
+        let whole = [10.0, foot - cam.focal_px * 1.2 / 4.0, 310.0, foot];
+        let mut seen = vec![ground_obstacle(&cam, &pose, whole)];
+        merge_detections(
+            &mut seen,
+            &class_detections(laptop, whole),
+            0.0,
+            &setup,
+            None,
+        );
+        assert_eq!(seen[0].label, None, "{seen:?}");
     }
 
     #[test]
