@@ -16,7 +16,8 @@
 //! 3. Other detections become obstacles of their own (people and cars far away, beyond the
 //!    ground-plane detector's reach) — unless their own methods contradict each other: a box
 //!    whose class size and foot point disagree is not an object of that class standing on the
-//!    floor (the SSD's whole-tile false boxes are such), and nothing else vouches for it.
+//!    floor (the SSD's whole-tile false boxes are such), and nothing else vouches for it; nor is
+//!    a box cut off at the top, whose size cannot be checked.
 
 use serde::Serialize;
 
@@ -98,8 +99,9 @@ pub struct FrameSetup<'a> {
     pub sizes: &'a SizeTable,
 }
 
-/// Share of the frame's height within which a box edge counts as at the frame's edge.
-const FRAME_EDGE_MARGIN: f64 = 0.01;
+/// Distance within which a box edge counts as at the frame's edge (pixels): the detector's
+/// boxes are clamped to the frame, so a box going on beyond it ends exactly there.
+const FRAME_EDGE_MARGIN_PX: f64 = 1.0;
 
 /// Which of a box's vertical extremes the frame cuts off.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -111,14 +113,11 @@ struct FrameCut {
 }
 
 impl FrameCut {
-    /// The cut of `box_px` in a frame `height_px` tall (within [`FRAME_EDGE_MARGIN`] of it, at
-    /// least a pixel).
+    /// The cut of `box_px` in a frame `height_px` tall.
     fn of(box_px: &[f64; 4], height_px: u32) -> Self {
-        let h = f64::from(height_px);
-        let margin = (FRAME_EDGE_MARGIN * h).max(1.0);
         Self {
-            top: box_px[1] <= margin,
-            bottom: box_px[3] >= h - margin,
+            top: box_px[1] <= FRAME_EDGE_MARGIN_PX,
+            bottom: box_px[3] >= f64::from(height_px) - FRAME_EDGE_MARGIN_PX,
         }
     }
 }
@@ -132,6 +131,16 @@ fn too_big_for_its_class(pinhole: &Estimate, tilt: &Estimate) -> bool {
     pinhole.distance_m + 3.0 * sigma < tilt.distance_m
 }
 
+/// One detection, measured.
+struct Measured {
+    /// The obstacle it stands for.
+    obstacle: Obstacle,
+    /// Its pinhole estimate, to fuse into a ground obstacle of the same object.
+    pinhole: Option<Estimate>,
+    /// True when its own methods vouch for it, so that it may be an obstacle of its own.
+    stands_alone: bool,
+}
+
 /// Step 1: a detection as an obstacle with its methods fused, or `None` for a class without a
 /// size prior or a box no method can measure.
 ///
@@ -139,12 +148,15 @@ fn too_big_for_its_class(pinhole: &Estimate, tilt: &Estimate) -> bool {
 /// tilt distance is used (for a cut bottom, the bottom row's floor distance, an upper bound).
 /// It is named only when its size can be checked against its class and fits: a whole box whose
 /// methods agree, or a box cut at the top that is not already too big for its class. A box cut
-/// at the bottom keeps its name as scored: nothing in view can contradict it.
+/// at the bottom keeps its name as scored: nothing in view can contradict it, and it stands
+/// alone, since what is that near must be warned about. A box cut at the top can only be shown
+/// too big, never too small, for its class (the SSD's false boxes over the floor's edge in the
+/// e2e clip were such), so it needs a ground obstacle to vouch for it.
 fn obstacle_of_detection(
     d: &Detection,
     setup: &FrameSetup<'_>,
     disnet: Option<&mut DisNet>,
-) -> Option<(Obstacle, Option<Estimate>)> {
+) -> Option<Measured> {
     let prior = setup.sizes.get(d.label)?;
     let mono = MonoSetup {
         camera: *setup.scene.camera,
@@ -176,7 +188,11 @@ fn obstacle_of_detection(
         label,
     )?;
     obstacle.methods_disagree = disagree;
-    Some((obstacle, pinhole))
+    Some(Measured {
+        obstacle,
+        pinhole,
+        stands_alone: !disagree && (cut.bottom || !cut.top),
+    })
 }
 
 /// Lowest detector score at which an obstacle is called by the detector's class ("Person, …");
@@ -212,7 +228,12 @@ pub fn merge_detections(
     let ground = observations.len().min(MAX_OBSTACLES);
     let mut merged = [false; MAX_OBSTACLES];
     for d in &detections.items {
-        let Some((seen, pinhole)) = obstacle_of_detection(d, setup, disnet.as_deref_mut()) else {
+        let Some(Measured {
+            obstacle: seen,
+            pinhole,
+            stands_alone,
+        }) = obstacle_of_detection(d, setup, disnet.as_deref_mut())
+        else {
             continue;
         };
         let same = observations[..ground]
@@ -234,7 +255,7 @@ pub fn merge_detections(
                 ground.estimate = merged.unwrap_or(ground.estimate);
                 ground.label = seen.label;
             }
-            None if observations.len() < MAX_OBSTACLES && !seen.methods_disagree => {
+            None if observations.len() < MAX_OBSTACLES && stands_alone => {
                 observations.push(seen);
             }
             None => {}
@@ -524,7 +545,7 @@ mod tests {
         assert!(head.1 < 0.0 && foot.1 < 230.0, "{head:?} {foot:?}");
         let half = cam.focal_px * 0.25 / 2.0;
         let b = [foot.0 - half, 0.0, foot.0 + half, foot.1];
-        let mut seen = vec![];
+        let mut seen = vec![ground_obstacle(&cam, &pose, b)];
         merge_detections(&mut seen, &detections(b, 0.0), 0.0, &setup, None);
         assert_eq!(seen.len(), 1, "{seen:?}");
         let o = seen[0];
@@ -533,6 +554,10 @@ mod tests {
             (Some("Person"), crate::methods::Method::Tilt)
         );
         assert!((o.estimate.distance_m - 2.0).abs() < 0.05, "{o:?}");
+        // Alone, nothing vouches for it: its size could be shown too big, never too small.
+        let mut alone = vec![];
+        merge_detections(&mut alone, &detections(b, 0.0), 0.0, &setup, None);
+        assert!(alone.is_empty(), "{alone:?}");
     }
 
     #[test]

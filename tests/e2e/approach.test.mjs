@@ -74,6 +74,10 @@ test('an approach is heard as closer and closer warnings, quickening pulses, the
     }
     assert.ok(pass.at(-1).distance_m <= CLOSE_M, `the last warning is a close one: "${pass.at(-1).text}"`);
     assert.ok(pass.every((w) => w.direction === 'ahead'), 'all ahead');
+    // The detector calls the view-filling box a "Laptop" when near (score up to 0.71): a name
+    // is spoken only when the box's size fits it, so the box is a "Box" or an "Obstacle".
+    const misnamed = said.filter((s) => parseWarning(s.text)?.direction && !/^(Obstacle|Box),/.test(s.text));
+    assert.deepEqual(misnamed.map((s) => s.text), [], 'no wrong class name');
     const warnedFar = all.filter((r) => r.warning && r.warning.distance_m > WARN_M);
     assert.deepEqual(warnedFar, [], 'no warning beyond the warning distance');
 
