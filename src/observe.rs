@@ -367,11 +367,24 @@ mod tests {
         scored_detections(b, t_ms, 0.9)
     }
 
+    /// A person detection scoring `score`.
     fn scored_detections(b: [f64; 4], t_ms: f64, score: f32) -> Detections {
+        class_detections(4, score, b, t_ms)
+    }
+
+    /// A detection of class `class` (an index into the detector's labels).
+    fn class_detections(class: usize, score: f32, b: [f64; 4], t_ms: f64) -> Detections {
         let mut d = Detections::default();
-        let person = Detection::from_class(4, score, b).unwrap();
-        d.set(t_ms, &[person], 320.0, 240.0);
+        let one = Detection::from_class(class, score, b).unwrap();
+        d.set(t_ms, &[one], 320.0, 240.0);
         d
+    }
+
+    /// What `detections` give at 0 ms with no ground obstacle to merge into.
+    fn alone(detections: &Detections, setup: &FrameSetup<'_>) -> Vec<Obstacle> {
+        let mut seen = vec![];
+        merge_detections(&mut seen, detections, 0.0, setup, None);
+        seen
     }
 
     #[test]
@@ -469,8 +482,7 @@ mod tests {
         let setup = setup_of(&cam, &pose, &sizes);
         let mut b = person_box(&cam, 5.0);
         b[1] = b[3] - cam.focal_px * 1.7 / 2.5;
-        let mut seen = vec![];
-        merge_detections(&mut seen, &detections(b, 0.0), 0.0, &setup, None);
+        let seen = alone(&detections(b, 0.0), &setup);
         assert!(seen.is_empty(), "{seen:?}");
     }
 
@@ -510,18 +522,6 @@ mod tests {
         assert_eq!(again[0].estimate, before);
     }
 
-    /// A detection of class `class` (an index into the detector's labels) scoring 0.9.
-    fn class_detections(class: usize, b: [f64; 4]) -> Detections {
-        let mut d = Detections::default();
-        d.set(
-            0.0,
-            &[Detection::from_class(class, 0.9, b).unwrap()],
-            320.0,
-            240.0,
-        );
-        d
-    }
-
     #[test]
     fn a_person_cut_at_the_top_is_named_and_measured_from_the_foot() {
         // 2 m away, the camera pitched 35° down onto the foot: the head is above the frame,
@@ -555,9 +555,8 @@ mod tests {
         );
         assert!((o.estimate.distance_m - 2.0).abs() < 0.05, "{o:?}");
         // Alone, nothing vouches for it: its size could be shown too big, never too small.
-        let mut alone = vec![];
-        merge_detections(&mut alone, &detections(b, 0.0), 0.0, &setup, None);
-        assert!(alone.is_empty(), "{alone:?}");
+        let unvouched = alone(&detections(b, 0.0), &setup);
+        assert!(unvouched.is_empty(), "{unvouched:?}");
     }
 
     #[test]
@@ -573,24 +572,18 @@ mod tests {
             .iter()
             .position(|l| *l == "Laptop")
             .unwrap();
+        let laptop_at = |b| class_detections(laptop, 0.9, b, 0.0);
         let mut seen = vec![ground_obstacle(&cam, &pose, b)];
         let before = seen[0].estimate;
-        merge_detections(&mut seen, &class_detections(laptop, b), 0.0, &setup, None);
+        merge_detections(&mut seen, &laptop_at(b), 0.0, &setup, None);
         assert_eq!(seen.len(), 1, "{seen:?}");
         assert_eq!((seen[0].label, seen[0].estimate), (None, before));
-        let mut alone = vec![];
-        merge_detections(&mut alone, &class_detections(laptop, b), 0.0, &setup, None);
-        assert!(alone.is_empty(), "{alone:?}");
+        let unvouched = alone(&laptop_at(b), &setup);
+        assert!(unvouched.is_empty(), "{unvouched:?}");
         // The same box uncut, 1.2 m tall in full: still too big, and named neither.
         let whole = [10.0, foot - cam.focal_px * 1.2 / 4.0, 310.0, foot];
         let mut seen = vec![ground_obstacle(&cam, &pose, whole)];
-        merge_detections(
-            &mut seen,
-            &class_detections(laptop, whole),
-            0.0,
-            &setup,
-            None,
-        );
+        merge_detections(&mut seen, &laptop_at(whole), 0.0, &setup, None);
         assert_eq!(seen[0].label, None, "{seen:?}");
     }
 
@@ -600,8 +593,7 @@ mod tests {
         let setup = setup_of(&cam, &pose, &sizes);
         let mut b = person_box(&cam, 1.5);
         b[3] = 240.0;
-        let mut seen = vec![];
-        merge_detections(&mut seen, &detections(b, 0.0), 0.0, &setup, None);
+        let seen = alone(&detections(b, 0.0), &setup);
         assert_eq!(seen[0].estimate.method, crate::methods::Method::Tilt);
         // The bottom row's floor distance, an upper bound of the truth.
         let bottom = 1.4 * cam.focal_px / (240.0 - cam.cy_px);
