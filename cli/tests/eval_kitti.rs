@@ -96,6 +96,17 @@ fn truth_boxes_contract_and_regression_guard() {
         .unwrap();
     for band in fused["bands"].as_array().unwrap() {
         assert_eq!(band["n"], band["objects"], "{band}");
+        // The median's bootstrap interval brackets it, and with 36–82 objects a band's median
+        // is uncertain by more than a point: an interval narrower than that would be wrong.
+        let median = band["median_abs_pct"].as_f64().unwrap();
+        let ci: Vec<f64> = band["median_abs_pct_ci95"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect();
+        assert!(ci[0] <= median && median <= ci[1], "{band}");
+        assert!(ci[1] - ci[0] > 1.0, "{band}");
     }
     for (method, reached) in [("pinhole", PINHOLE), ("fused", FUSED)] {
         let got = medians(&json, method);

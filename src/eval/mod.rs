@@ -6,5 +6,6 @@ pub mod exit_sign;
 pub mod footprint;
 pub mod kitti;
 pub mod methods;
+pub mod resample;
 pub mod stats;
 pub mod table;

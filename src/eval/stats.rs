@@ -1,8 +1,11 @@
 //! Accuracy statistics per distance band, as the seeds report them: for each band, how many
 //! estimates, the mean and SD of the signed error (% of the truth), the median absolute error
-//! (%), and the mean and SD of the estimates themselves (metres, seed 002's Table 1).
+//! (%) with its 95 % bootstrap interval, and the mean and SD of the estimates themselves (metres,
+//! seed 002's Table 1).
 
 use serde::Serialize;
+
+use crate::eval::resample::median_ci95;
 
 /// A half-open distance band `[lo_m, hi_m)` (metres).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -77,6 +80,8 @@ pub struct BandStats {
     pub sd_pct: Option<f64>,
     /// Median absolute error (% of the truth).
     pub median_abs_pct: Option<f64>,
+    /// 95 % bootstrap interval of that median, `[lo, hi]` (% of the truth).
+    pub median_abs_pct_ci95: Option<[f64; 2]>,
     /// Share of the estimates with an SD whose truth lies within 2 SD of them (0–1): 0.95 for
     /// an honest, normal uncertainty; less when the method claims to know better than it does.
     pub within_2_sigma: Option<f64>,
@@ -136,6 +141,7 @@ pub fn band_stats(samples: &[Sample], band: &Band) -> BandStats {
         sd_m: by_estimate.map(|m| m.1),
         mean_pct: by_error.map(|m| m.0),
         sd_pct: by_error.map(|m| m.1),
+        median_abs_pct_ci95: median_ci95(&abs),
         median_abs_pct: median(&mut abs),
         within_2_sigma: (with_sigma > 0).then(|| covered as f64 / with_sigma as f64),
     }
@@ -170,6 +176,11 @@ mod tests {
         assert!((near.mean_pct.unwrap() - 2.5).abs() < 1e-9);
         assert!((near.sd_pct.unwrap() - 7.5).abs() < 1e-9);
         assert!((near.median_abs_pct.unwrap() - 7.5).abs() < 1e-9);
+        let ci = near.median_abs_pct_ci95.unwrap();
+        assert!(
+            ci[0] >= 5.0 - 1e-9 && ci[1] <= 10.0 + 1e-9 && ci[0] < ci[1],
+            "{ci:?}"
+        );
         assert!((near.mean_m.unwrap() - 6.55).abs() < 1e-9);
         // 0.5 m off at σ 0.2 is outside 2σ; 0.4 m off at σ 0.3 inside.
         assert_eq!(near.within_2_sigma, Some(0.5));

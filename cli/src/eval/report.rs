@@ -56,7 +56,19 @@ fn table(title: &str, rows: &[MethodBands], header_hint: &str, cell: fn(&BandSta
     }
 }
 
-/// The KITTI tables: against the nearest face and the centre depth.
+/// One band's cell: the median absolute error (%) and its 95 % bootstrap interval.
+fn interval_cell(b: &BandStats) -> String {
+    let ci = b.median_abs_pct_ci95;
+    format!(
+        "{:>9} [{:>4}, {:>4}]",
+        num(b.median_abs_pct, 1),
+        num(ci.map(|c| c[0]), 1),
+        num(ci.map(|c| c[1]), 1)
+    )
+}
+
+/// The KITTI tables: against the nearest face (with the intervals of its medians) and the
+/// centre depth.
 pub fn kitti(summary: &KittiSummary, title: &str) {
     let hint = "n  mean±SD %  |e|~%";
     table(
@@ -64,6 +76,12 @@ pub fn kitti(summary: &KittiSummary, title: &str) {
         &summary.nearest_face,
         hint,
         error_cell,
+    );
+    table(
+        &format!("{title}, vs nearest face: the medians' 95 % bootstrap intervals"),
+        &summary.nearest_face,
+        "|e|~% [lo, hi]",
+        interval_cell,
     );
     table(
         &format!("{title}, vs centre depth Z"),

@@ -2,6 +2,7 @@
 //! relative squared error, Adam. Deterministic: the same seed and data give the same weights
 //! bit for bit (every sum runs in a fixed order).
 
+use sightline::eval::resample::SplitMix64;
 use sightline::methods::disnet::{
     Activation, DisNetModel, Layer, Provenance, FEATURES, FORMAT, VERSION,
 };
@@ -28,20 +29,6 @@ pub struct Settings {
     pub weight_decay: f64,
     /// Seed of the initialisation.
     pub seed: u64,
-}
-
-/// SplitMix64: a small, well-mixed, seeded generator (Steele, Lea & Flood 2014).
-struct SplitMix64(u64);
-
-impl SplitMix64 {
-    fn next_f64(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
-    }
 }
 
 /// An untrained model carrying `provenance`, to be given to [`train`].
@@ -77,7 +64,7 @@ fn standardisation(examples: &[Example]) -> ([f64; FEATURES], [f64; FEATURES]) {
 
 /// A network of the settings' shape, Glorot-uniform weights, zero biases, tanh hidden layers.
 fn initial_layers(settings: &Settings) -> Vec<Layer> {
-    let mut rng = SplitMix64(settings.seed);
+    let mut rng = SplitMix64::new(settings.seed);
     let mut inputs = FEATURES;
     let widths = settings.hidden.iter().copied().chain([1]);
     let count = settings.hidden.len() + 1;
