@@ -25,9 +25,9 @@ const TOLERANCE_PCT: f64 = 0.3;
 const FUSED_WITHIN_2_SIGMA: f64 = 0.87;
 const FUSED_DETECTOR_WITHIN_2_SIGMA: f64 = 0.84;
 
-/// `field` of each band of `method`'s row, every usable object, against the nearest face.
-fn per_band(json: &serde_json::Value, method: &str, field: &str) -> Vec<f64> {
-    let table = json["usable"]["nearest_face"].as_array().unwrap();
+/// `field` of each band of `method`'s row in `table` (a list of method rows).
+fn row_bands(table: &serde_json::Value, method: &str, field: &str) -> Vec<f64> {
+    let table = table.as_array().unwrap();
     let row = table.iter().find(|m| m["method"] == method).unwrap();
     row["bands"]
         .as_array()
@@ -35,6 +35,28 @@ fn per_band(json: &serde_json::Value, method: &str, field: &str) -> Vec<f64> {
         .iter()
         .map(|b| b[field].as_f64().unwrap())
         .collect()
+}
+
+/// `field` of each band of `method`'s row, every usable object, against the nearest face.
+fn per_band(json: &serde_json::Value, method: &str, field: &str) -> Vec<f64> {
+    row_bands(&json["usable"]["nearest_face"], method, field)
+}
+
+/// Told each object's own height, pinhole is within 2 % in every band, and told the camera's
+/// own height over each foot, tilt is within 3 %: the boxes and the geometry are precise, and
+/// what the methods lose lies in their priors (the class's height, the rig's camera height).
+fn assert_the_priors_are_the_limit(json: &serde_json::Value) {
+    let costs = json["what_priors_cost"].as_array().unwrap();
+    let told: Vec<&str> = costs
+        .iter()
+        .map(|c| c["knowing"].as_str().unwrap())
+        .collect();
+    assert_eq!(told, ["own_height", "own_camera_height", "both"]);
+    for (cost, method, bound) in [(&costs[0], "pinhole", 2.0), (&costs[1], "tilt", 3.0)] {
+        let got = row_bands(&cost["nearest_face"], method, "median_abs_pct");
+        eprintln!("{method} told {}: {got:.1?}", cost["knowing"]);
+        assert!(got.iter().all(|g| *g <= bound), "{method}: {got:?}");
+    }
 }
 
 fn medians(json: &serde_json::Value, method: &str) -> Vec<f64> {
@@ -119,6 +141,7 @@ fn truth_boxes_contract_and_regression_guard() {
         }
     }
     assert_honest_sigma(&json, FUSED_WITHIN_2_SIGMA);
+    assert_the_priors_are_the_limit(&json);
 }
 
 /// Median abs % of the fused estimate on the detector's own boxes (issue 4: ≤ 1.5× the truth-box
@@ -147,6 +170,10 @@ fn detector_boxes_recall_and_regression_guard() {
         text.lines().count(),
         1 + 439 * 5,
         "every object has its rows, empty when missed"
+    );
+    assert!(
+        json.get("what_priors_cost").is_none(),
+        "the diagnostics are of the truth boxes"
     );
     let recall = &json["detector_recall"];
     eprintln!("recall {recall}");

@@ -18,7 +18,7 @@ use crate::eval::table::{Table, TableError};
 use crate::methods::disnet::DisNet;
 use crate::methods::tilt::TiltNoise;
 use crate::pose::Pose;
-use crate::priors::built_in;
+use crate::priors::{built_in, SizePrior};
 
 /// The rig's nominal camera height (metres).
 pub const NOMINAL_CAMERA_HEIGHT_M: f64 = 1.65;
@@ -54,6 +54,11 @@ pub struct KittiObject {
     pub footprint: Footprint,
     /// Depth of the 3D box's bottom centre (metres).
     pub z_m: f64,
+    /// The object's labelled height (metres).
+    pub height_m: f64,
+    /// The camera's height over the object's foot (`Y_m`, metres): the rig's 1.65 m nominal
+    /// height changed by kerbs and slopes.
+    pub camera_height_m: f64,
     /// Focal length of image_2 (pixels).
     pub fx_px: f64,
     /// Principal point of image_2 (pixels).
@@ -90,9 +95,19 @@ impl KittiObject {
         frame_fold(&self.frame)
     }
 
-    /// The setup the methods use for this object's frame: level camera, nominal height.
+    /// The setup the methods use for this object's frame: level camera, the rig's nominal
+    /// height, unless `knowing` gives the object's own.
     #[must_use]
-    pub fn setup(&self) -> MonoSetup {
+    pub fn setup(&self, knowing: Knowing) -> MonoSetup {
+        let (camera_height_m, tilt_noise) = if knowing.camera_height() {
+            let exact = TiltNoise {
+                height_sigma_m: KNOWN_SIZE_SIGMA_M,
+                ..KITTI_TILT_NOISE
+            };
+            (self.camera_height_m, exact)
+        } else {
+            (NOMINAL_CAMERA_HEIGHT_M, KITTI_TILT_NOISE)
+        };
         MonoSetup {
             camera: CameraModel {
                 width_px: (2.0 * self.cx_px).round() as u32,
@@ -104,21 +119,72 @@ impl KittiObject {
                 focal_rel_sigma: FOCAL_REL_SIGMA,
             },
             pose: Some(Pose::from_pitch_roll(0.0, 0.0)),
-            camera_height_m: NOMINAL_CAMERA_HEIGHT_M,
-            tilt_noise: KITTI_TILT_NOISE,
+            camera_height_m,
+            tilt_noise,
             box_sigma_px: 1.0,
             axis: SizeAxis::Height,
         }
     }
 
-    /// Every method on this object's truth box.
-    pub fn estimate(&self, disnet: Option<&mut DisNet>) -> BoxEstimates {
+    /// The size prior of the object's class, with its own labelled height when `knowing` says
+    /// so (`None` for a class without a prior).
+    #[must_use]
+    pub fn prior(&self, knowing: Knowing) -> Option<SizePrior> {
+        built_in(&self.class).map(|p| {
+            if knowing.height() {
+                SizePrior {
+                    height_m: self.height_m,
+                    height_sigma_m: KNOWN_SIZE_SIGMA_M,
+                    ..p
+                }
+            } else {
+                p
+            }
+        })
+    }
+
+    /// Every method on this object's truth box, told what `knowing` says.
+    pub fn estimate(&self, knowing: Knowing, disnet: Option<&mut DisNet>) -> BoxEstimates {
         estimate_box(
-            &self.setup(),
+            &self.setup(knowing),
             &self.box_px,
-            built_in(&self.class).as_ref(),
+            self.prior(knowing).as_ref(),
             disnet,
         )
+    }
+}
+
+/// SD of a size the labels give (metres): KITTI's 3D boxes are fitted to lidar points, to a few
+/// centimetres.
+const KNOWN_SIZE_SIGMA_M: f64 = 0.03;
+
+/// What the methods are told about an object beyond its box. The app knows nothing more; the
+/// other cases measure what each method's assumption costs — how much better it would be with
+/// the object's own height in place of its class's, or the camera's own height over the
+/// object's foot in place of the rig's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Knowing {
+    /// The class's size prior and the rig's nominal camera height (what the app has).
+    Nothing,
+    /// The object's own labelled height.
+    OwnHeight,
+    /// The camera's own height over the object's foot (`Y_m`).
+    OwnCameraHeight,
+    /// Both.
+    Both,
+}
+
+impl Knowing {
+    /// The cases beyond [`Knowing::Nothing`], in the order the evaluation reports them.
+    pub const DIAGNOSTICS: [Self; 3] = [Self::OwnHeight, Self::OwnCameraHeight, Self::Both];
+
+    fn height(self) -> bool {
+        matches!(self, Self::OwnHeight | Self::Both)
+    }
+
+    fn camera_height(self) -> bool {
+        matches!(self, Self::OwnCameraHeight | Self::Both)
     }
 }
 
@@ -222,6 +288,8 @@ fn object(t: &Table, i: usize) -> Result<KittiObject, TableError> {
             rotation_rad: n("rotation_y")?,
         },
         z_m: n("Z_m")?,
+        height_m: n("h3d_m")?,
+        camera_height_m: n("Y_m")?,
         fx_px: n("fx_px")?,
         cx_px: n("cx_px")?,
         cy_px: n("cy_px")?,
@@ -259,11 +327,14 @@ mod tests {
             "{}",
             truck.nearest_m()
         );
-        let e = ped.estimate(None);
+        let e = ped.estimate(Knowing::Nothing, None);
         let d = e.pinhole.unwrap().distance_m;
         assert!((d - ped.nearest_m()).abs() / ped.nearest_m() < 0.15, "{d}");
         assert!(parse_objects("frame,class\n1,Car\n").is_err());
-        let estimates: Vec<_> = objects.iter().map(|o| o.estimate(None)).collect();
+        let estimates: Vec<_> = objects
+            .iter()
+            .map(|o| o.estimate(Knowing::Nothing, None))
+            .collect();
         let summary = summarise(&objects, &estimates, KittiObject::usable);
         assert_eq!(summary.objects, 2);
         let pinhole = &summary.nearest_face[2];
@@ -275,6 +346,38 @@ mod tests {
             summary.centre_depth[3].bands[0].n, 0,
             "no DisNet model given"
         );
+    }
+
+    #[test]
+    fn told_the_objects_own_sizes_the_methods_use_them() {
+        let ped = &parse_objects(TWO).unwrap()[0];
+        let nothing = ped.setup(Knowing::Nothing);
+        assert_eq!(nothing.camera_height_m, NOMINAL_CAMERA_HEIGHT_M);
+        assert_eq!(nothing.tilt_noise, KITTI_TILT_NOISE);
+        assert_eq!(ped.prior(Knowing::Nothing), built_in("Pedestrian"));
+        // Its own height (1.89 m, against the class's 1.76) and the camera's 1.47 m over its
+        // foot (a kerb), each with the labels' few centimetres.
+        let own = ped.prior(Knowing::OwnHeight).unwrap();
+        assert_eq!(
+            (own.height_m, own.height_sigma_m),
+            (1.89, KNOWN_SIZE_SIGMA_M)
+        );
+        assert_eq!(own.width_m, built_in("Pedestrian").unwrap().width_m);
+        let camera = ped.setup(Knowing::OwnCameraHeight);
+        assert_eq!(camera.camera_height_m, 1.47);
+        assert_eq!(camera.tilt_noise.height_sigma_m, KNOWN_SIZE_SIGMA_M);
+        assert_eq!(ped.prior(Knowing::OwnCameraHeight), built_in("Pedestrian"));
+        assert_eq!(ped.setup(Knowing::Both), camera);
+        // Told both, the pedestrian's truth box gives its nearest face within 3 % by either
+        // method: what is left of their error is the box and the geometry.
+        let e = ped.estimate(Knowing::Both, None);
+        for d in [e.tilt, e.pinhole].map(|r| r.unwrap().distance_m) {
+            assert!(
+                (d / ped.nearest_m() - 1.0).abs() < 0.03,
+                "{d} vs {}",
+                ped.nearest_m()
+            );
+        }
     }
 
     #[test]

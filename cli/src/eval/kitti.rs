@@ -7,7 +7,8 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use serde::Serialize;
-use sightline::eval::kitti::{summarise, KittiObject, KittiSummary};
+use sightline::eval::kitti::{summarise, KittiObject, KittiSummary, Knowing};
+use sightline::eval::methods::MethodBands;
 use std::collections::BTreeMap;
 
 use sightline::detect::ssd::Detection;
@@ -37,6 +38,35 @@ pub struct KittiOut {
     /// With detector boxes: the detector's recall (issue 4's criterion).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub detector_recall: Option<Recall>,
+    /// With truth boxes: what each method's assumption costs (see [`Knowing`]).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub what_priors_cost: Vec<PriorCost>,
+}
+
+/// Every method on the usable objects' truth boxes, told more than the app knows.
+#[derive(Serialize)]
+pub struct PriorCost {
+    /// What the methods were told.
+    pub knowing: Knowing,
+    /// Against the distance to the nearest face, per method and band.
+    pub nearest_face: Vec<MethodBands>,
+}
+
+/// [`PriorCost`] for each case of [`Knowing::DIAGNOSTICS`], DisNet from each frame's fold model.
+fn what_priors_cost(objects: &[KittiObject], models: &mut Models) -> Vec<PriorCost> {
+    Knowing::DIAGNOSTICS
+        .iter()
+        .map(|&knowing| {
+            let estimates: Vec<BoxEstimates> = objects
+                .iter()
+                .map(|o| o.estimate(knowing, Some(models.for_fold(o.fold()))))
+                .collect();
+            PriorCost {
+                knowing,
+                nearest_face: summarise(objects, &estimates, KittiObject::usable).nearest_face,
+            }
+        })
+        .collect()
 }
 
 /// Runs the subcommand; returns the JSON document.
@@ -69,6 +99,9 @@ pub fn run(args: &[String]) -> Result<String, String> {
     let mut out = summary(&objects, &estimates);
     out.boxes = boxes.name();
     out.detector_recall = recall;
+    if boxes == Boxes::Truth {
+        out.what_priors_cost = what_priors_cost(&objects, &mut models);
+    }
     report::kitti(
         &out.usable,
         &format!("KITTI {} boxes, usable objects", out.boxes),
@@ -77,6 +110,9 @@ pub fn run(args: &[String]) -> Result<String, String> {
         &out.held_out_frames,
         &format!("KITTI {} boxes, held-out frames", out.boxes),
     );
+    for cost in &out.what_priors_cost {
+        report::prior_cost(&cost.nearest_face, cost.knowing);
+    }
     serde_json::to_string(&out).map_err(|e| e.to_string())
 }
 
@@ -175,7 +211,7 @@ pub fn evaluate_detected(
             found.map_or_else(BoxEstimates::not_seen, |d| {
                 let prior = built_in(d.label);
                 estimate_box(
-                    &o.setup(),
+                    &o.setup(Knowing::Nothing),
                     &d.box_px,
                     prior.as_ref(),
                     Some(models.for_fold(o.fold())),
@@ -197,7 +233,7 @@ pub fn evaluate(
     let objects = kitti_objects(&kitti_csv_in(dir))?;
     let estimates = objects
         .iter()
-        .map(|o| o.estimate(Some(models.for_fold(o.fold()))))
+        .map(|o| o.estimate(Knowing::Nothing, Some(models.for_fold(o.fold()))))
         .collect();
     Ok((objects, estimates))
 }
@@ -210,6 +246,7 @@ pub fn summary(objects: &[KittiObject], estimates: &[BoxEstimates]) -> KittiOut 
         usable: summarise(objects, estimates, KittiObject::usable),
         held_out_frames: summarise(objects, estimates, |o| o.usable() && o.held_out()),
         detector_recall: None,
+        what_priors_cost: Vec::new(),
     }
 }
 

@@ -2,7 +2,7 @@
 //! per band the number of estimates, the mean and SD of the estimates or of the signed error,
 //! and the median absolute error.
 
-use sightline::eval::kitti::KittiSummary;
+use sightline::eval::kitti::{KittiSummary, Knowing};
 use sightline::eval::methods::MethodBands;
 use sightline::eval::stats::BandStats;
 
@@ -88,6 +88,22 @@ pub fn kitti(summary: &KittiSummary, title: &str) {
         &summary.centre_depth,
         hint,
         error_cell,
+    );
+}
+
+/// A diagnostic table: the usable objects' truth boxes with the methods told `knowing`.
+pub fn prior_cost(rows: &[MethodBands], knowing: Knowing) {
+    let told = match knowing {
+        Knowing::Nothing => "nothing more than the app",
+        Knowing::OwnHeight => "each object's own height",
+        Knowing::OwnCameraHeight => "the camera's own height over each object's foot",
+        Knowing::Both => "both the object's height and the camera's over its foot",
+    };
+    table(
+        &format!("KITTI truth boxes, usable objects, vs nearest face, knowing {told} (a diagnostic: the app cannot know it)"),
+        rows,
+        "|e|~% [lo, hi]",
+        interval_cell,
     );
 }
 
