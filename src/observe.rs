@@ -166,8 +166,10 @@ fn obstacle_of_detection(
         box_sigma_px: BOX_EDGE_SIGMA_PX,
         axis: SizeAxis::Height,
     };
-    let estimates = estimate_box(&mono, &d.box_px, Some(&prior), disnet);
     let cut = FrameCut::of(&d.box_px, setup.scene.camera.height_px);
+    // DisNet reads the box's full extent, so a cut box's answer would be thrown away unread.
+    let disnet = disnet.filter(|_| !(cut.top || cut.bottom));
+    let estimates = estimate_box(&mono, &d.box_px, Some(&prior), disnet);
     let (estimate, pinhole, disagree) = if cut.bottom {
         (estimates.tilt.ok()?, None, false)
     } else if cut.top {
