@@ -8,14 +8,14 @@ use serde::{Deserialize, Serialize, Serializer};
 use crate::camera::{CameraIntrinsics, CameraModel};
 use crate::detect::ground::{GroundParams, GroundPlaneDetector, Scene};
 use crate::detect::ssd::Detection;
-use crate::detect::{Obstacle, MAX_OBSTACLES};
+use crate::detect::{Obstacle, Sources, MAX_OBSTACLES};
 use crate::error::{check_range, SightlineError};
 use crate::methods::disnet::{DisNet, DisNetModel};
 use crate::methods::optical::FocusReading;
 use crate::methods::tilt::TiltNoise;
 use crate::observe::{merge_detections, merge_focus, Detections, Focus, FrameSetup};
 use crate::phrase::{Locale, Phrase, Wording};
-use crate::pose::{OrientationSample, PoseTrack, SampleOutcome};
+use crate::pose::{FloorView, OrientationSample, PoseTrack, SampleOutcome};
 use crate::priors::SizeTable;
 use crate::track::{Track, TrackParams, Tracker, MAX_TRACKS};
 use crate::vision::check_len;
@@ -156,6 +156,8 @@ pub struct PoseSummary {
     pub roll_deg: f64,
     /// Row of the horizon at the image's centre column (pixels), if the horizon crosses it.
     pub horizon_row: Option<f64>,
+    /// The floor in view along the image's centre column, if any.
+    pub floor: Option<FloorView>,
 }
 
 /// One confirmed obstacle in a report: its track and the words for it ("what's ahead?").
@@ -231,6 +233,8 @@ pub struct Engine {
     detector: GroundPlaneDetector,
     observations: Vec<Obstacle>,
     detections: Detections,
+    /// The boxes of the latest detections, where the floor is not learnt (scratch).
+    known_boxes: Vec<[f64; 4]>,
     disnet: Option<DisNet>,
     focus: Option<Focus>,
     tracker: Tracker,
@@ -258,6 +262,7 @@ impl Engine {
             detector: GroundPlaneDetector::new(w, h, GroundParams::default()),
             observations: Vec::with_capacity(MAX_OBSTACLES),
             detections: Detections::default(),
+            known_boxes: Vec::with_capacity(crate::observe::MAX_DETECTIONS),
             disnet: config.disnet.clone().map(DisNet::new).transpose()?,
             focus: None,
             tracker: Tracker::new(TrackParams::default(), MAX_OBSTACLES),
@@ -287,6 +292,12 @@ impl Engine {
     #[must_use]
     pub fn config(&self) -> &EngineConfig {
         &self.config
+    }
+
+    /// The report of the latest frame processed (empty, with status `NoPose`, before the first).
+    #[must_use]
+    pub fn last_report(&self) -> &FrameReport {
+        &self.report
     }
 
     /// The camera at the working resolution.
@@ -357,6 +368,7 @@ impl Engine {
             horizon_row: pose
                 .horizon_row(&self.camera, self.camera.cx_px)
                 .filter(|r| r.is_finite()),
+            floor: pose.floor_in_view(&self.camera, self.camera.cx_px, self.config.camera_height_m),
         });
         let scene = Scene {
             camera: &self.camera,
@@ -364,15 +376,24 @@ impl Engine {
             camera_height_m: self.config.camera_height_m,
             noise: &self.noise,
         };
-        self.detector
-            .detect(&self.input, &scene, &mut self.observations)?;
+        self.known_boxes.clear();
+        if (t_ms - self.detections.t_ms).abs() <= crate::observe::DETECTIONS_STALE_MS {
+            let boxes = self.detections.items.iter().map(|d| d.box_px);
+            self.known_boxes.extend(boxes);
+        }
+        self.detector.detect(
+            &self.input,
+            &scene,
+            &self.known_boxes,
+            &mut self.observations,
+        )?;
         let setup = FrameSetup {
             scene,
             sizes: &self.config.size_priors,
         };
-        merge_detections(
+        let learned = merge_detections(
             &mut self.observations,
-            &self.detections,
+            &mut self.detections,
             t_ms,
             &setup,
             self.disnet.as_mut(),
@@ -384,7 +405,11 @@ impl Engine {
             &self.camera,
         );
         report.observed = self.observations.len();
-        self.tracker.update(t_ms, &self.observations);
+        let looked = Sources {
+            ground: true,
+            learned,
+        };
+        self.tracker.update(t_ms, &self.observations, looked);
         for track in self.tracker.confirmed() {
             let mut phrase = Phrase::default();
             self.wording.write_phrase(

@@ -9,10 +9,15 @@
 //!    ground-plane detector. A box touching the top edge has its foot in view but its height cut:
 //!    tilt alone gives its distance, and its name stands only if the visible part is not already
 //!    too big for the class.
-//! 2. A ground-plane obstacle overlapping a detection (most of the narrower one's columns, and a
-//!    consistent distance) is the same object: its tilt and the detection's pinhole are fused, and
-//!    it takes the detection's label and box. Two tilt estimates of one foot are not both fused:
-//!    they are one measurement.
+//! 2. Whole objects go first: named detections (their class fits their size), largest first,
+//!    then the others by score. A ground-plane obstacle overlapping a detection (most of the
+//!    narrower one's columns, and a consistent distance) is the same object: its tilt and the
+//!    detection's pinhole are fused, and it takes the detection's label. Two tilt estimates of
+//!    one foot are not both fused: they are one measurement. A named detection also takes the
+//!    other ground obstacles it consistently covers — the parts the ground detector sees apart
+//!    (a person's two legs) — into one obstacle spanning them. A detection lying mostly inside
+//!    one already taken, at a consistent distance, is a part of it (a shoe of a person) and adds
+//!    nothing.
 //! 3. Other detections become obstacles of their own (people and cars far away, beyond the
 //!    ground-plane detector's reach) — unless their own methods contradict each other: a box
 //!    whose class size and foot point disagree is not an object of that class standing on the
@@ -23,8 +28,8 @@ use serde::Serialize;
 
 use crate::camera::CameraModel;
 use crate::detect::ground::Scene;
-use crate::detect::ssd::Detection;
-use crate::detect::{Obstacle, MAX_OBSTACLES};
+use crate::detect::ssd::{area, coverage, Detection};
+use crate::detect::{Obstacle, Sources, MAX_OBSTACLES};
 use crate::estimate::{estimate_box, MonoSetup, SizeAxis};
 use crate::fuse::{fuse, methods_disagree};
 use crate::methods::disnet::DisNet;
@@ -34,21 +39,31 @@ use crate::priors::SizeTable;
 
 /// Most detections kept from one run of the learned detector.
 pub const MAX_DETECTIONS: usize = 64;
-/// Detections older than this are not used for a frame (milliseconds): the detector runs slower
-/// than the camera, and the tracker bridges the gaps.
-pub const DETECTIONS_STALE_MS: f64 = 600.0;
+/// Detections older than this are not used for a frame (milliseconds). The detector runs slower
+/// than the camera: a detector frame took 0.5 s in the page on the project's machines, and 2–4
+/// times as long on a mid-range phone; its detections reach the engine that late and must
+/// still serve the frames until the next ones arrive. Within this time the tracker, and the
+/// distance and overlap checks of every merge, keep an old box from naming what has moved.
+pub const DETECTIONS_STALE_MS: f64 = 1200.0;
 /// SD of a detected box edge (pixels of the working frame).
 const BOX_EDGE_SIGMA_PX: f64 = 2.0;
 /// Share of the narrower box's columns two boxes must share to be one object.
 const SAME_OBJECT_OVERLAP: f64 = 0.5;
 
-/// The latest detections of the learned detector, in working-frame pixels.
+/// The latest detections of the learned detector, in working-frame pixels. They are evidence
+/// once: the first frame analysed after they arrive uses them, later frames do not (else one
+/// false box, reused over frames, would confirm itself).
 #[derive(Debug, Clone, Serialize)]
 pub struct Detections {
     /// Time of the frame they were found in (ms).
     pub t_ms: f64,
     /// The detections (at most [`MAX_DETECTIONS`]).
     pub items: Vec<Detection>,
+    /// True until a frame has used them.
+    pub fresh: bool,
+    /// The detections measured for one frame, in merge order (scratch, allocated once).
+    #[serde(skip)]
+    measured: Vec<Measured>,
 }
 
 impl Default for Detections {
@@ -56,6 +71,8 @@ impl Default for Detections {
         Self {
             t_ms: f64::NEG_INFINITY,
             items: Vec::with_capacity(MAX_DETECTIONS),
+            fresh: false,
+            measured: Vec::with_capacity(MAX_DETECTIONS),
         }
     }
 }
@@ -65,6 +82,7 @@ impl Detections {
     /// [`MAX_DETECTIONS`] and dropping boxes that are not finite or not inside `width × height`.
     pub fn set(&mut self, t_ms: f64, detections: &[Detection], width: f64, height: f64) {
         self.t_ms = t_ms;
+        self.fresh = true;
         self.items.clear();
         let valid = |d: &&Detection| {
             let [x1, y1, x2, y2] = d.box_px;
@@ -132,13 +150,18 @@ fn too_big_for_its_class(pinhole: &Estimate, tilt: &Estimate) -> bool {
 }
 
 /// One detection, measured.
+#[derive(Debug, Clone, Copy)]
 struct Measured {
+    /// The detector's score (0–1).
+    score: f32,
     /// The obstacle it stands for.
     obstacle: Obstacle,
     /// Its pinhole estimate, to fuse into a ground obstacle of the same object.
     pinhole: Option<Estimate>,
     /// True when its own methods vouch for it, so that it may be an obstacle of its own.
     stands_alone: bool,
+    /// True when its foot is below the frame: its distance is an upper bound.
+    bound: bool,
 }
 
 /// Step 1: a detection as an obstacle with its methods fused, or `None` for a class without a
@@ -157,6 +180,9 @@ fn obstacle_of_detection(
     setup: &FrameSetup<'_>,
     disnet: Option<&mut DisNet>,
 ) -> Option<Measured> {
+    if WORN_CLASSES.contains(&d.label) {
+        return None;
+    }
     let prior = setup.sizes.get(d.label)?;
     let mono = MonoSetup {
         camera: *setup.scene.camera,
@@ -190,21 +216,37 @@ fn obstacle_of_detection(
         label,
     )?;
     obstacle.methods_disagree = disagree;
+    obstacle.sources = Sources::LEARNED;
     Some(Measured {
+        score: d.score,
         obstacle,
         pinhole,
         stands_alone: !disagree && (cut.bottom || !cut.top),
+        bound: cut.bottom,
     })
 }
 
-/// Lowest detector score at which an obstacle is called by the detector's class ("Person, …");
-/// below it the box still counts (as a distance), but it is an "Obstacle": a wrong name costs
-/// more trust than a plain one. The tests' synthetic box scores 0.40–0.53 as a "Laptop" from
-/// afar, and up to 0.71 as a "Laptop" filling the view when near ([`too_big_for_its_class`]).
-pub const NAMING_MIN_SCORE: f32 = 0.6;
+/// The detector's classes of what people wear. On a street they are on someone's feet: the
+/// walker is warned of the person (and the ground detector still sees a shoe left on the
+/// floor, unnamed). Named, they call a person's leg "Footwear" (the detector scored a KITTI
+/// pedestrian's shoes 0.64–0.65 and the pedestrian 0.53).
+pub const WORN_CLASSES: [&str; 3] = ["Footwear", "Boot", "High heels"];
 
-/// Share of the narrower of two boxes' column ranges that they share.
-fn column_overlap(a: &[f64; 4], b: &[f64; 4]) -> f64 {
+/// Lowest detector score at which an obstacle is called by the detector's class ("Person, …"),
+/// when its size fits the class too; below it the box still counts (as a distance), but it is
+/// an "Obstacle": a wrong name costs more trust than a plain one.
+///
+/// Measured on two kinds of scene. On the 101 KITTI frames this model never scores a person
+/// 0.6 or more: of its "Person" boxes scoring 0.5–0.6, 31 are labelled people and 6 are not
+/// (0.4–0.5: 15 and 52), so a 0.6 threshold never named a pedestrian. On the tests' synthetic
+/// box, which it calls a "Laptop" at 0.40–0.53 from afar and up to 0.71 filling the view, the
+/// size check ([`crate::fuse::methods_disagree`], [`too_big_for_its_class`]) is what keeps
+/// the wrong name unsaid, whatever the score.
+pub const NAMING_MIN_SCORE: f32 = 0.5;
+
+/// Share of the narrower of two boxes' column ranges that they share (0–1).
+#[must_use]
+pub fn column_overlap(a: &[f64; 4], b: &[f64; 4]) -> f64 {
     let shared = (a[2].min(b[2]) - a[0].max(b[0])).max(0.0);
     let narrower = (a[2] - a[0]).min(b[2] - b[0]);
     if narrower > 0.0 {
@@ -214,53 +256,187 @@ fn column_overlap(a: &[f64; 4], b: &[f64; 4]) -> f64 {
     }
 }
 
+/// The fastest a walker closes on an obstacle (m/s): how much less certain a detection's
+/// distance grows each second after its frame.
+pub const WALKER_SPEED_MPS: f64 = 1.5;
+
+/// Share of a detection's box inside a box already taken that makes it a part of that object:
+/// most of it. Lying mostly where a nearer-checked object is, at its distance, it adds no place
+/// to warn of (a person's shoe, which the detector names "Footwear", reaches a little past the
+/// person's box).
+const PART_COVERAGE: f64 = 0.5;
+
+/// True when `o`'s distance is consistent with `e`'s: within three combined SDs and 0.3 m.
+fn consistent(o: &Estimate, e: &Estimate) -> bool {
+    let sigma = o.sigma_m.hypot(e.sigma_m);
+    (o.distance_m - e.distance_m).abs() <= 3.0 * sigma + 0.3
+}
+
+/// True when ground obstacle `o` is (part of) the object `m` stands for. An object whose foot is
+/// below the frame is nearer than its bound, and nothing farther can be seen through it: in its
+/// columns anything farther than the bound is a part of it (the ground detector, misled, finds a
+/// "foot" on its body).
+fn same_object(o: &Obstacle, m: &Measured) -> bool {
+    let seen = &m.obstacle;
+    column_overlap(&o.box_px, &seen.box_px) >= SAME_OBJECT_OVERLAP
+        && (consistent(&o.estimate, &seen.estimate)
+            || (m.bound && o.estimate.distance_m > seen.estimate.distance_m))
+}
+
 /// Steps 2–3: merges `detections` into `observations` (the ground-plane obstacles), keeping at
 /// most [`MAX_OBSTACLES`]; `disnet`, where given, joins the fusion of detections of their own.
+/// Returns true when the detections were fresh: the learned detector looked at this frame.
+///
+/// Fresh detections are evidence: those standing alone become obstacles (and count as the
+/// learned detector having looked). Until they are stale, later frames (the detector runs
+/// slower than the camera) still use them to name the ground obstacles they cover, keep an
+/// object's parts together and fuse their size's distance into the ground's — made less certain
+/// by how far the walker may have moved since ([`WALKER_SPEED_MPS`]) — but never make an
+/// obstacle of them again.
 pub fn merge_detections(
     observations: &mut Vec<Obstacle>,
-    detections: &Detections,
+    detections: &mut Detections,
     t_ms: f64,
     setup: &FrameSetup<'_>,
     mut disnet: Option<&mut DisNet>,
-) {
+) -> bool {
+    let fresh = std::mem::replace(&mut detections.fresh, false);
     if (t_ms - detections.t_ms).abs() > DETECTIONS_STALE_MS {
-        return;
+        return false;
     }
+    let Detections {
+        items, measured, ..
+    } = detections;
+    measured.clear();
+    let age_s = ((t_ms - detections.t_ms) / 1000.0).max(0.0);
+    for d in items.iter() {
+        if let Some(mut m) = obstacle_of_detection(d, setup, disnet.as_deref_mut()) {
+            if let Some(p) = m.pinhole.as_mut() {
+                p.sigma_m = p.sigma_m.hypot(WALKER_SPEED_MPS * age_s);
+            }
+            measured.push(m);
+        }
+    }
+    // Named (whole, size-checked) objects first, largest first; then the rest by score.
+    let rank = |m: &Measured| match m.obstacle.label {
+        Some(_) => (0, -area(&m.obstacle.box_px)),
+        None => (1, -f64::from(m.score)),
+    };
+    measured.sort_unstable_by(|a, b| {
+        let (ra, rb) = (rank(a), rank(b));
+        ra.0.cmp(&rb.0).then(ra.1.total_cmp(&rb.1))
+    });
     // The ground-plane obstacles come first; each merges with at most one detection.
     let ground = observations.len().min(MAX_OBSTACLES);
     let mut merged = [false; MAX_OBSTACLES];
-    for d in &detections.items {
-        let Some(Measured {
-            obstacle: seen,
-            pinhole,
-            stands_alone,
-        }) = obstacle_of_detection(d, setup, disnet.as_deref_mut())
-        else {
-            continue;
-        };
-        let same = observations[..ground]
+    let mut absorbed = [false; MAX_OBSTACLES];
+    let mut taken = [[0.0; 4]; MAX_OBSTACLES];
+    let mut taken_estimates = [None; MAX_OBSTACLES];
+    let mut n_taken = 0;
+    for m in measured.iter() {
+        let seen = &m.obstacle;
+        let part_of_taken = taken[..n_taken]
             .iter()
-            .enumerate()
-            .position(|(i, o)| {
-                let sigma = o.estimate.sigma_m.hypot(seen.estimate.sigma_m);
-                !merged[i]
-                    && column_overlap(&o.box_px, &seen.box_px) >= SAME_OBJECT_OVERLAP
-                    && (o.estimate.distance_m - seen.estimate.distance_m).abs() <= 3.0 * sigma + 0.3
+            .zip(&taken_estimates)
+            .any(|(whole, e)| {
+                coverage(&seen.box_px, whole) >= PART_COVERAGE
+                    && e.is_some_and(|e| consistent(&seen.estimate, &e))
             });
-        match same {
+        if part_of_taken {
+            continue;
+        }
+        let same = (0..ground).find(|&i| !merged[i] && same_object(&observations[i], m));
+        let stands_for = match same {
             Some(i) => {
                 merged[i] = true;
-                let ground = &mut observations[i];
-                let both = pinhole.map(|p| [ground.estimate, p]);
-                let merged = both.map_or(Some(ground.estimate), |b| fuse(&b));
-                ground.methods_disagree = both.is_some_and(|b| methods_disagree(&b));
-                ground.estimate = merged.unwrap_or(ground.estimate);
-                ground.label = seen.label;
+                merge_into(&mut observations[i], m);
+                if seen.label.is_some() {
+                    absorb_parts(
+                        observations,
+                        i,
+                        ground,
+                        &mut merged,
+                        &mut absorbed,
+                        m,
+                        setup,
+                    );
+                }
+                Some(observations[i])
             }
-            None if observations.len() < MAX_OBSTACLES && stands_alone => {
-                observations.push(seen);
+            None if fresh && observations.len() < MAX_OBSTACLES && m.stands_alone => {
+                observations.push(*seen);
+                Some(*seen)
             }
-            None => {}
+            None => None,
+        };
+        // Only a named object, whose size fits its class, is known well enough to own its parts.
+        if let (Some(o), true) = (stands_for, seen.label.is_some() && n_taken < MAX_OBSTACLES) {
+            taken[n_taken] = seen.box_px;
+            taken_estimates[n_taken] = Some(o.estimate);
+            n_taken += 1;
+        }
+    }
+    let mut i = 0;
+    observations.retain(|_| {
+        i += 1;
+        !absorbed.get(i - 1).copied().unwrap_or(false)
+    });
+    fresh
+}
+
+/// Fuses detection `m` into the ground obstacle `ground` of the same object: the tilt of its
+/// foot with the detection's pinhole, and the detection's name; for an object whose foot is
+/// below the frame, the nearer of the two distances.
+fn merge_into(ground: &mut Obstacle, m: &Measured) {
+    if m.bound && m.obstacle.estimate.distance_m < ground.estimate.distance_m {
+        ground.estimate = m.obstacle.estimate;
+    }
+    ground.label = m.obstacle.label;
+    let both = m.pinhole.map(|p| [ground.estimate, p]);
+    let merged = both.map_or(Some(ground.estimate), |b| fuse(&b));
+    ground.methods_disagree = both.is_some_and(|b| methods_disagree(&b));
+    ground.estimate = merged.unwrap_or(ground.estimate);
+    ground.sources = ground.sources.union(Sources::LEARNED);
+}
+
+/// The other ground obstacles after `i` (up to `ground`) that the named detection `m`
+/// covers consistently are parts of the same object: marked absorbed, and obstacle `i` spans
+/// them all, at its (the nearest part's) distance.
+fn absorb_parts(
+    observations: &mut [Obstacle],
+    i: usize,
+    ground: usize,
+    merged: &mut [bool; MAX_OBSTACLES],
+    absorbed: &mut [bool; MAX_OBSTACLES],
+    m: &Measured,
+    setup: &FrameSetup<'_>,
+) {
+    let mut span = observations[i].box_px;
+    for j in i + 1..ground {
+        if !merged[j] && same_object(&observations[j], m) {
+            merged[j] = true;
+            absorbed[j] = true;
+            let b = observations[j].box_px;
+            span = [
+                span[0].min(b[0]),
+                span[1].min(b[1]),
+                span[2].max(b[2]),
+                span[3].max(b[3]),
+            ];
+        }
+    }
+    if span != observations[i].box_px {
+        let o = observations[i];
+        if let Some(mut whole) = Obstacle::from_box(
+            o.estimate,
+            span,
+            setup.scene.camera,
+            setup.scene.pose,
+            o.label,
+        ) {
+            whole.methods_disagree = o.methods_disagree;
+            whole.sources = o.sources;
+            observations[i] = whole;
         }
     }
 }
@@ -385,7 +561,7 @@ mod tests {
     /// What `detections` give at 0 ms with no ground obstacle to merge into.
     fn alone(detections: &Detections, setup: &FrameSetup<'_>) -> Vec<Obstacle> {
         let mut seen = vec![];
-        merge_detections(&mut seen, detections, 0.0, setup, None);
+        merge_detections(&mut seen, &mut detections.clone(), 0.0, setup, None);
         seen
     }
 
@@ -395,7 +571,7 @@ mod tests {
         let setup = setup_of(&cam, &pose, &sizes);
         let b = person_box(&cam, 4.0);
         let mut seen = vec![ground_obstacle(&cam, &pose, b)];
-        merge_detections(&mut seen, &detections(b, 0.0), 100.0, &setup, None);
+        merge_detections(&mut seen, &mut detections(b, 0.0), 100.0, &setup, None);
         assert_eq!(seen.len(), 1);
         let o = seen[0];
         assert_eq!(
@@ -416,8 +592,8 @@ mod tests {
         let setup = setup_of(&cam, &pose, &sizes);
         let b = person_box(&cam, 4.0);
         let mut seen = vec![ground_obstacle(&cam, &pose, b)];
-        let unsure = scored_detections(b, 0.0, NAMING_MIN_SCORE - 0.1);
-        merge_detections(&mut seen, &unsure, 100.0, &setup, None);
+        let mut unsure = scored_detections(b, 0.0, NAMING_MIN_SCORE - 0.1);
+        merge_detections(&mut seen, &mut unsure, 100.0, &setup, None);
         assert_eq!(seen.len(), 1);
         assert_eq!(
             (seen[0].label, seen[0].estimate.method),
@@ -427,10 +603,17 @@ mod tests {
         let mut seen = vec![ground_obstacle(&cam, &pose, b)];
         let mut two = Detections::default();
         let box_of = |score| Detection::from_class(4, score, b).unwrap();
-        two.set(0.0, &[box_of(0.5), box_of(0.45)], 320.0, 240.0);
-        merge_detections(&mut seen, &two, 100.0, &setup, None);
+        let (unsure, less) = (NAMING_MIN_SCORE - 0.05, NAMING_MIN_SCORE - 0.1);
+        two.set(0.0, &[box_of(unsure), box_of(less)], 320.0, 240.0);
+        merge_detections(&mut seen, &mut two, 100.0, &setup, None);
         assert_eq!(seen.len(), 2, "{seen:?}");
         assert!(seen.iter().all(|o| o.label.is_none()));
+        // Named, the second box is a part of the first: one obstacle.
+        let mut seen = vec![ground_obstacle(&cam, &pose, b)];
+        two.set(0.0, &[box_of(0.9), box_of(0.8)], 320.0, 240.0);
+        merge_detections(&mut seen, &mut two, 100.0, &setup, None);
+        assert_eq!(seen.len(), 1, "{seen:?}");
+        assert_eq!(seen[0].label, Some("Person"));
     }
 
     #[test]
@@ -439,7 +622,7 @@ mod tests {
         let setup = setup_of(&cam, &pose, &sizes);
         let b = person_box(&cam, 6.0);
         let mut seen = vec![];
-        merge_detections(&mut seen, &detections(b, 0.0), 100.0, &setup, None);
+        merge_detections(&mut seen, &mut detections(b, 0.0), 100.0, &setup, None);
         assert_eq!(seen.len(), 1);
         assert!(
             (seen[0].estimate.distance_m - 6.0).abs() < 0.3,
@@ -449,7 +632,7 @@ mod tests {
         let mut none = vec![];
         merge_detections(
             &mut none,
-            &detections(b, 0.0),
+            &mut detections(b, 0.0),
             DETECTIONS_STALE_MS + 1.0,
             &setup,
             None,
@@ -463,10 +646,16 @@ mod tests {
         let setup = setup_of(&cam, &pose, &sizes);
         let b = person_box(&cam, 6.0);
         let mut without = vec![];
-        merge_detections(&mut without, &detections(b, 0.0), 0.0, &setup, None);
+        merge_detections(&mut without, &mut detections(b, 0.0), 0.0, &setup, None);
         let mut net = DisNet::new(crate::methods::disnet::DisNetModel::shipped().unwrap()).unwrap();
         let mut with = vec![];
-        merge_detections(&mut with, &detections(b, 0.0), 0.0, &setup, Some(&mut net));
+        merge_detections(
+            &mut with,
+            &mut detections(b, 0.0),
+            0.0,
+            &setup,
+            Some(&mut net),
+        );
         let (a, b) = (without[0].estimate, with[0].estimate);
         assert_ne!(a, b, "DisNet changes the fused estimate");
         // DisNet assumes the person's mean height as pinhole does: that part of its error is
@@ -496,7 +685,7 @@ mod tests {
         let mut b = person_box(&cam, 4.0);
         b[1] = b[3] - cam.focal_px * 1.7 / 2.5;
         let mut seen = vec![ground_obstacle(&cam, &pose, b)];
-        merge_detections(&mut seen, &detections(b, 0.0), 0.0, &setup, None);
+        merge_detections(&mut seen, &mut detections(b, 0.0), 0.0, &setup, None);
         assert!(seen.iter().any(|o| o.methods_disagree), "{seen:?}");
     }
 
@@ -548,7 +737,7 @@ mod tests {
         let half = cam.focal_px * 0.25 / 2.0;
         let b = [foot.0 - half, 0.0, foot.0 + half, foot.1];
         let mut seen = vec![ground_obstacle(&cam, &pose, b)];
-        merge_detections(&mut seen, &detections(b, 0.0), 0.0, &setup, None);
+        merge_detections(&mut seen, &mut detections(b, 0.0), 0.0, &setup, None);
         assert_eq!(seen.len(), 1, "{seen:?}");
         let o = seen[0];
         assert_eq!(
@@ -577,7 +766,7 @@ mod tests {
         let laptop_at = |b| class_detections(laptop, 0.9, b, 0.0);
         let mut seen = vec![ground_obstacle(&cam, &pose, b)];
         let before = seen[0].estimate;
-        merge_detections(&mut seen, &laptop_at(b), 0.0, &setup, None);
+        merge_detections(&mut seen, &mut laptop_at(b), 0.0, &setup, None);
         assert_eq!(seen.len(), 1, "{seen:?}");
         assert_eq!((seen[0].label, seen[0].estimate), (None, before));
         let unvouched = alone(&laptop_at(b), &setup);
@@ -585,7 +774,7 @@ mod tests {
         // The same box uncut, 1.2 m tall in full: still too big, and named neither.
         let whole = [10.0, foot - cam.focal_px * 1.2 / 4.0, 310.0, foot];
         let mut seen = vec![ground_obstacle(&cam, &pose, whole)];
-        merge_detections(&mut seen, &laptop_at(whole), 0.0, &setup, None);
+        merge_detections(&mut seen, &mut laptop_at(whole), 0.0, &setup, None);
         assert_eq!(seen[0].label, None, "{seen:?}");
     }
 
@@ -603,6 +792,179 @@ mod tests {
             (seen[0].estimate.distance_m - bottom).abs() < 0.05,
             "{}",
             seen[0].estimate.distance_m
+        );
+    }
+
+    /// The box of a 0.25 m wide leg of `person_box`'s person, at `x0`.
+    fn leg_box(cam: &CameraModel, d: f64, x0: f64) -> [f64; 4] {
+        let b = person_box(cam, d);
+        [
+            x0,
+            cam.cy_px + cam.focal_px * 0.5 / d,
+            x0 + cam.focal_px * 0.12 / d,
+            b[3],
+        ]
+    }
+
+    #[test]
+    fn a_named_person_takes_the_legs_the_ground_detector_sees_apart() {
+        // A person 5 m ahead; the floor shows between the legs, so the ground detector sees two
+        // obstacles. The detection makes them one "Person" spanning both.
+        let (cam, pose, sizes) = scene();
+        let setup = setup_of(&cam, &pose, &sizes);
+        let b = person_box(&cam, 5.0);
+        let mut seen = vec![
+            ground_obstacle(&cam, &pose, leg_box(&cam, 5.0, b[0] + 2.0)),
+            ground_obstacle(
+                &cam,
+                &pose,
+                leg_box(&cam, 5.0, b[2] - 2.0 - cam.focal_px * 0.12 / 5.0),
+            ),
+        ];
+        assert!(merge_detections(
+            &mut seen,
+            &mut detections(b, 0.0),
+            0.0,
+            &setup,
+            None
+        ));
+        assert_eq!(seen.len(), 1, "{seen:?}");
+        assert_eq!(seen[0].label, Some("Person"));
+        assert!(
+            seen[0].box_px[0] <= b[0] + 2.0 && seen[0].box_px[2] >= b[2] - 2.0,
+            "{seen:?}"
+        );
+        assert!((seen[0].estimate.distance_m - 5.0).abs() < 0.25, "{seen:?}");
+        assert!(seen[0].sources.learned && seen[0].sources.ground);
+    }
+
+    #[test]
+    fn later_frames_name_join_and_weigh_an_old_detection_less_but_never_count_it_again() {
+        let (cam, pose, sizes) = scene();
+        let setup = setup_of(&cam, &pose, &sizes);
+        let b = person_box(&cam, 5.0);
+        let legs = || {
+            vec![
+                ground_obstacle(&cam, &pose, leg_box(&cam, 5.3, b[0] + 2.0)),
+                ground_obstacle(
+                    &cam,
+                    &pose,
+                    leg_box(&cam, 5.3, b[2] - 2.0 - cam.focal_px * 0.12 / 5.0),
+                ),
+            ]
+        };
+        let mut d = detections(b, 0.0);
+        let mut first = legs();
+        assert!(merge_detections(&mut first, &mut d, 0.0, &setup, None));
+        // The legs' feet read 5.3 m, the person's size 5 m: fused, the size pulls the distance.
+        // 1.2 s later, the same detections: still one Person, its pinhole fused less certainly
+        // (the walker may have moved 1.8 m since), and nothing says the detector looked.
+        let mut later = legs();
+        let tilt_alone = later[0].estimate;
+        assert!(!merge_detections(
+            &mut later,
+            &mut d,
+            DETECTIONS_STALE_MS,
+            &setup,
+            None
+        ));
+        assert_eq!(later.len(), 1, "{later:?}");
+        assert_eq!(later[0].label, Some("Person"));
+        let pull = |o: &Obstacle| (o.estimate.distance_m - tilt_alone.distance_m).abs();
+        let (fresh_pull, later_pull) = (pull(&first[0]), pull(&later[0]));
+        assert!(fresh_pull > 0.05, "{first:?}");
+        assert!(later_pull < 0.5 * fresh_pull, "{first:?} {later:?}");
+        // Alone, a reused detection is no obstacle.
+        let mut nothing = vec![];
+        let mut again = detections(b, 0.0);
+        merge_detections(&mut vec![], &mut again, 0.0, &setup, None);
+        assert!(!merge_detections(
+            &mut nothing,
+            &mut again,
+            300.0,
+            &setup,
+            None
+        ));
+        assert!(nothing.is_empty());
+    }
+
+    #[test]
+    fn what_people_wear_is_not_an_obstacle_of_its_own() {
+        let (cam, pose, sizes) = scene();
+        let setup = setup_of(&cam, &pose, &sizes);
+        let foot = cam.cy_px + cam.focal_px * 1.4 / 5.0;
+        let shoe = [150.0, foot - 8.0, 165.0, foot];
+        for worn in WORN_CLASSES {
+            let class = crate::detect::ssd::LABELS
+                .iter()
+                .position(|l| *l == worn)
+                .unwrap();
+            let mut seen = vec![ground_obstacle(&cam, &pose, shoe)];
+            merge_detections(
+                &mut seen,
+                &mut class_detections(class, 0.9, shoe, 0.0),
+                0.0,
+                &setup,
+                None,
+            );
+            assert_eq!(seen[0].label, None, "{worn}");
+            assert!(
+                alone(&class_detections(class, 0.9, shoe, 0.0), &setup).is_empty(),
+                "{worn}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_box_inside_a_named_one_at_its_distance_is_a_part() {
+        // A "Bicycle" box lying mostly inside a person's box at the same distance (a person
+        // wheeling it): one obstacle, not two.
+        let (cam, pose, sizes) = scene();
+        let setup = setup_of(&cam, &pose, &sizes);
+        let b = person_box(&cam, 6.0);
+        let bike_class = crate::detect::ssd::LABELS
+            .iter()
+            .position(|l| *l == "Bicycle")
+            .unwrap();
+        let bike_h = cam.focal_px * 1.05 / 6.0;
+        let bike = [b[0] + 5.0, b[3] - bike_h, b[2] + 5.0, b[3]];
+        let mut d = Detections::default();
+        let items = [
+            Detection::from_class(bike_class, 0.9, bike).unwrap(),
+            Detection::from_class(4, 0.9, b).unwrap(),
+        ];
+        d.set(0.0, &items, 320.0, 240.0);
+        let mut seen = vec![];
+        merge_detections(&mut seen, &mut d, 0.0, &setup, None);
+        assert_eq!(seen.len(), 1, "{seen:?}");
+        assert_eq!(seen[0].label, Some("Person"));
+    }
+
+    #[test]
+    fn nothing_farther_shows_through_an_object_whose_foot_is_below_the_frame() {
+        // A car cut by the frame's bottom, its bound 3.5 m; the ground detector, misled by the
+        // car's own body, puts a "foot" on it at 9 m. The car is no farther than its bound.
+        let (cam, pose, sizes) = scene();
+        let setup = setup_of(&cam, &pose, &sizes);
+        let car = crate::detect::ssd::LABELS
+            .iter()
+            .position(|l| *l == "Car")
+            .unwrap();
+        let b = [40.0, 100.0, 200.0, 240.0];
+        let body = [60.0, 125.0, 120.0, cam.cy_px + cam.focal_px * 1.4 / 9.0];
+        let mut seen = vec![ground_obstacle(&cam, &pose, body)];
+        merge_detections(
+            &mut seen,
+            &mut class_detections(car, 0.9, b, 0.0),
+            0.0,
+            &setup,
+            None,
+        );
+        let bound = 1.4 * cam.focal_px / (240.0 - cam.cy_px);
+        assert_eq!(seen.len(), 1, "{seen:?}");
+        assert!(
+            seen[0].estimate.distance_m <= bound + 0.05,
+            "{seen:?} vs {bound}"
         );
     }
 }

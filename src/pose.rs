@@ -162,6 +162,36 @@ impl Pose {
     }
 }
 
+/// The floor in view along one image column, for a camera above a flat floor: what a "the path
+/// is clear" claim can be about.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct FloorView {
+    /// Horizontal distance of the floor seen at the image's bottom row (metres): nearer floor
+    /// is out of view.
+    pub near_m: f64,
+    /// Horizontal distance of the floor seen at the image's top row (metres), or `None` when
+    /// the top row is at or above the horizon (the floor is in view out to the horizon).
+    pub far_m: Option<f64>,
+}
+
+impl Pose {
+    /// The floor in view along column `u_px` for a camera `height_m` (metres) above a flat
+    /// floor, or `None` when even the bottom row looks at or above the horizon.
+    #[must_use]
+    pub fn floor_in_view(
+        &self,
+        camera: &CameraModel,
+        u_px: f64,
+        height_m: f64,
+    ) -> Option<FloorView> {
+        let below = |v_px: f64| angle_below_horizontal(self.to_world(camera.ray(u_px, v_px)));
+        let floor_at = |angle: f64| (angle > 1e-9).then(|| height_m / angle.tan());
+        let near_m = floor_at(below(f64::from(camera.height_px)))?;
+        let far_m = floor_at(below(0.0));
+        Some(FloorView { near_m, far_m })
+    }
+}
+
 /// Angle of a world direction below the horizontal plane (radians).
 #[must_use]
 pub fn angle_below_horizontal(world_dir: DVec3) -> f64 {
@@ -451,6 +481,36 @@ mod tests {
             rolled.horizon_row(&cam, 640.0).unwrap(),
         );
         assert!(close(left - right, 640.0 * 0.1f64.tan()), "{left} {right}");
+    }
+
+    #[test]
+    fn floor_in_view_follows_the_pitch() {
+        let cam = CameraModel::new(
+            &CameraIntrinsics::from_focal_px(500.0, 640, 480, true).unwrap(),
+            640,
+            480,
+        )
+        .unwrap();
+        // 35° down, half the vertical field atan(240/500) = 25.6°: floor from 0.79 m to 8.3 m
+        // for a camera 1.4 m up.
+        let half = (240.0f64 / 500.0).atan();
+        let view = Pose::from_pitch_roll(35f64.to_radians(), 0.0)
+            .floor_in_view(&cam, 320.0, 1.4)
+            .unwrap();
+        assert!(close(view.near_m, 1.4 / (35f64.to_radians() + half).tan()));
+        assert!(close(
+            view.far_m.unwrap(),
+            1.4 / (35f64.to_radians() - half).tan()
+        ));
+        // Level: the top half is sky; the floor goes out to the horizon.
+        let level = Pose::from_pitch_roll(0.0, 0.0)
+            .floor_in_view(&cam, 320.0, 1.4)
+            .unwrap();
+        assert!(close(level.near_m, 1.4 / half.tan()) && level.far_m.is_none());
+        // Looking up at the sky: no floor at all.
+        assert!(Pose::from_pitch_roll(-40f64.to_radians(), 0.0)
+            .floor_in_view(&cam, 320.0, 1.4)
+            .is_none());
     }
 
     #[test]

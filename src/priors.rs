@@ -8,10 +8,28 @@
 //!
 //! Axes: **height** is vertical; **width** is the object's side-to-side extent as usually seen
 //! (a car's or a person's shoulder width, a sign's long side); **breadth** is its front-to-back
-//! extent (a car's length). Sources: the KITTI classes are the means and spreads of the KITTI
-//! object training labels (h, w, l), the values 3D-box papers use as class priors; the person is
-//! seed 002's 175 × 55 × 30 cm with the 1.70 ± 0.10 m height of issue 4; furniture follows the
-//! usual standards (a table top at 0.72–0.76 m); the rest are typical sizes with a generous spread.
+//! extent (a car's length).
+//!
+//! Sources — none of them the KITTI labels the evaluations score (issue 12: a prior fitted to
+//! the objects it is scored on flatters it):
+//! - **Cars**: the average passenger car built in Europe measured 1.48 m high, 1.71 m wide and
+//!   4.16 m long in 2000, and 1.55 × 1.81 × 4.36 m in 2022 (Inovev, reported by Die Welt /
+//!   SP-X, April 2023, "Jedes Jahr ein Zentimeter mehr"). The cars on a street are about 12
+//!   years old on average (ACEA, EU fleet), so the prior is the average of those built
+//!   2000–2022: 1.52 × 1.76 × 4.26 m; its spread covers small hatchbacks (1.40 m) to SUVs
+//!   (1.70 m high).
+//! - **Vans, trucks, trams**: Directive 96/53/EC's limits on EU roads (4.0 m high, 2.55 m wide;
+//!   trucks 12 m long) and typical vehicles under them: a panel van (VW Transporter, Mercedes
+//!   Sprinter: 1.9–2.7 m high, about 2 m wide, 5–6 m long); a city tram 3.4–3.6 m high,
+//!   2.3–2.65 m wide.
+//! - **People**: 1.70 ± 0.10 m (issue 4; seed 002 used 175 × 55 × 30 cm), the mean of European
+//!   adult men and women (NCD-RisC, "A century of trends in adult human height", eLife 2016:
+//!   about 1.78 and 1.65 m for those born since 1970) with shoes, and the spread of the two
+//!   together, children and the elderly. A KITTI `Pedestrian` is a person; a `Cyclist` a person
+//!   on a bicycle (a saddle about 0.1 m higher than a standing person's hips: 1.75 m); a
+//!   `Person_sitting` a seated adult (sitting height about 0.90 m over a 0.45 m seat).
+//! - Furniture follows the usual standards (a table top at 0.72–0.76 m); the rest are typical
+//!   sizes with a generous spread.
 
 use serde::{Deserialize, Serialize};
 
@@ -46,20 +64,20 @@ const fn prior(h: (f64, f64), w: (f64, f64), b: (f64, f64)) -> SizePrior {
 
 /// The built-in table: class label → size prior (metres).
 pub const BUILT_IN: &[(&str, SizePrior)] = &[
-    // KITTI classes (object training labels: h, w, l).
-    ("Car", prior((1.53, 0.14), (1.63, 0.10), (3.88, 0.43))),
-    ("Van", prior((2.21, 0.32), (1.90, 0.14), (5.08, 0.52))),
-    ("Truck", prior((3.25, 0.46), (2.59, 0.22), (10.11, 2.82))),
-    ("Tram", prior((3.53, 0.17), (2.54, 0.12), (16.09, 4.00))),
+    // KITTI's classes, from the sources above (not from KITTI's labels).
+    ("Car", prior((1.52, 0.12), (1.76, 0.10), (4.26, 0.45))),
+    ("Van", prior((2.20, 0.30), (1.95, 0.12), (5.30, 0.60))),
+    ("Truck", prior((3.30, 0.50), (2.50, 0.10), (9.00, 3.00))),
+    ("Tram", prior((3.50, 0.15), (2.50, 0.15), (30.0, 10.0))),
     (
         "Pedestrian",
-        prior((1.76, 0.11), (0.66, 0.14), (0.84, 0.23)),
+        prior((1.70, 0.10), (0.55, 0.08), (0.30, 0.06)),
     ),
     (
         "Person_sitting",
-        prior((1.27, 0.11), (0.59, 0.10), (0.80, 0.20)),
+        prior((1.35, 0.10), (0.55, 0.08), (0.80, 0.20)),
     ),
-    ("Cyclist", prior((1.74, 0.09), (0.60, 0.12), (1.76, 0.17))),
+    ("Cyclist", prior((1.75, 0.10), (0.60, 0.10), (1.75, 0.12))),
     // MediaPipe OpenImages-v4 SSD classes.
     ("Person", prior((1.70, 0.10), (0.55, 0.08), (0.30, 0.06))),
     ("Bicycle", prior((1.05, 0.10), (0.60, 0.10), (1.75, 0.12))),

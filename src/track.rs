@@ -6,21 +6,28 @@
 //! 2. Associate observations to tracks, greedily by cost, inside a gate on distance (its
 //!    predicted uncertainty) and on image overlap or bearing.
 //! 3. Update matched tracks with a Kalman filter on `[distance, rate]`; start tentative tracks
-//!    for unmatched observations; count misses of unmatched tracks.
+//!    for unmatched observations; count misses of unmatched tracks — only in frames where every
+//!    detector that has seen the track looked ([`Sources`]): the learned detector runs slower
+//!    than the camera, and a frame it did not look at is no evidence that its object has gone.
 //! 4. Confirm tracks after [`TrackParams::confirm_hits`] hits; drop them after
-//!    [`TrackParams::max_misses`] misses in a row (tentative ones after one).
+//!    [`TrackParams::max_misses`] misses in a row (tentative ones after one), or once unseen for
+//!    [`TrackParams::max_coast_ms`].
 //!
 //! Everything lives in fixed-capacity vectors: an update allocates nothing.
 
 use serde::Serialize;
 
 use crate::detect::ssd::iou;
-use crate::detect::Obstacle;
+use crate::detect::{Obstacle, Sources};
 use crate::methods::Method;
 use crate::warn::Hazard;
 
 /// Most tracks kept at once.
 pub const MAX_TRACKS: usize = 32;
+
+/// Nearest a smoothed distance may be (metres): a fast closing rate can carry the filter's
+/// estimate through zero, and a horizontal distance is never negative.
+pub const MIN_DISTANCE_M: f64 = 0.1;
 
 /// Tuning of the tracker.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -37,6 +44,9 @@ pub struct TrackParams {
     pub max_bearing_gap_deg: f64,
     /// Closing speeds below this (m/s) give no time to contact.
     pub min_closing_mps: f64,
+    /// Longest time a track lives unseen (ms), whoever looked: bounds how long a track of a
+    /// detector that stopped looking is kept.
+    pub max_coast_ms: f64,
 }
 
 impl Default for TrackParams {
@@ -48,6 +58,7 @@ impl Default for TrackParams {
             min_gate_m: 0.3,
             max_bearing_gap_deg: 8.0,
             min_closing_mps: 0.1,
+            max_coast_ms: 2000.0,
         }
     }
 }
@@ -80,6 +91,9 @@ pub struct Track {
     pub methods_disagree: bool,
     /// True once it has been seen often enough to warn about.
     pub confirmed: bool,
+    /// Which detectors have seen it.
+    #[serde(skip)]
+    sources: Sources,
     #[serde(skip)]
     hits: u32,
     #[serde(skip)]
@@ -121,6 +135,7 @@ impl Track {
             label: o.label,
             methods_disagree: o.methods_disagree,
             confirmed: false,
+            sources: o.sources,
             hits: 1,
             misses: 0,
             t_ms,
@@ -153,7 +168,7 @@ impl Track {
         let s = cov[0][0] + r;
         let (k0, k1) = (cov[0][0] / s, cov[1][0] / s);
         let innovation = o.estimate.distance_m - d;
-        self.distance_m = d + k0 * innovation;
+        self.distance_m = (d + k0 * innovation).max(MIN_DISTANCE_M);
         let rate = -self.closing_speed_mps + k1 * innovation;
         self.cov = [
             [(1.0 - k0) * cov[0][0], (1.0 - k0) * cov[0][1]],
@@ -169,6 +184,7 @@ impl Track {
         self.lateral_m = o.lateral_m;
         self.label = o.label.or(self.label);
         self.methods_disagree = o.methods_disagree;
+        self.sources = self.sources.union(o.sources);
         self.t_ms = t_ms;
         self.hits += 1;
         self.misses = 0;
@@ -233,8 +249,8 @@ impl Tracker {
     }
 
     /// Steps 1–4 for the observations of the frame at `t_ms` (at most the capacity given to
-    /// [`Tracker::new`]; extra ones are ignored).
-    pub fn update(&mut self, t_ms: f64, observations: &[Obstacle]) {
+    /// [`Tracker::new`]; extra ones are ignored), made by the detectors in `looked`.
+    pub fn update(&mut self, t_ms: f64, observations: &[Obstacle], looked: Sources) {
         let observations = &observations[..observations.len().min(self.taken.capacity())];
         self.pairs.clear();
         for (ti, track) in self.tracks.iter().enumerate() {
@@ -256,7 +272,7 @@ impl Tracker {
                 self.taken[oi] = true;
             }
         }
-        self.age_unmatched();
+        self.age_unmatched(t_ms, looked);
         for (o, taken) in observations.iter().zip(&self.taken) {
             if !taken && self.tracks.len() < MAX_TRACKS {
                 self.tracks.push(Track::new(self.next_id, o, t_ms));
@@ -265,18 +281,19 @@ impl Tracker {
         }
     }
 
-    /// Step 4: counts a miss for every track not updated, dropping the spent ones.
-    fn age_unmatched(&mut self) {
-        let max_misses = self.params.max_misses;
+    /// Step 4: counts a miss for every track not updated whose detectors all looked, dropping
+    /// the spent ones and those unseen for too long.
+    fn age_unmatched(&mut self, t_ms: f64, looked: Sources) {
+        let (max_misses, max_coast_ms) = (self.params.max_misses, self.params.max_coast_ms);
         let mut i = 0;
         self.tracks.retain_mut(|t| {
             let updated = self.updated.get(i).copied().unwrap_or(true);
             i += 1;
-            if !updated {
+            if !updated && t.sources.all_in(looked) {
                 t.misses += 1;
             }
             let limit = if t.confirmed { max_misses } else { 1 };
-            t.misses <= limit
+            t.misses <= limit && t_ms - t.t_ms <= max_coast_ms
         });
     }
 }
@@ -299,15 +316,16 @@ mod tests {
             box_px: [x, 100.0, x + 40.0, 200.0],
             label: None,
             methods_disagree: false,
+            sources: Sources::GROUND,
         }
     }
 
     #[test]
     fn a_single_false_detection_never_confirms() {
         let mut t = Tracker::new(TrackParams::default(), 8);
-        t.update(0.0, &[obs(2.0, 0.0, 100.0)]);
+        t.update(0.0, &[obs(2.0, 0.0, 100.0)], Sources::GROUND);
         for i in 1..10 {
-            t.update(f64::from(i) * 100.0, &[]);
+            t.update(f64::from(i) * 100.0, &[], Sources::GROUND);
         }
         assert_eq!(t.confirmed().count(), 0);
         assert!(t.tracks().is_empty());
@@ -319,7 +337,11 @@ mod tests {
         // Walking at 1 m/s towards an obstacle 4 m away, 10 frames a second.
         for i in 0..20 {
             let s = f64::from(i) * 0.1;
-            t.update(s * 1000.0, &[obs(4.0 - s, 0.0, 100.0 + s * 10.0)]);
+            t.update(
+                s * 1000.0,
+                &[obs(4.0 - s, 0.0, 100.0 + s * 10.0)],
+                Sources::GROUND,
+            );
         }
         let track = t.confirmed().next().unwrap();
         assert_eq!(track.id, 1);
@@ -344,7 +366,7 @@ mod tests {
             // Observations come in either order.
             let (a, b) = (obs(3.0 - s, -20.0, 10.0), obs(5.0 - s, 15.0, 250.0));
             let frame = if i % 2 == 0 { [a, b] } else { [b, a] };
-            t.update(s * 1000.0, &frame);
+            t.update(s * 1000.0, &frame, Sources::GROUND);
         }
         let mut ids: Vec<(u32, f64)> = t.confirmed().map(|t| (t.id, t.bearing_deg)).collect();
         ids.sort_by_key(|p| p.0);
@@ -355,23 +377,93 @@ mod tests {
     fn a_confirmed_track_survives_a_few_misses_then_goes() {
         let mut t = Tracker::new(TrackParams::default(), 8);
         for i in 0..4 {
-            t.update(f64::from(i) * 100.0, &[obs(2.0, 0.0, 100.0)]);
+            t.update(
+                f64::from(i) * 100.0,
+                &[obs(2.0, 0.0, 100.0)],
+                Sources::GROUND,
+            );
         }
         for i in 4..9 {
-            t.update(f64::from(i) * 100.0, &[]);
+            t.update(f64::from(i) * 100.0, &[], Sources::GROUND);
             assert_eq!(t.confirmed().count(), 1, "miss {}", i - 3);
         }
-        t.update(900.0, &[]);
+        t.update(900.0, &[], Sources::GROUND);
         assert_eq!(t.tracks().len(), 0);
+    }
+
+    /// An observation by the learned detector alone.
+    fn learned(distance_m: f64) -> Obstacle {
+        Obstacle {
+            sources: Sources::LEARNED,
+            ..obs(distance_m, 0.0, 100.0)
+        }
+    }
+
+    /// Frames every 200 ms; the learned detector's answers reach every third frame (its
+    /// cadence in the page, ~0.5 s a detector frame), seeing the object if `sees`.
+    fn learned_every_third(t: &mut Tracker, frames: u32, sees: impl Fn(u32) -> bool) {
+        for i in 0..frames {
+            let looked = i % 3 == 0;
+            let seen = if looked && sees(i) {
+                vec![learned(12.0)]
+            } else {
+                vec![]
+            };
+            let sources = Sources {
+                ground: true,
+                learned: looked,
+            };
+            t.update(f64::from(i) * 200.0, &seen, sources);
+        }
+    }
+
+    #[test]
+    fn an_object_only_the_learned_detector_sees_is_confirmed_at_its_pace() {
+        // The frames between its runs are no evidence that the object has gone.
+        let mut t = Tracker::new(TrackParams::default(), 8);
+        learned_every_third(&mut t, 7, |_| true);
+        let track = t
+            .confirmed()
+            .next()
+            .expect("confirmed after three detector runs");
+        assert!((track.distance_m - 12.0).abs() < 0.1, "{track:?}");
+    }
+
+    #[test]
+    fn a_learned_detection_once_never_confirms_and_is_dropped_when_its_detector_looks_again() {
+        let mut t = Tracker::new(TrackParams::default(), 8);
+        learned_every_third(&mut t, 12, |i| i == 0);
+        assert_eq!(t.confirmed().count(), 0);
+        assert!(t.tracks().is_empty());
+    }
+
+    #[test]
+    fn a_track_whose_detector_stopped_looking_goes_after_the_coast_time() {
+        let mut t = Tracker::new(TrackParams::default(), 8);
+        learned_every_third(&mut t, 7, |_| true);
+        assert_eq!(t.confirmed().count(), 1);
+        // The learned detector never reports again (it failed): only the ground detector looks.
+        let last_seen = 1200.0;
+        let mut now = last_seen;
+        while now - last_seen <= TrackParams::default().max_coast_ms {
+            assert_eq!(t.tracks().len(), 1, "at {now} ms");
+            now += 200.0;
+            t.update(now, &[], Sources::GROUND);
+        }
+        assert!(t.tracks().is_empty());
     }
 
     #[test]
     fn a_jump_in_distance_is_another_object() {
         let mut t = Tracker::new(TrackParams::default(), 8);
         for i in 0..4 {
-            t.update(f64::from(i) * 100.0, &[obs(2.0, 0.0, 100.0)]);
+            t.update(
+                f64::from(i) * 100.0,
+                &[obs(2.0, 0.0, 100.0)],
+                Sources::GROUND,
+            );
         }
-        t.update(400.0, &[obs(6.0, 0.0, 100.0)]);
+        t.update(400.0, &[obs(6.0, 0.0, 100.0)], Sources::GROUND);
         assert_eq!(t.tracks().len(), 2);
         assert!((t.tracks()[0].distance_m - 2.0).abs() < 0.05);
     }

@@ -10,9 +10,11 @@
 //!    shorter — and then it interrupts whatever is being said. After the repeat interval it is
 //!    said again.
 //! 4. An obstacle not yet announced is said as soon as it is the most urgent one, interrupting
-//!    only when it is more urgent than the last warning.
-//! 5. Whatever the obstacle, two warnings are at least [`MIN_INTERRUPT_GAP_MS`] apart, so that
-//!    each can be heard.
+//!    only when it is more urgent than the last warning — or when it is in the walker's path or
+//!    within the close-warning distance: then it cuts off whatever is being said.
+//! 5. Two warnings are at least [`MIN_INTERRUPT_GAP_MS`] apart, so that each can be heard —
+//!    except that a Close warning (an obstacle coming within the close-warning distance, or
+//!    repeated there after the interval) and a new obstacle in the path are never held back.
 //!
 //! The engine never says "clear": with no pose, or nothing detected, it stays silent.
 
@@ -255,8 +257,8 @@ impl WarnPolicy {
         })
     }
 
-    /// Rules 2–4 for `track` at `t_ms`: `None` to stay silent, else whether to interrupt.
-    fn may_say(&self, t_ms: f64, track: u32, spoken: f64, urgency: Urgency) -> Option<bool> {
+    /// Rules 2–5 for `hazard` at `t_ms`: `None` to stay silent, else whether to interrupt.
+    fn may_say(&self, t_ms: f64, hazard: &Hazard, spoken: f64, urgency: Urgency) -> Option<bool> {
         let Some(last) = self.last else {
             return Some(false);
         };
@@ -264,16 +266,23 @@ impl WarnPolicy {
         if since_any < 0.0 {
             return Some(false);
         }
-        let Some(mine) = self.said.iter().find(|s| s.track == track) else {
-            // An obstacle not yet announced: after the gap, without cutting off the last phrase
-            // unless it is urgent.
-            return (since_any >= MIN_INTERRUPT_GAP_MS).then_some(urgency > last.urgency);
+        let gap_passed = since_any >= MIN_INTERRUPT_GAP_MS;
+        let close = urgency == Urgency::Close;
+        let Some(mine) = self.said.iter().find(|s| s.track == hazard.track) else {
+            // Rule 4: an obstacle not yet announced.
+            if close || hazard.in_path(self.settings.path_width_m) {
+                return Some(true);
+            }
+            return gap_passed.then_some(urgency > last.urgency);
         };
         let elapsed = t_ms - mine.t_ms;
-        let closer = urgency > mine.urgency || spoken <= mine.spoken_m - 0.5;
-        if elapsed >= self.settings.repeat_interval_ms && since_any >= MIN_INTERRUPT_GAP_MS {
+        let escalated = urgency > mine.urgency;
+        let closer = escalated || spoken <= mine.spoken_m - 0.5;
+        if escalated {
+            Some(true)
+        } else if elapsed >= self.settings.repeat_interval_ms && (gap_passed || close) {
             Some(false)
-        } else if closer && since_any >= MIN_INTERRUPT_GAP_MS {
+        } else if closer && gap_passed {
             Some(true)
         } else {
             None
@@ -310,7 +319,7 @@ impl WarnPolicy {
         } else {
             Urgency::Warning
         };
-        let Some(interrupt) = self.may_say(t_ms, obstacle.track, spoken, urgency) else {
+        let Some(interrupt) = self.may_say(t_ms, obstacle, spoken, urgency) else {
             return false;
         };
         let direction = Direction::from_bearing_deg(obstacle.bearing_deg);
@@ -422,24 +431,35 @@ mod tests {
     }
 
     #[test]
-    fn closer_interrupts_but_not_too_soon() {
+    fn closer_interrupts_after_the_gap_and_close_at_once() {
         let mut p = policy();
         assert!(said(&mut p, 0.0, Some(obstacle(2.5, 0.0))).is_some());
         assert_eq!(
             said(&mut p, 1000.0, Some(obstacle(2.0, 0.0))),
             None,
-            "too soon after the last"
+            "a step closer, still a warning: too soon after the last"
         );
         assert_eq!(
             said(&mut p, 1500.0, Some(obstacle(2.0, 0.0))),
             Some(("Obstacle, about 2 metres, ahead".into(), true))
         );
-        // Close urgency: within 1 m.
+        // Close urgency (within 1 m) is never held back by the gap: 100 ms after the last.
         let mut w = Warning::default();
-        assert!(p.decide(3100.0, Some(&obstacle(0.9, -20.0)), &mut w));
+        assert!(p.decide(1600.0, Some(&obstacle(0.9, -20.0)), &mut w));
         assert_eq!(
             (w.phrase.as_str(), w.urgency, w.interrupt),
             ("Obstacle, about 1 metre, left", Urgency::Close, true)
+        );
+        // Still close: repeated after the repeat interval, whatever else was said since.
+        assert_eq!(said(&mut p, 5000.0, Some(obstacle(0.9, -20.0))), None);
+        let other = Hazard {
+            track: 2,
+            ..obstacle(2.4, 30.0)
+        };
+        assert!(said(&mut p, 5500.0, Some(other)).is_some());
+        assert_eq!(
+            said(&mut p, 5600.0, Some(obstacle(0.9, -20.0))),
+            Some(("Obstacle, about 1 metre, left".into(), false))
         );
     }
 
@@ -491,14 +511,24 @@ mod tests {
         // Then it follows its own repeat interval.
         assert_eq!(said(&mut p, 4000.0, Some(other)), None);
         assert!(said(&mut p, 5500.0, Some(other)).is_some());
-        // A new obstacle within the close distance cuts off what is being said.
+        // A new obstacle within the close distance cuts off what is being said, at once.
         let close = Hazard {
             track: 3,
             ..obstacle(0.9, 0.0)
         };
         assert_eq!(
-            said(&mut p, 7000.0, Some(close)),
+            said(&mut p, 5600.0, Some(close)),
             Some(("Obstacle, about 1 metre, ahead".into(), true))
+        );
+        // So does a new obstacle in the path, inside the warning distance.
+        let in_path = Hazard {
+            track: 4,
+            ..obstacle(2.0, 5.0)
+        };
+        assert!(in_path.in_path(1.0));
+        assert_eq!(
+            said(&mut p, 5700.0, Some(in_path)),
+            Some(("Obstacle, about 2 metres, ahead".into(), true))
         );
     }
 
@@ -527,5 +557,165 @@ mod tests {
             ..d
         }));
         assert!(!bad(d));
+    }
+
+    /// Property tests of the policy as the engine runs it: `most_urgent` then `decide` on
+    /// random frames of random obstacles under random valid settings.
+    mod props {
+        use super::*;
+        use proptest::prelude::*;
+        use proptest::test_runner::RngSeed;
+
+        /// One frame: the time since the last (ms) and the obstacles seen.
+        type Frame = (f64, Vec<Hazard>);
+
+        fn hazard() -> impl Strategy<Value = Hazard> {
+            (
+                1u32..6,
+                0.2f64..9.0,
+                -45.0f64..45.0,
+                0.1f64..1.5,
+                proptest::option::of(0.2f64..20.0),
+            )
+                .prop_map(|(track, distance_m, bearing_deg, width_m, ttc)| {
+                    let centre = distance_m * bearing_deg.to_radians().sin();
+                    Hazard {
+                        track,
+                        distance_m,
+                        bearing_deg,
+                        lateral_m: [centre - width_m / 2.0, centre + width_m / 2.0],
+                        time_to_contact_s: ttc,
+                        method: Method::Tilt,
+                        label: None,
+                    }
+                })
+        }
+
+        fn settings() -> impl Strategy<Value = WarnSettings> {
+            (0.5f64..8.0, 0.0f64..1.0, 2000.0f64..30_000.0, 0.3f64..3.0).prop_map(
+                |(warn, close_share, repeat, path)| WarnSettings {
+                    warn_distance_m: warn,
+                    close_distance_m: 0.5 + close_share * (warn - 0.5),
+                    repeat_interval_ms: repeat,
+                    path_width_m: path,
+                    ..WarnSettings::default()
+                },
+            )
+        }
+
+        fn frames() -> impl Strategy<Value = Vec<Frame>> {
+            proptest::collection::vec(
+                (20.0f64..250.0, proptest::collection::vec(hazard(), 0..4)),
+                1..200,
+            )
+        }
+
+        /// What was said: `(t_ms, track, urgency, interrupt)` per warning, and per frame the
+        /// most urgent hazard.
+        struct Run {
+            said: Vec<(f64, u32, Urgency, bool)>,
+            urgent: Vec<(f64, Option<Hazard>)>,
+        }
+
+        fn run(settings: &WarnSettings, frames: &[Frame]) -> Run {
+            let mut policy = WarnPolicy::new(*settings, EN).unwrap();
+            let mut out = Warning::default();
+            let mut t_ms = 0.0;
+            let mut run = Run {
+                said: Vec::new(),
+                urgent: Vec::new(),
+            };
+            for (dt, hazards) in frames {
+                t_ms += dt;
+                let urgent = most_urgent(hazards.iter().copied(), settings);
+                if policy.decide(t_ms, urgent.as_ref(), &mut out) {
+                    let track = urgent.map_or(0, |h| h.track);
+                    run.said.push((t_ms, track, out.urgency, out.interrupt));
+                    assert!(out.distance_m.is_finite() && !out.phrase.is_empty());
+                }
+                run.urgent.push((t_ms, urgent));
+            }
+            run
+        }
+
+        proptest! {
+            #![proptest_config(ProptestConfig { cases: 512, rng_seed: RngSeed::Fixed(13), failure_persistence: None, ..ProptestConfig::default() })]
+
+            /// No obstacle inside the close distance goes unwarned for more than 1 s: while
+            /// it is the most urgent one there, its last Close warning is never older than the
+            /// repeat interval plus 1 s, and on the frame it becomes the most urgent one inside
+            /// the close distance it is warned of at once unless a Close warning of it is
+            /// still within the repeat interval.
+            #[test]
+            fn no_close_obstacle_goes_unwarned(s in settings(), f in frames()) {
+                let run = run(&s, &f);
+                let last_close = |track: u32, t_ms: f64| {
+                    run.said
+                        .iter()
+                        .filter(|w| w.1 == track && w.2 == Urgency::Close && w.0 <= t_ms)
+                        .map(|w| w.0)
+                        .fold(f64::NEG_INFINITY, f64::max)
+                };
+                let mut stretch: Option<(u32, f64)> = None;
+                for &(t_ms, urgent) in &run.urgent {
+                    let close = urgent.filter(|h| h.distance_m <= s.close_distance_m);
+                    let Some(h) = close else {
+                        stretch = None;
+                        continue;
+                    };
+                    let fresh = stretch.is_none_or(|(track, _)| track != h.track);
+                    if fresh {
+                        stretch = Some((h.track, t_ms));
+                        let before = last_close(h.track, t_ms - 1e-9);
+                        prop_assert!(
+                            last_close(h.track, t_ms) == t_ms || t_ms - before < s.repeat_interval_ms,
+                            "track {} close at {t_ms} ms, not warned", h.track
+                        );
+                    }
+                    let age = t_ms - last_close(h.track, t_ms);
+                    prop_assert!(age <= s.repeat_interval_ms + 1000.0, "track {} unwarned for {age} ms", h.track);
+                }
+            }
+
+            /// A new obstacle in the path inside the warning distance is warned of on the
+            /// first frame it is the most urgent one, and cuts off what is being said.
+            #[test]
+            fn a_new_obstacle_in_the_path_is_said_at_once(s in settings(), f in frames()) {
+                let run = run(&s, &f);
+                let mut warned = std::collections::HashSet::new();
+                for &(t_ms, urgent) in &run.urgent {
+                    let Some(h) = urgent else { continue };
+                    let now = run.said.iter().find(|w| w.0 == t_ms);
+                    if !warned.contains(&h.track) && h.in_path(s.path_width_m) {
+                        prop_assert!(now.is_some_and(|w| w.1 == h.track), "new track {} in path at {t_ms} ms not said", h.track);
+                        prop_assert!(run.said.len() == 1 || now.is_some_and(|w| w.3 || w.0 == run.said[0].0));
+                    }
+                    if now.is_some() {
+                        warned.insert(h.track);
+                    }
+                }
+            }
+
+            /// Chatter is bounded: two warnings less than the gap apart only when the second
+            /// is Close or about an obstacle in the path not said before.
+            #[test]
+            fn warnings_keep_the_gap_unless_urgent(s in settings(), f in frames()) {
+                let run = run(&s, &f);
+                let mut warned = std::collections::HashSet::new();
+                let mut previous: Option<f64> = None;
+                for &(t_ms, track, urgency, _) in &run.said {
+                    let h = run.urgent.iter().find(|u| u.0 == t_ms).and_then(|u| u.1).unwrap();
+                    if let Some(p) = previous {
+                        let new_in_path = !warned.contains(&track) && h.in_path(s.path_width_m);
+                        prop_assert!(
+                            t_ms - p >= MIN_INTERRUPT_GAP_MS || urgency == Urgency::Close || new_in_path,
+                            "{} ms after the last, track {track}", t_ms - p
+                        );
+                    }
+                    warned.insert(track);
+                    previous = Some(t_ms);
+                }
+            }
+        }
     }
 }

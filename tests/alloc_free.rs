@@ -1,15 +1,8 @@
 //! The per-frame path allocates nothing after warm-up: a counting global allocator wraps the
 //! system one, and frames after the first few must not touch it.
 #![allow(clippy::unwrap_used, reason = "integration tests fail loudly")]
-#![allow(
-    unsafe_code,
-    reason = "a GlobalAlloc wrapper is unsafe by definition; it only counts and forwards"
-)]
 
 mod common;
-
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use common::{BoxObstacle, Scene};
 use sightline::camera::{CameraIntrinsics, CameraModel};
@@ -18,28 +11,9 @@ use sightline::engine::{Engine, EngineConfig};
 use sightline::methods::disnet::DisNetModel;
 use sightline::pose::{OrientationSample, Pose, Reading};
 use sightline::warn::WarnSettings;
+use std::sync::atomic::Ordering;
 
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-// SAFETY: every call is forwarded unchanged to the system allocator.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        // SAFETY: same contract as the caller's.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: same contract as the caller's.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        // SAFETY: same contract as the caller's.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
+use common::counting::{Counting, ALLOCATIONS};
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;

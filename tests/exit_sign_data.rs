@@ -54,8 +54,12 @@ fn shipped_disnet_on_held_out_places() {
             band.n,
             band.mean_m.unwrap()
         );
-        // Reached 2.3–5.1 % per distance when the weights were trained.
-        assert!(m <= 6.0, "{}: {m:.1} %", band.band);
+        // Reached 2.0–4.2 % at 2–8 m and 8.7 % at 9 m when the weights were trained on the
+        // folds that keep one object's frames together, with the app's class sizes (issue 12;
+        // 2.3–5.1 % with the KITTI-fitted sizes and leaking folds). At 9 m the sign is 60 px
+        // wide and the new weights read 8 % short.
+        let bound = if band.band.starts_with("9") { 9.5 } else { 6.0 };
+        assert!(m <= bound, "{}: {m:.1} %", band.band);
     }
     assert_eq!(disnet.bands.iter().map(|b| b.n).sum::<usize>(), 201);
 }

@@ -9,6 +9,7 @@ mod common;
 
 use common::{BoxObstacle, Scene};
 use sightline::camera::{CameraIntrinsics, CameraModel};
+use sightline::detect::ground::{GroundParams, GroundPlaneDetector, Scene as GroundScene};
 use sightline::engine::{Engine, EngineConfig};
 use sightline::phrase::Direction;
 use sightline::pose::{OrientationSample, Pose, Reading};
@@ -117,4 +118,133 @@ fn no_pose_means_no_obstacles_and_silence() {
     let report = engine.process_frame(0.0).unwrap();
     assert!(report.obstacles.is_empty() && report.warning().is_none());
     assert_eq!(serde_json::to_value(report).unwrap()["status"], "no_pose");
+}
+
+/// The pixel box of `b` seen by `camera` at `pose` (its eight corners' bounding rectangle).
+fn box_in_image(b: &BoxObstacle, camera: &CameraModel, pose: &Pose, height_m: f64) -> [f64; 4] {
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for x in [
+        b.centre_x_m - b.width_m / 2.0,
+        b.centre_x_m + b.width_m / 2.0,
+    ] {
+        for y in [b.near_y_m, b.near_y_m + b.depth_m] {
+            for z in [0.0, b.height_m] {
+                // World: x right, y ahead, z up, the camera `height_m` above the floor.
+                let world = sightline::glam::DVec3::new(x, y, z - height_m);
+                let axes = [
+                    sightline::glam::DVec3::X,
+                    sightline::glam::DVec3::Y,
+                    sightline::glam::DVec3::Z,
+                ]
+                .map(|a| pose.to_world(a));
+                let cam = sightline::glam::DVec3::new(
+                    world.dot(axes[0]),
+                    world.dot(axes[1]),
+                    world.dot(axes[2]),
+                );
+                let (u, v) = camera.project(cam).unwrap();
+                lo = [lo[0].min(u), lo[1].min(v)];
+                hi = [hi[0].max(u), hi[1].max(v)];
+            }
+        }
+    }
+    let (w, h) = (f64::from(camera.width_px), f64::from(camera.height_px));
+    [lo[0].max(0.0), lo[1].max(0.0), hi[0].min(w), hi[1].min(h)]
+}
+
+/// The ground-plane detector alone on `frame`, run five times so that its floor model settles:
+/// the distances (metres) of the obstacles it reports, in its order. `known` are boxes (pixels)
+/// of the learned detector.
+fn ground_distances(
+    frame: &[u8],
+    camera: &CameraModel,
+    pose: &Pose,
+    known: &[[f64; 4]],
+) -> Vec<f64> {
+    let noise = sightline::methods::tilt::TiltNoise {
+        pitch_sigma_rad: 0.017,
+        height_sigma_m: 0.05,
+        row_sigma_px: 1.5,
+    };
+    let ground = GroundScene {
+        camera,
+        pose,
+        camera_height_m: config().camera_height_m,
+        noise: &noise,
+    };
+    let mut detector = GroundPlaneDetector::new(W as usize, H as usize, GroundParams::default());
+    let mut out = Vec::new();
+    for _ in 0..5 {
+        detector.detect(frame, &ground, known, &mut out).unwrap();
+    }
+    out.iter().map(|o| o.estimate.distance_m).collect()
+}
+
+#[test]
+fn a_box_in_the_floor_band_from_the_first_frame_is_seen_once_the_learned_detector_boxes_it() {
+    // 1.6 m ahead, pitched 20°: the box's foot lies in the band the floor is learnt from, so
+    // from the first frame its colours are learnt as floor and the ground detector cannot see
+    // it. The learned detector's box keeps the floor model off it (a KITTI car standing in the
+    // band from the first frame read 10.2 m for 6.0 m through the app before this).
+    let b = BoxObstacle::standard(0.0, 1.6);
+    let cfg = config();
+    let camera = CameraModel::new(&cfg.camera, W, H).unwrap();
+    let pose = Pose::from_pitch_roll(20f64.to_radians(), 0.0);
+    let scene = Scene {
+        camera_height_m: cfg.camera_height_m,
+        boxes: vec![b],
+        wall_y_m: 10.0,
+    };
+    let frame = scene.render(&camera, &pose);
+    let boxed = box_in_image(&b, &camera, &pose, cfg.camera_height_m);
+    let nearest = |known: &[[f64; 4]]| {
+        ground_distances(&frame, &camera, &pose, known)
+            .first()
+            .copied()
+    };
+    let truth = b.nearest_distance_m();
+    let within = |d: Option<f64>| d.is_some_and(|d| (d - truth).abs() / truth < 0.05);
+    assert!(
+        !within(nearest(&[])),
+        "the premise: unboxed, the box in the band is learnt as floor ({:?} vs {truth})",
+        nearest(&[])
+    );
+    let seen = nearest(&[boxed]);
+    assert!(within(seen), "{seen:?} vs {truth}");
+}
+
+#[test]
+fn a_chequered_floor_with_nothing_on_it_is_all_floor() {
+    // The 5×5 blur blends black and white tiles into greys that the floor model never learns (each
+    // under 1 % of the band); along the tile edges that converge on the vanishing point those greys
+    // run up whole columns, which read as obstacles 1.6–1.7 m ahead before a pixel on an edge with
+    // floor on both sides of it counted as floor.
+    use common::world::{Floor, View, World};
+    let world = World {
+        camera_height_m: config().camera_height_m,
+        floor: Floor::Checker {
+            tile_m: 0.4,
+            a: [30.0, 30.0, 32.0],
+            b: [222.0, 220.0, 214.0],
+        },
+        shadows: Vec::new(),
+        objects: Vec::new(),
+        wall_y_m: None,
+    };
+    let cfg = config();
+    let camera = CameraModel::new(&cfg.camera, W, H).unwrap();
+    let view = View {
+        at: glam::DVec2::new(0.2, 0.0),
+        pitch_rad: 25f64.to_radians(),
+        roll_rad: 0.0,
+    };
+    let pose = Pose::from_pitch_roll(view.pitch_rad, 0.0);
+    let frame = world.render(&camera, &view);
+    let nearest = ground_distances(&frame, &camera, &pose, &[])
+        .into_iter()
+        .reduce(f64::min);
+    assert!(
+        nearest.is_none_or(|d| d > cfg.warn.warn_distance_m),
+        "phantom obstacle at {nearest:?} m on an empty chequered floor"
+    );
 }

@@ -1,6 +1,6 @@
 //! The WASM-only SIMD128 paths of the core's kernels against their plain formulas, in Node:
 //! `cargo test --target wasm32-unknown-unknown -p sightline-bench` (the wasm-bindgen test
-//! runner of `.cargo/config.toml`). Natively the same tests check the portable paths.
+//! runner of `.cargo/config.toml`). Natively the core's own tests check the portable paths.
 #![allow(clippy::unwrap_used, reason = "tests fail loudly")]
 
 use sightline::vision::gray::gray_from_rgba;

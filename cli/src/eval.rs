@@ -6,6 +6,7 @@ mod all;
 mod kitti;
 mod middlebury;
 mod report;
+mod through_app;
 
 use std::path::Path;
 

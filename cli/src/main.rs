@@ -2,6 +2,7 @@
 //! human-readable text on stderr, and exits non-zero with a one-line reason on bad input
 //! (the contract in DESIGN.md).
 
+mod app_path;
 mod bench_ssd;
 mod calibrate;
 mod datasets;
@@ -18,7 +19,7 @@ const USAGE: &str = "usage: sightline replay RECORDING   (a recording directory 
        sightline detect [--model M] [--min-score S] [--horizon-row PX] IMAGE…
        sightline bench-ssd [--iters N] [--model M]
        sightline stereo --left L --right R --fx PX --baseline-m B [--doffs PX] [--max-disparity PX] --region x0,y0,x1,y1 [--region …]
-       sightline eval kitti DIR [--boxes truth|detector] --per-object OUT.csv [--disnet FILE]
+       sightline eval kitti DIR [--boxes truth|detector | --through app [--view crop|full] [--hold-ms MS] [--inference-ms MS] [--frames 000001,…]] --per-object OUT.csv [--disnet FILE]
        sightline eval all --data DIR [--disnet FILE]
        sightline train disnet --data DIR --out FILE [--fold K] [--seed N] [--epochs N] [--hidden 16,16]
        sightline calibrate chessboard --inner COLSxROWS --square-mm S IMAGE…

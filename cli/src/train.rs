@@ -11,6 +11,7 @@ use sightline_lab::eval::exit_sign::CLASS as SIGN_CLASS;
 use sightline_lab::eval::kitti::FOLDS;
 
 use crate::datasets::{kitti_csv_in, kitti_objects, sign_photos};
+use crate::detect::matching_labels;
 use crate::flags::Flags;
 use sightline_lab::train::{blank_model, train, Example, Settings};
 
@@ -82,13 +83,15 @@ fn parse_hidden(text: &str) -> Result<Vec<usize>, String> {
 
 /// The training examples: KITTI's usable objects outside the frames of `fold` (truth: distance
 /// to the footprint's nearest point) and the exit-sign photos outside the held-out places (truth:
-/// the nominal distance).
+/// the nominal distance). A KITTI object's class sizes are those of the label the app's
+/// detector gives its class (a pedestrian is a "Person", a van a "Car"): DisNet is given the
+/// same inputs in training as in the app.
 fn examples(data: &Path, fold: u64) -> Result<(Vec<Example>, Vec<Example>), String> {
     let kitti = kitti_objects(&kitti_csv_in(data))?
         .iter()
         .filter(|o| o.usable() && o.fold().is_some_and(|f| f != fold))
         .filter_map(|o| {
-            let prior = built_in(&o.class)?;
+            let prior = built_in(matching_labels(&o.class)?.first()?)?;
             let b = o.box_px;
             let v = features(b[2] - b[0], b[3] - b[1], o.fx_px, &prior).ok()?;
             Some(example(v, o.nearest_m()))
@@ -125,7 +128,7 @@ fn blank(settings: &Settings, fold: u64, out: &str) -> DisNetModel {
                 settings.hidden.iter().map(ToString::to_string).collect::<Vec<_>>().join(",")
             ),
             data: vec![
-                format!("kitti_object_tiny/kitti_objects_gt.csv: usable objects (Car, Van, Truck, Pedestrian, Cyclist; truncation <= 0.3, occlusion <= 1) of the frames whose number modulo 3 is not {fold}; truth = horizontal distance to the footprint's nearest point"),
+                format!("kitti_object_tiny/kitti_objects_gt.csv: usable objects (Car, Van, Truck, Pedestrian, Cyclist; truncation <= 0.3, occlusion <= 1) of the frames outside fold {fold} (frames that show one object share a fold); class sizes of the app's detector label (Car for Car, Van, Truck; Person for Pedestrian, Cyclist); truth = horizontal distance to the footprint's nearest point"),
                 "exit_sign_iphone8/exit_sign_830_gt.csv: photos of locations b and c; truth = nominal distance".into(),
             ],
             licence: "CC BY-NC-SA 3.0 (inherited from KITTI; the exit-sign set is for research use): not for a commercial app bundle".into(),

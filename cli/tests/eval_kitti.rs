@@ -15,15 +15,20 @@ use run_cli::sightline;
 
 /// Median abs % error per band (0–10, 10–20, 20–30, 30–50 m) reached when the guard was set;
 /// the build fails when a figure gets worse by more than [`TOLERANCE_PCT`].
-const PINHOLE: [f64; 4] = [5.4, 4.8, 4.8, 6.2];
-const FUSED: [f64; 4] = [3.8, 4.1, 4.7, 6.0];
+/// Set with class sizes from sources other than KITTI's labels and folds that keep the frames
+/// of one object together (issue 12); with the KITTI-fitted sizes and frame-number folds they
+/// had read pinhole 5.4 / 4.8 / 4.8 / 6.2 and fused 3.8 / 4.1 / 4.7 / 6.0: what the fitted
+/// prior and the leaking folds flattered.
+const PINHOLE: [f64; 4] = [5.9, 4.7, 5.1, 6.0];
+const FUSED: [f64; 4] = [4.5, 3.8, 5.5, 7.0];
 const TOLERANCE_PCT: f64 = 0.3;
 
 /// Least share of the fused estimates whose truth lies within 2 SD of them, in every band (an
 /// honest SD gives 0.95), on truth and on detector boxes. Counting the shared size prior once
 /// raised them from 0.83–0.94 and 0.76–0.83 to 0.89–0.99 and 0.86–0.92.
 const FUSED_WITHIN_2_SIGMA: f64 = 0.87;
-const FUSED_DETECTOR_WITHIN_2_SIGMA: f64 = 0.84;
+/// (0.79–0.91 per band with the honest priors and folds of issue 12.)
+const FUSED_DETECTOR_WITHIN_2_SIGMA: f64 = 0.78;
 
 /// `field` of each band of `method`'s row in `table` (a list of method rows).
 fn row_bands(table: &serde_json::Value, method: &str, field: &str) -> Vec<f64> {
@@ -146,7 +151,8 @@ fn truth_boxes_contract_and_regression_guard() {
 
 /// Median abs % of the fused estimate on the detector's own boxes (issue 4: ≤ 1.5× the truth-box
 /// goal), reached when the guard was set; and the detector's recall.
-const FUSED_DETECTOR: [f64; 4] = [7.8, 4.8, 5.6, 7.5];
+/// (7.8 / 4.8 / 5.6 / 7.5 with the KITTI-fitted sizes and leaking folds.)
+const FUSED_DETECTOR: [f64; 4] = [8.2, 5.1, 5.8, 6.8];
 const RECALL: f64 = 0.970;
 
 #[test]

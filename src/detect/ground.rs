@@ -6,10 +6,12 @@
 //! 2. A floor model: histograms of luma and chroma over a reference band at the bottom of the
 //!    frame (where a walker's next steps are), blended over frames and never fed pixels that lie
 //!    above, or within a margin below, an obstacle's foot in the previous frame (so an obstacle
-//!    walked towards is never learnt as floor when it reaches the band).
+//!    walked towards is never learnt as floor when it reaches the band), nor inside the boxes
+//!    the learned detector found (a car standing in the band from the first frame).
 //! 3. Per column, from the bottom up to the horizon: the first run of at least `min_run_rows`
 //!    non-floor pixels; its lowest row is the foot point, moved to the strongest vertical luma
-//!    step within ±2 rows (the edge the run starts at).
+//!    step within ±2 rows (the edge the run starts at). A pixel on a luma edge with floor on both
+//!    sides of it is floor: the blur blends two floor colours there (the edges of tiles).
 //! 4. The foot point's floor distance (tilt method through the camera model and pose).
 //! 5. Neighbouring columns with similar distances form one obstacle; its distance is the 20th
 //!    percentile of its columns' (its nearest part, robust to a stray column).
@@ -71,6 +73,12 @@ impl Default for GroundParams {
         }
     }
 }
+
+/// Smallest luma difference (levels) across two pixels that makes an edge whose both sides may
+/// be floor.
+const EDGE_MIN_STEP: i32 = 16;
+/// How far to each side of an edge the floor is looked for (pixels): past the 5×5 blur's reach.
+const EDGE_SIDE_PX: f64 = 3.0;
 
 /// Per-column scan result: the foot row and the top of the run above it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -167,7 +175,8 @@ impl FloorModel {
     }
 
     fn is_floor(&self, y: u8, cb: u8, cr: u8) -> bool {
-        self.luma_is_floor[usize::from(y >> 3)] && self.chroma_is_floor[chroma_bin(cb, cr)]
+        // Both tables read, without a branch: whole frames are classified (`classify_pixels`).
+        self.luma_is_floor[usize::from(y >> 3)] & self.chroma_is_floor[chroma_bin(cb, cr)]
     }
 }
 
@@ -190,6 +199,8 @@ pub struct GroundPlaneDetector {
     params: GroundParams,
     raw: [Plane; 3],
     smooth: [Plane; 3],
+    /// The floor model's verdict per pixel of `smooth` (1 floor, 0 not), for the column scans.
+    floor: Plane,
     scratch: Vec<u16>,
     model: FloorModel,
     columns: Vec<Option<Column>>,
@@ -206,7 +217,8 @@ impl GroundPlaneDetector {
         Self {
             params,
             raw: [plane.clone(), plane.clone(), plane.clone()],
-            smooth: [plane.clone(), plane.clone(), plane],
+            smooth: [plane.clone(), plane.clone(), plane.clone()],
+            floor: plane,
             scratch: Vec::with_capacity(width * height),
             model: FloorModel::default(),
             columns: vec![None; width],
@@ -223,6 +235,8 @@ impl GroundPlaneDetector {
 
     /// Finds the obstacles in an RGBA frame, nearest first, into `out` (cleared first, at most
     /// [`MAX_OBSTACLES`]; `out` should have that capacity so that nothing is allocated).
+    /// `known` are boxes `[x1, y1, x2, y2]` (pixels) where other detectors see objects: the
+    /// floor is not learnt there.
     ///
     /// # Errors
     /// [`SightlineError::FrameSizeMismatch`] when `rgba` is not the detector's frame size.
@@ -230,6 +244,7 @@ impl GroundPlaneDetector {
         &mut self,
         rgba: &[u8],
         scene: &Scene<'_>,
+        known: &[[f64; 4]],
         out: &mut Vec<Obstacle>,
     ) -> Result<(), SightlineError> {
         out.clear();
@@ -239,7 +254,8 @@ impl GroundPlaneDetector {
             gaussian_blur5(raw, smooth, &mut self.scratch)?;
         }
         let horizons = Horizons::new(scene, self.smooth[0].width(), self.smooth[0].height());
-        self.learn_floor(&horizons);
+        self.learn_floor(&horizons, known);
+        self.classify_pixels(&horizons);
         for x in 0..self.columns.len() {
             self.columns[x] = self.scan_column(x, &horizons, scene);
             self.previous_foot[x] = self.columns[x].map(|c| c.foot_row);
@@ -250,9 +266,9 @@ impl GroundPlaneDetector {
     }
 
     /// Step 2: feeds the reference band to the model: rows below the horizon, and below the
-    /// lowest foot point of last frame near the column (obstacles widen as they come closer)
-    /// by more than the margin.
-    fn learn_floor(&mut self, horizons: &Horizons) {
+    /// lowest foot point of last frame near the column (obstacles widen as they come closer),
+    /// or the bottom of a `known` box over it, by more than the margin.
+    fn learn_floor(&mut self, horizons: &Horizons, known: &[[f64; 4]]) {
         let [y, cb, cr] = &self.smooth;
         let (w, h) = (y.width(), y.height());
         let band = ((h as f64 * self.params.reference_band).ceil() as usize).clamp(1, h);
@@ -262,7 +278,14 @@ impl GroundPlaneDetector {
         for x in 0..w {
             let near = &self.previous_foot[x.saturating_sub(reach)..(x + reach + 1).min(w)];
             let below_foot = near.iter().flatten().max().map_or(0, |f| f + 1 + margin);
-            let floor_from = horizons.first_floor_row(x).max(below_foot);
+            let centre = x as f64 + 0.5;
+            let below_known = known
+                .iter()
+                .filter(|b| b[0] - reach as f64 <= centre && centre < b[2] + reach as f64)
+                .map(|b| b[3].max(0.0).ceil() as usize + margin)
+                .max()
+                .unwrap_or(0);
+            let floor_from = horizons.first_floor_row(x).max(below_foot).max(below_known);
             for row in (h - band).max(floor_from)..h {
                 self.model.add(
                     y.get(x, row),
@@ -276,19 +299,36 @@ impl GroundPlaneDetector {
             .update(self.params.model_update, self.params.floor_share);
     }
 
+    /// Step 3's pixel test by the model, in one row-major pass over every row that the column
+    /// scans or their edge test ([`EDGE_SIDE_PX`] above a scanned row) read: the scans then
+    /// read one byte per pixel instead of three planes and two tables.
+    fn classify_pixels(&mut self, horizons: &Horizons) {
+        let [y, cb, cr] = &self.smooth;
+        let w = y.width();
+        let highest_scanned = horizons
+            .first_floor_row(0)
+            .min(horizons.first_floor_row(w.saturating_sub(1)));
+        let start = highest_scanned.saturating_sub(EDGE_SIDE_PX as usize) * w;
+        let model = &self.model;
+        let pixels = y.data()[start..]
+            .iter()
+            .zip(&cb.data()[start..])
+            .zip(&cr.data()[start..]);
+        for (verdict, ((&y, &cb), &cr)) in self.floor.data_mut()[start..].iter_mut().zip(pixels) {
+            *verdict = u8::from(model.is_floor(y, cb, cr));
+        }
+    }
+
     /// Step 3–4 for one column.
     fn scan_column(&self, x: usize, horizons: &Horizons, scene: &Scene<'_>) -> Option<Column> {
-        let [y, cb, cr] = &self.smooth;
+        let y = &self.smooth[0];
         let h = y.height();
         let min_run = ((h as f64 * self.params.min_run).round() as usize).max(2);
         let top_limit = horizons.first_floor_row(x);
         let mut run = 0;
         let mut foot = None;
         for row in (top_limit..h).rev() {
-            if self
-                .model
-                .is_floor(y.get(x, row), cb.get(x, row), cr.get(x, row))
-            {
+            if self.floor_at(x, row) {
                 if foot.is_some() {
                     break;
                 }
@@ -319,6 +359,41 @@ impl GroundPlaneDetector {
             distance_m: e.distance_m,
             sigma_m: e.sigma_m,
         })
+    }
+
+    /// True when the pixel at `(x, row)` is floor: by the model, or as a blend of floor on both
+    /// sides of a luma edge through it.
+    fn floor_at(&self, x: usize, row: usize) -> bool {
+        self.floor.get(x, row) != 0 || self.between_floor(x, row)
+    }
+
+    /// True when `(x, row)` lies on a luma edge and the pixels [`EDGE_SIDE_PX`] away across it,
+    /// along the gradient, are floor by the model.
+    fn between_floor(&self, x: usize, row: usize) -> bool {
+        let y = &self.smooth[0];
+        let (w, h) = (y.width(), y.height());
+        if x == 0 || row == 0 || x + 1 >= w || row + 1 >= h {
+            return false;
+        }
+        let luma = |u: usize, v: usize| i32::from(y.get(u, v));
+        let (gx, gy) = (
+            luma(x + 1, row) - luma(x - 1, row),
+            luma(x, row + 1) - luma(x, row - 1),
+        );
+        if gx.abs().max(gy.abs()) < EDGE_MIN_STEP {
+            return false;
+        }
+        let norm = f64::from(gx).hypot(f64::from(gy));
+        let (ux, uy) = (f64::from(gx) / norm, f64::from(gy) / norm);
+        let floor_beside = |sign: f64| {
+            let u = (x as f64 + 0.5 + sign * EDGE_SIDE_PX * ux).floor();
+            let v = (row as f64 + 0.5 + sign * EDGE_SIDE_PX * uy).floor();
+            if u < 0.0 || v < 0.0 || u >= w as f64 || v >= h as f64 {
+                return false;
+            }
+            self.floor.get(u as usize, v as usize) != 0
+        };
+        floor_beside(1.0) && floor_beside(-1.0)
     }
 
     /// Step 5: neighbouring columns at similar distances → obstacles.

@@ -13,6 +13,47 @@ pub mod ssd;
 /// Most obstacles reported per frame; the nearest are kept.
 pub const MAX_OBSTACLES: usize = 16;
 
+/// Which detectors saw an obstacle, or looked for obstacles in a frame.
+///
+/// The ground-plane detector looks at every frame; the learned detector runs slower than the
+/// camera, so it looks only at the frames its detections reach. A track is missed only by a
+/// frame in which every detector that has seen it looked ([`crate::track`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Sources {
+    /// The ground-plane detector ([`ground`]).
+    pub ground: bool,
+    /// The learned detector ([`ssd`]).
+    pub learned: bool,
+}
+
+impl Sources {
+    /// The ground-plane detector alone.
+    pub const GROUND: Self = Self {
+        ground: true,
+        learned: false,
+    };
+    /// The learned detector alone.
+    pub const LEARNED: Self = Self {
+        ground: false,
+        learned: true,
+    };
+
+    /// Both sets together.
+    #[must_use]
+    pub fn union(self, other: Self) -> Self {
+        Self {
+            ground: self.ground || other.ground,
+            learned: self.learned || other.learned,
+        }
+    }
+
+    /// True when every detector of `self` is in `looked`.
+    #[must_use]
+    pub fn all_in(self, looked: Self) -> bool {
+        (!self.ground || looked.ground) && (!self.learned || looked.learned)
+    }
+}
+
 /// One obstacle found in a frame.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Obstacle {
@@ -33,12 +74,16 @@ pub struct Obstacle {
     /// True when the methods behind its distance contradict each other (see
     /// [`crate::fuse::methods_disagree`]): flagged, not averaged blindly.
     pub methods_disagree: bool,
+    /// Which detectors saw it.
+    #[serde(skip)]
+    pub sources: Sources,
 }
 
 impl Obstacle {
     /// An obstacle at `estimate`'s distance seen in `box_px`: bearing from the centre of the
-    /// box's bottom edge, lateral offsets from its bottom corners, through the camera and pose.
-    /// `None` when a bearing is not finite.
+    /// box's bottom edge, lateral offsets from its bottom corners, through the camera and pose;
+    /// seen by the ground-plane detector (another detector sets [`Obstacle::sources`]). `None`
+    /// when a bearing is not finite.
     #[must_use]
     pub fn from_box(
         estimate: Estimate,
@@ -59,6 +104,7 @@ impl Obstacle {
             box_px,
             label,
             methods_disagree: false,
+            sources: Sources::GROUND,
         })
     }
 }

@@ -427,7 +427,8 @@ pub fn iou(a: &[f64; 4], b: &[f64; 4]) -> f64 {
 }
 
 /// Area of box `r` (pixels²), 0 for an empty box.
-fn area(r: &[f64; 4]) -> f64 {
+#[must_use]
+pub fn area(r: &[f64; 4]) -> f64 {
     (r[2] - r[0]).max(0.0) * (r[3] - r[1]).max(0.0)
 }
 
@@ -447,8 +448,9 @@ fn ratio(part: f64, whole: f64) -> f64 {
     }
 }
 
-/// The fraction of box `part`'s area that box `whole` covers.
-fn coverage(part: &[f64; 4], whole: &[f64; 4]) -> f64 {
+/// The fraction of box `part`'s area that box `whole` covers (0–1).
+#[must_use]
+pub fn coverage(part: &[f64; 4], whole: &[f64; 4]) -> f64 {
     ratio(intersection(part, whole), area(part))
 }
 

@@ -4,6 +4,8 @@
 
 #![allow(dead_code, reason = "each test binary uses part of the helpers")]
 
+pub mod counting;
+
 use sightline::camera::CameraModel;
 use sightline::glam::DVec3;
 use sightline::pose::Pose;

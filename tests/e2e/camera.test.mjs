@@ -17,9 +17,12 @@ const env = setUp({ browser: false });
 
 /**
  * Plays `scene` as the camera and returns what was said (all phrases, warnings parsed) within
- * `listenMs` of the first report, plus the last reports for diagnosis.
+ * `listenMs` of the first report, plus the last reports for diagnosis. With `until` (a test of
+ * the timed utterances) it listens on, up to `untilMs` in all, until `until` holds, then for
+ * `listenMs` more: a slow machine's extra notices ("detection is slow…") delay what follows them
+ * without making it wrong, and what a test waits for must still be heard once, not twice.
  */
-async function listen(name, scene, listenMs = 9000, query = QUERY) {
+async function listen(name, scene, listenMs = 9000, query = QUERY, { until, untilMs = 40000 } = {}) {
   const { path, truth } = writeClip(name, () => scene);
   const browser = await launch({ clip: path });
   try {
@@ -29,6 +32,7 @@ async function listen(name, scene, listenMs = 9000, query = QUERY) {
     await page.click('#start');
     const first = await waitFor(async () => (await reports(page)).length > 0, 10000);
     assert.ok(first, `no report within 10 s; said: ${JSON.stringify(await spoken(page))}; errors: ${errors.join(' | ')}`);
+    if (until) await waitFor(async () => until(await spokenTimed(page)), untilMs);
     await page.waitForTimeout(listenMs);
     const said = await spoken(page);
     const utterances = await spokenTimed(page);
@@ -80,9 +84,12 @@ test('a box 4 m away on the left is announced at 4 m (±10 %), "left", and its p
 
 test('with the default camera model the page says once that distances are uncalibrated', async () => {
   const scene = { camera: CAMERA, box: boxAt(2.0, 0), wall_y_m: 10 };
-  const { utterances } = await listen('box-2m-default-camera', scene, 14000, '?height=1.4');
+  const note = 'Distances use a default camera setting; calibrate for accuracy.';
+  const heardWhole = (utterances) => utterances.some((u) => u.whole && u.text === note);
+  // After it is heard whole, 8 s more: long enough for a wrongly repeated notice to come back.
+  const { utterances } = await listen('box-2m-default-camera', scene, 8000, '?height=1.4', { until: heardWhole });
   for (const { text, whole } of utterances) console.log(`[default camera] spoken: "${text}"${whole ? '' : ' (cut off)'}`);
   // Heard to the end once (a message cut off by a warning is said again, whole, after it).
-  const notes = utterances.filter((u) => u.whole && u.text === 'Distances use a default camera setting; calibrate for accuracy.');
+  const notes = utterances.filter((u) => u.whole && u.text === note);
   assert.equal(notes.length, 1, `utterances: ${JSON.stringify(utterances)}`);
 });

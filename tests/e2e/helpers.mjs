@@ -71,7 +71,11 @@ export const SPY_MS_PER_CHAR = 55;
  *   voice), marking the utterances said to the end `whole`; `cancel()` cuts the one being
  *   said off with an `interrupted` error; and `__queuedBehind` counts
  *   utterances the page handed over while another was still being said; with
- *   `speech: 'native'` the browser's own (failing) speech is left to fail.
+ *   `speech: 'native'` the browser's own (failing) speech is left to fail. Setting
+ *   `window.__voiceStuck = true` (or `speech: 'stuck'`) makes the simulated voice accept
+ *   utterances and never start, end or fail them, as Chrome on Android sometimes does.
+ * - `__audioContexts`: every `AudioContext` the page made; `__persistCalls`: how often it
+ *   asked for persistent storage.
  * - `__live`: every text written to the `aria-live` regions;
  * - `__tones`: every sound played (`sightline:tone`); `__reports`: every report;
  * - `__streams`: the camera streams opened (to check they are released).
@@ -86,9 +90,12 @@ function pageSpy({ speech = 'spy', motion = null, wakeLock = null, msPerChar }) 
   window.__tones = [];
   window.__live = [];
   window.__streams = [];
+  window.__voiceStuck = speech === 'stuck';
+  window.__audioContexts = [];
+  window.__persistCalls = 0;
   const synth = window.speechSynthesis;
   const speak = synth.speak.bind(synth);
-  if (speech === 'spy') {
+  if (speech === 'spy' || speech === 'stuck') {
     const waiting = [];
     let current = null;
     let timer = null;
@@ -107,6 +114,7 @@ function pageSpy({ speech = 'spy', motion = null, wakeLock = null, msPerChar }) 
     synth.speak = (utterance) => {
       utterance.sightlineEntry = { text: utterance.text, at_ms: performance.now(), whole: false };
       window.__spoken.push(utterance.sightlineEntry);
+      if (window.__voiceStuck) return;
       if (current || waiting.length) window.__queuedBehind += 1;
       waiting.push(utterance);
       setTimeout(next, 0);
@@ -123,6 +131,20 @@ function pageSpy({ speech = 'spy', motion = null, wakeLock = null, msPerChar }) 
     synth.speak = (utterance) => {
       window.__spoken.push({ text: utterance.text, at_ms: performance.now() });
       speak(utterance);
+    };
+  }
+  const Context = window.AudioContext;
+  window.AudioContext = class extends Context {
+    constructor(...args) {
+      super(...args);
+      window.__audioContexts.push(this);
+    }
+  };
+  if (navigator.storage?.persist) {
+    const persist = navigator.storage.persist.bind(navigator.storage);
+    navigator.storage.persist = () => {
+      window.__persistCalls += 1;
+      return persist();
     };
   }
   if (motion === 'denied') window.DeviceOrientationEvent.requestPermission = async () => 'denied';
@@ -157,7 +179,7 @@ function pageSpy({ speech = 'spy', motion = null, wakeLock = null, msPerChar }) 
  * A new context whose pages have the spies.
  * @param {import('playwright-core').Browser} browser
  * @param {object} [options] the context's options
- * @param {{speech?: 'spy'|'native', motion?: 'denied', wakeLock?: 'refused'}} [spy] see `pageSpy`
+ * @param {{speech?: 'spy'|'native'|'stuck', motion?: 'denied', wakeLock?: 'refused'}} [spy] see `pageSpy`
  */
 export async function spiedContext(browser, options = {}, spy = {}) {
   const context = await browser.newContext(options);
@@ -215,6 +237,9 @@ export async function holdOrientation(page, { beta, gamma = 0 }) {
     alpha = alpha === 0 ? 1 : 0;
     send();
   }, 100);
+  // A test that fails before it stops the timer must not keep its file running for ever (the
+  // runner waits for every file): the timer does not hold the process open.
+  timer.unref();
   return async () => {
     clearInterval(timer);
     await cdp.detach().catch(() => {});
@@ -259,10 +284,13 @@ export const directionOf = (bearingDeg) => (bearingDeg < -10 ? 'left' : bearingD
  * `sightline replay tests/e2e/out/NAME`.
  * @param {string} name
  * @param {(t_ms: number) => object} sceneAt the scene at a time (ms from the clip's start)
- * @param {{width?: number, height?: number, fps?: number, durationMs?: number}} [clip] size,
- *   frame rate and length (default: a still, 3 frames of 640 × 480 at 30 fps)
+ * @param {{width?: number, height?: number, fps?: number, durationMs?: number, stamp?: boolean}} [clip]
+ *   size, frame rate and length (default: a still, 640 × 480 at 30 fps). A clip has at least
+ *   `MIN_CLIP_FRAMES` frames, each with its own sensor noise, so that a page grabbing a frame
+ *   every few camera frames never grabs the same one twice in a row (11 is prime to them). With
+ *   `stamp`, each frame carries its number (see `stampFrame`) for `recordGrabs` to read.
  */
-export function writeClip(name, sceneAt, { width = 640, height = 480, fps = 30, durationMs = 100 } = {}) {
+export function writeClip(name, sceneAt, { width = 640, height = 480, fps = 30, durationMs = 100, stamp = false } = {}) {
   mkdirSync(OUT, { recursive: true });
   // Each distinct scene is rendered once per size (a still clip, or a clip at the working size).
   const rendered = new Map();
@@ -272,12 +300,63 @@ export function writeClip(name, sceneAt, { width = 640, height = 480, fps = 30, 
     return rendered.get(key);
   };
   const frames = [];
-  for (let n = 0; (n * 1000) / fps < durationMs; n++) frames.push(render(sceneAt((n * 1000) / fps), width, height));
+  for (let n = 0; n < MIN_CLIP_FRAMES || (n * 1000) / fps < durationMs; n++) {
+    const frame = withSensorNoise(render(sceneAt(Math.min((n * 1000) / fps, durationMs)), width, height), n);
+    if (stamp) stampFrame(frame, width, n);
+    frames.push(frame);
+  }
   const path = join(OUT, `${name}.y4m`);
   writeFileSync(path, encodeY4m(width, height, frames, fps));
   writeRecording(join(OUT, name), sceneAt, Math.max(durationMs, 2000), render);
   const truthAt = (t_ms) => truthOf(sceneAt(Math.min(t_ms, durationMs)));
   return { path, truth: truthAt(0), truthAt };
+}
+
+/**
+ * Where a stamped frame carries its number: `STAMP.bits` blocks of `STAMP.px` × `STAMP.px`
+ * pixels along the top left edge, bit 0 first, light for 1 and dark for 0 (8-pixel blocks
+ * survive the camera's 4:2:0 chroma and its noise). With the tilted camera of the tests this
+ * corner is floor several metres away, beyond every warning distance.
+ */
+const STAMP = { bits: 10, px: 8, light: 230, dark: 25 };
+
+/**
+ * Paints frame number `n` into an RGBA frame `width` pixels wide (see `STAMP`). Chromium's
+ * fake camera reads a clip's frames one after another on a timer that falls behind on a busy
+ * machine, so the media time of a frame does not say which frame of the clip it is: its
+ * number does.
+ */
+function stampFrame(rgba, width, n) {
+  for (let bit = 0; bit < STAMP.bits; bit++) {
+    const value = (n >> bit) & 1 ? STAMP.light : STAMP.dark;
+    for (let y = 0; y < STAMP.px; y++) {
+      for (let x = bit * STAMP.px; x < (bit + 1) * STAMP.px; x++) {
+        const i = 4 * (y * width + x);
+        rgba[i] = rgba[i + 1] = rgba[i + 2] = value;
+      }
+    }
+  }
+}
+
+/** Fewest frames in a clip (see `writeClip`). */
+const MIN_CLIP_FRAMES = 11;
+
+/**
+ * A copy of an RGBA frame with a camera sensor's noise (±2 grey levels, different in every
+ * frame `n`): a live camera's frames never repeat exactly, and the page counts frames that do
+ * as a frozen camera. Seeded, so that a clip is rendered the same every time.
+ */
+export function withSensorNoise(rgba, n) {
+  const noisy = new Uint8ClampedArray(rgba);
+  let state = (n + 1) * 0x9e3779b1;
+  for (let i = 0; i < noisy.length; i += 4) {
+    state = (Math.imul(state, 1664525) + 1013904223) >>> 0;
+    const noise = (state >>> 29) - 4; // −4 … 3, centred near 0 after the camera's scaling
+    noisy[i] += noise >> 1;
+    noisy[i + 1] += noise >> 1;
+    noisy[i + 2] += noise >> 1;
+  }
+  return noisy;
 }
 
 /**
@@ -349,3 +428,70 @@ export function boxAt(distance_m, bearing_deg) {
   }
   return box((lo + hi) / 2);
 }
+
+/** SD of a detected foot point's row (pixels): the engine's `FOOT_ROW_SIGMA_PX`. */
+export const FOOT_ROW_SIGMA_PX = 1.5;
+
+/**
+ * The largest error (metres) the tilt method's error model allows a distance measured when the
+ * truth is `distance_m`: `k·σ_d`, with `σ_d = (d² + h²)/h · σ_a` (`∂d/∂a = h·sec²a` for
+ * `d = h·tan a`) and `σ_a` from the foot row's SD over the focal length and the SD of the
+ * pitch error the scene feeds the engine.
+ * @param {number} distance_m
+ * @param {{height_m: number, focal_px: number, pitchErrorDeg?: number, rowSigmaPx?: number, k?: number}} model
+ */
+export function tiltAllowedM(distance_m, { height_m, focal_px, pitchErrorDeg = 0, rowSigmaPx = FOOT_ROW_SIGMA_PX, k = 3 }) {
+  const sigmaA = Math.hypot((pitchErrorDeg * Math.PI) / 180, rowSigmaPx / focal_px);
+  return (k * (distance_m * distance_m + height_m * height_m) * sigmaA) / height_m;
+}
+
+/**
+ * The distances (metres) a spoken warning's words stand for: "under 1 metre" is 0–1, "about
+ * 2 and a half metres" 2.25–2.75 (halves up to 5 m), "about 6 metres" 5.5–6.5.
+ * @returns {{lo: number, hi: number}|null} null for a phrase that is not a warning
+ */
+export function spokenRange(text) {
+  const match = /, (?:about )?(under 1|[\d.]+)( and a half)? metres?, /.exec(text);
+  if (!match) return null;
+  if (match[1] === 'under 1') return { lo: 0, hi: 1 };
+  const value = Number(match[1]) + (match[2] ? 0.5 : 0);
+  const half = value <= 5 ? 0.25 : 0.5;
+  return { lo: value - half, hi: value + half };
+}
+
+/**
+ * Records which camera frame each grab took: every `createImageBitmap` of a `<video>` is
+ * logged in `window.__grabs` as `{at_ms, frame}` — when it was called (`performance.now()`)
+ * and the number stamped in the frame the video held then (see `stampFrame`; the clip's
+ * frames are numbered from 0 and the clip loops), read from the video itself in the same task,
+ * so from the very frame the grab takes.
+ * @param {import('playwright-core').BrowserContext} context
+ */
+export async function recordGrabs(context) {
+  await context.addInitScript((stamp) => {
+    window.__grabs = [];
+    const strip = new OffscreenCanvas(stamp.bits * stamp.px, stamp.px);
+    const pen = strip.getContext('2d', { willReadFrequently: true });
+    const frameNumber = (video) => {
+      pen.drawImage(video, 0, 0, strip.width, strip.height, 0, 0, strip.width, strip.height);
+      const { data } = pen.getImageData(0, 0, strip.width, strip.height);
+      let n = 0;
+      for (let bit = 0; bit < stamp.bits; bit++) {
+        const centre = 4 * ((stamp.px >> 1) * strip.width + bit * stamp.px + (stamp.px >> 1));
+        if (data[centre] > (stamp.light + stamp.dark) / 2) n |= 1 << bit;
+      }
+      return n;
+    };
+    const original = window.createImageBitmap.bind(window);
+    window.createImageBitmap = (source, ...rest) => {
+      if (source instanceof HTMLVideoElement) {
+        window.__grabs.push({ at_ms: performance.now(), frame: frameNumber(source) });
+        if (window.__grabs.length > 2000) window.__grabs.shift();
+      }
+      return original(source, ...rest);
+    };
+  }, STAMP);
+}
+
+/** The grabs `recordGrabs` saw (`{at_ms, frame}`). */
+export const grabs = (page) => page.evaluate(() => window.__grabs ?? []);

@@ -294,6 +294,7 @@ async function steadyOrientation(page, state) {
     nudge = nudge === 0 ? 0.1 : 0;
     send();
   }, 100);
+  timer.unref(); // a failed test must not keep its file running
   return async () => {
     clearInterval(timer);
     await cdp.detach().catch(() => {});

@@ -1,12 +1,14 @@
 /**
  * No camera: the page says so and plays the bundled sample recording through the real engine,
- * and speaks its warnings. Checked against the recording's own truth.
+ * and speaks its warnings. Every warning is checked against the recording's own truth at the
+ * frame it was given for: its distance within tilt's error model, its side, and its words.
  */
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { ROOT, setUp, spiedContext, spoken, reports, waitFor, parseWarning, directionOf } from './helpers.mjs';
+import { ROOT, setUp, spiedContext, spoken, reports, waitFor, parseWarning, directionOf, tiltAllowedM, spokenRange } from './helpers.mjs';
+import { WALK, pixelCamera } from '../../web/sample/render.mjs';
 
 const env = setUp();
 
@@ -44,11 +46,18 @@ test('without a camera the sample recording plays and its warnings are spoken', 
   assert.ok(said.some((text) => text.startsWith('No camera found. Playing the sample recording')), `said: ${JSON.stringify(said)}`);
   assert.ok(heard, `no warning spoken within 20 s; said: ${JSON.stringify(said)}; last report: ${JSON.stringify(all.at(-1))}`);
   assert.equal(await page.textContent('#said').then((t) => t.length > 0), true, 'the live region shows what was said');
-  const right = checked.find(
-    ({ warning, truth }) =>
-      Math.abs(warning.distance_m - truth.distance_m) <= 0.1 * truth.distance_m &&
-      warning.direction === directionOf(truth.bearing_deg),
-  );
-  assert.ok(right, 'at least one spoken warning agrees with the recording truth (±10 %, same direction)');
+  // Tolerance: tilt's error model at 3 σ — the foot row's 1.5 px over the walk's focal length;
+  // the recording has an orientation sample at every frame's time, so the pitch is exact.
+  const model = { height_m: WALK.camera_height_m, focal_px: pixelCamera(WALK.width_px, WALK.height_px, WALK.hfov_deg).f };
+  assert.ok(checked.length > 0, 'reports carry the warnings');
+  for (const { t_ms, warning, truth } of checked) {
+    const allowed = tiltAllowedM(truth.distance_m, model);
+    const at = `t=${(t_ms / 1000).toFixed(1)} s "${warning.phrase}"`;
+    console.log(`[sample] ${at}: ${warning.distance_m.toFixed(2)} m vs truth ${truth.distance_m.toFixed(2)} m, allowed ± ${allowed.toFixed(3)} m`);
+    assert.ok(Math.abs(warning.distance_m - truth.distance_m) <= allowed, `${at}: ${warning.distance_m.toFixed(2)} m, truth ${truth.distance_m.toFixed(2)} m (± ${allowed.toFixed(2)} m)`);
+    const words = spokenRange(warning.phrase);
+    assert.ok(words.lo <= truth.distance_m + allowed && words.hi >= truth.distance_m - allowed, `${at} does not say ${truth.distance_m.toFixed(2)} m`);
+    assert.equal(warning.direction, directionOf(truth.bearing_deg), `${at}: the side of ${truth.bearing_deg.toFixed(1)}°`);
+  }
   await context.close();
 });

@@ -7,23 +7,13 @@
  */
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import {
-  readStore, writeStore, saveSettings, resolveSettings, engineConfig, STORAGE_KEY, LEGACY_KEY, SCHEMA_VERSION, STORE_SAY, DEFAULTS,
-} from '../../web/js/settings.js';
+import { resolveSettings, engineConfig, DEFAULTS } from '../../web/js/settings.js';
+import { readStore, writeStore, saveSettings, STORAGE_KEY, LEGACY_KEY, SCHEMA_VERSION, STORE_SAY } from '../../web/js/settings-store.js';
 import { warningText } from '../../web/js/verbosity.js';
 import { Feedback } from '../../web/js/feedback.js';
 import { TonePlayer } from '../../web/js/tones.js';
 import { setUp, spiedContext, openPage, spoken, waitFor } from './helpers.mjs';
-
-/** A `Storage` over a plain object. */
-function memoryStorage(items = {}) {
-  return {
-    items,
-    getItem: (key) => (key in items ? items[key] : null),
-    setItem: (key, value) => (items[key] = String(value)),
-    removeItem: (key) => delete items[key],
-  };
-}
+import { memoryStorage } from '../../web/tests/support.mjs';
 
 const CALIBRATION = { focal_per_long_side: 0.79, focal_rel_sigma: 0.006, object: 'a4', distance_m: 1, shots: 5 };
 
@@ -176,7 +166,7 @@ test('settings survive a reload, and the sample is heard in the chosen language 
   assert.deepEqual(form, { verbosity: 'bands', language: 'de', rate: '1.5', haptics: false, units: 'feet' });
   const store = await storeOf(page);
   assert.equal(store.schema, 2);
-  assert.deepEqual(store.values, { output: 'voice', verbosity: 'bands', language: 'de', rate: 1.5, haptics: 'off', units: 'feet' });
+  assert.deepEqual(store.values, { verbosity: 'bands', language: 'de', rate: 1.5, haptics: 'off', units: 'feet' }, "the panel's choices (the link's channel is for the visit only)");
   await page.click('#start');
   const german = await waitFor(async () => (await spoken(page)).find((t) => /^[A-ZÄÖÜ][\wäöüß ]*, (nah|sehr nah), (links|geradeaus|rechts|auf \d+ Uhr)$/.test(t)), 25000);
   assert.ok(german, `a German band warning; said: ${JSON.stringify(await spoken(page))}`);
@@ -190,7 +180,7 @@ test('a store of garbage JSON: start-up goes on, every setting is reset, and the
   const { page, errors } = await openPage(context, `${env.server.url}?source=sample`);
   assert.match(await page.textContent('#state'), new RegExp(`^Ready\\. ${STORE_SAY.unreadable.replace(/\./g, '\\.')}`));
   assert.equal(await page.textContent('#settings-note'), STORE_SAY.unreadable, 'in the status region, for a screen reader');
-  assert.deepEqual((await storeOf(page)).values, { output: 'voice' }, 'rewritten (the link chose the channel)');
+  assert.deepEqual((await storeOf(page)).values, {}, "rewritten empty (the link's channel is for the visit only)");
   await page.click('#start');
   assert.ok(await waitFor(async () => (await spoken(page)).includes(STORE_SAY.unreadable), 5000), `said: ${JSON.stringify(await spoken(page))}`);
   assert.deepEqual(errors, []);
@@ -210,7 +200,7 @@ test('out-of-range stored values are reset to their defaults, the user is told w
     return { warn: elements.warn.value, repeat: elements.repeat.value, units: elements.units.value };
   });
   assert.deepEqual(form, { warn: '2.5', repeat: '4', units: 'steps' });
-  assert.deepEqual((await storeOf(page)).values, { output: 'voice', units: 'steps' });
+  assert.deepEqual((await storeOf(page)).values, { units: 'steps' });
   await page.click('#start');
   const told = await waitFor(async () => (await spoken(page)).find((t) => t.startsWith('The stored warning distance')), 5000);
   assert.ok(told, `said: ${JSON.stringify(await spoken(page))}`);
@@ -225,7 +215,7 @@ test('a schema-1 store is migrated, and "Reset all" empties the store and says s
   const context = await contextWithStore(JSON.stringify({ repeat: 12, directions: 'clock' }), LEGACY_KEY);
   const { page, errors } = await openPage(context, `${env.server.url}?source=sample`);
   const migrated = await page.evaluate(([key, legacy]) => ({ store: JSON.parse(localStorage.getItem(key)), legacy: localStorage.getItem(legacy) }), [STORAGE_KEY, LEGACY_KEY]);
-  assert.deepEqual(migrated, { store: { schema: 2, values: { repeat: 12, directions: 'clock', output: 'voice' } }, legacy: null });
+  assert.deepEqual(migrated, { store: { schema: 2, values: { repeat: 12, directions: 'clock' } }, legacy: null });
   await page.click('#settings summary');
   assert.equal(await page.inputValue('#set-repeat'), '12');
   await page.click('#reset-all');

@@ -116,21 +116,35 @@ test('recording player: samples in order, newest due frame, loops shifted forwar
   assert.throws(() => new RecordingPlayer({ frames: [] }));
 });
 
-test('watchdog: stalls after a second without reports, gives up after repeated restarts', () => {
-  const dog = new Watchdog({ stallMs: 1000, maxRestarts: 3, windowMs: 20000 });
+test('watchdog: stalls after a second without reports (longer on a slow phone or while starting), gives up after restarts that bring nothing back', () => {
+  const dog = new Watchdog({ stallMs: 1000, startupMs: 10000, maxRestarts: 3 });
   assert.equal(dog.stalled(5000), false, 'not armed');
-  dog.arm(0);
-  assert.equal(dog.stalled(1000), false);
-  assert.equal(dog.stalled(1001), true);
-  dog.report(1500);
-  assert.equal(dog.stalled(2400), false);
-  assert.deepEqual([1, 2, 3].map((k) => dog.restart(k * 1000)), ['restart', 'restart', 'restart']);
-  assert.equal(dog.restart(4000), 'give-up');
+  dog.arm(0, { starting: true });
+  assert.equal(dog.stalled(9000), false, 'an engine starting may take a while');
+  for (let t = 9000; t <= 10000; t += 100) dog.report(t);
+  assert.equal(dog.stalled(11000), false);
+  assert.equal(dog.stalled(11001), true, 'a second without a report');
+  assert.equal(dog.stalled(11600, true), false, 'a frame being processed: the engine is busy, not dead');
+  assert.equal(dog.late(11600), true, 'but late: the page says the phone is slow');
+  assert.equal(dog.stalled(13001, true), true, 'busy for 3 s: stopped');
+  assert.deepEqual([1, 2, 3].map((k) => dog.restart(12000 + k * 1000)), ['restart', 'restart', 'restart']);
+  assert.equal(dog.restart(16000), 'give-up', 'restarts in a row with no report between');
   dog.disarm();
   assert.equal(dog.stalled(1e9), false);
-  const slow = new Watchdog({ maxRestarts: 1, windowMs: 1000 });
-  assert.equal(slow.restart(0), 'restart');
-  assert.equal(slow.restart(5000), 'restart', 'old restarts leave the window');
+  // A slow phone: reports every 1.5 s. The limit follows the median gap; restarts that each
+  // bring reports back are never given up on.
+  const slow = new Watchdog();
+  slow.arm(0);
+  let t = 0;
+  for (let k = 0; k < 12; k++) slow.report((t += 1500));
+  assert.equal(slow.limitMs(), 6000);
+  assert.equal(slow.limitMs(true), 6000);
+  assert.equal(slow.stalled(t + 5000), false);
+  assert.equal(slow.slow, true, 'and it is said to be slow');
+  for (let k = 0; k < 10; k++) {
+    assert.equal(slow.restart((t += 7000)), 'restart');
+    slow.report((t += 3000));
+  }
 });
 
 test('phrases parse as the e2e tests read them', () => {

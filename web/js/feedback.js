@@ -14,8 +14,13 @@
  * then on behaves as the `reader` channel with tones on.
  *
  * Everything said is also shown in the visible status line (`show`), for sighted helpers.
+ *
+ * Speech needs a tap first (iOS, and Chrome on Android): what the page must tell before the
+ * first tap (`tell`: a crash, a store reset, an ignored link setting) is shown at once, written
+ * at once where the channel is the screen reader, and said at the first tap otherwise.
  */
-import { PRIORITY, VoiceChannel } from './speech.js';
+import { PRIORITY } from './speech-queue.js';
+import { VoiceChannel } from './voice.js';
 import { LiveRegionChannel } from './live.js';
 import { ClearWatch } from './clear.js';
 import { EarconScheduler, CUES } from './earcons.js';
@@ -25,6 +30,7 @@ import { warningText, speechLang } from './verbosity.js';
 /** Words of the feedback itself (the page's other messages are in main.js). */
 export const FEEDBACK_SAY = Object.freeze({
   clear: 'Path clear.',
+  pointAhead: 'Point the camera ahead.',
   speechFailed: "The app's voice is not working. Warnings now come as tones and vibration, and as text for a screen reader.",
   nothingYet: 'Nothing has been said yet.',
 });
@@ -63,6 +69,9 @@ export class Feedback {
     this.scheduler = null;
     this.clear = null;
     this.timer = null;
+    /** Whether a tap has unlocked speech, and what waits for it (`{text, level}`). */
+    this.unlocked = false;
+    this.pending = [];
   }
 
   /**
@@ -82,7 +91,12 @@ export class Feedback {
 
   /** Whether tones and vibration play now. */
   get tonesOn() {
-    return this.output === 'tones' || this.verbosity === 'tones' || this.tonesWithSpeech || this.speechFailed;
+    return this.pulsesOnly || this.tonesWithSpeech || this.speechFailed;
+  }
+
+  /** Whether warnings reach the user as pulses only (nothing of them is said or written). */
+  get pulsesOnly() {
+    return this.output === 'tones' || this.verbosity === 'tones';
   }
 
   /**
@@ -92,20 +106,39 @@ export class Feedback {
   unlock(text) {
     this.player.unlock();
     this.hushSpeech();
+    this.unlocked = true;
+    for (const { text: told, level } of this.pending.splice(0)) this.say(told, level);
     this.say(text, 'asked');
+  }
+
+  /**
+   * Tells a page message that may come before the first tap: said now when speech is unlocked
+   * or the channel is the screen reader, else shown now and said at the first tap.
+   * @param {string} text
+   * @param {'info'|'notice'|'alert'} [level]
+   */
+  tell(text, level = 'info') {
+    if (this.unlocked || this.output === 'reader') {
+      this.say(text, level);
+      return;
+    }
+    this.show(text);
+    this.pending.push({ text, level });
   }
 
   /**
    * Says a page message.
    * @param {string} text
-   * @param {'info'|'asked'|'alert'} [level] `asked` for the answer to the user's own action
-   *   (spoken even in the tones channel), `alert` for failures (said urgently, with the
-   *   failure cue)
+   * @param {'info'|'notice'|'asked'|'alert'} [level] `info` for notes (not said in the tones
+   *   channel), `notice` for the walk's own state (the camera or sensors back, the screen may
+   *   lock: said in every channel), `asked` for the answer to the user's own action, `alert` for
+   *   failures (said urgently, with the failure cue)
    */
   say(text, level = 'info') {
     if (level === 'alert') this.player.play(CUES.failure);
     const kind = level === 'asked' ? 'asked' : 'message';
-    this.deliver({ text, priority: PRIORITY[level], kind, force: kind === 'asked' });
+    const priority = PRIORITY[level];
+    this.deliver({ text, priority, kind, force: kind === 'asked', notice: level !== 'info' });
   }
 
   /**
@@ -115,7 +148,7 @@ export class Feedback {
   start(warn) {
     const distances = { warnM: warn.warn_distance_m, closeM: warn.close_distance_m };
     this.scheduler = new EarconScheduler(distances);
-    this.clear = new ClearWatch({ warnM: distances.warnM });
+    this.clear = new ClearWatch(distances);
     this.running = true;
     this.latest = null;
     clearInterval(this.timer);
@@ -139,7 +172,8 @@ export class Feedback {
   }
 
   /**
-   * One report from the engine: its warning, "path clear" when it is due, and the pulses.
+   * One report from the engine, about a fresh frame: its warning, "path clear" (or "point the
+   * camera ahead") when it is due, and the pulses.
    * @param {{status: string, obstacles: object[], warning: object|null}} report the core's FrameReport
    */
   report(report) {
@@ -154,16 +188,24 @@ export class Feedback {
       const priority = warning.urgency === 'close' ? PRIORITY.close : PRIORITY.warning;
       this.deliver({ text, priority, kind: 'warning', interrupt: Boolean(warning.interrupt), lang: speechLang(this.language) });
     }
-    if (this.clear.observe(report, nowMs)) {
+    const due = this.clear.observe(report, nowMs);
+    if (due === 'clear') {
       if (this.tonesOn) this.player.play(CUES.clear);
       if (this.verbosity !== 'tones') this.deliver({ text: FEEDBACK_SAY.clear, priority: PRIORITY.info, kind: 'warning' });
+    } else if (due === 'point') {
+      this.deliver({ text: FEEDBACK_SAY.pointAhead, priority: PRIORITY.info, kind: 'message' });
     }
   }
 
-  /** Reports stopped, the page was hidden or the engine is being rebuilt: no pulses, no "clear" yet. */
+  /**
+   * Reports stopped, the camera stopped, the page was hidden or the engine is being rebuilt: no
+   * pulses, no "clear" yet, and the next warning is news.
+   */
   lost() {
     this.scheduler?.lose();
     this.clear?.interrupt();
+    this.voice.queue.forgetWarnings();
+    this.live.queue.forgetWarnings();
   }
 
   /** Repeat: says the last thing said again, now. */
@@ -192,8 +234,7 @@ export class Feedback {
   channelOf(item) {
     const output = this.speechFailed && this.output !== 'reader' ? 'reader' : this.output;
     if (output !== 'tones') return output;
-    const failure = item.kind === 'message' && item.priority >= PRIORITY.alert;
-    if (failure || item.kind === 'asked') return this.speechFailed ? 'reader' : 'voice';
+    if (item.notice) return this.speechFailed ? 'reader' : 'voice';
     return 'none';
   }
 

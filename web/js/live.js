@@ -11,7 +11,7 @@
  * not repeated within the repeat interval); as the page cannot know when a screen reader has
  * finished, each item counts as said once written.
  */
-import { SpeechQueue, PRIORITY, REPEAT_DEFAULT_MS } from './speech.js';
+import { SpeechQueue, PRIORITY, REPEAT_DEFAULT_MS } from './speech-queue.js';
 
 /** Lines kept in each region. */
 export const LIVE_KEEP = 3;
@@ -34,7 +34,7 @@ export class LiveRegionChannel {
 
   /**
    * Writes `item` for the screen reader, unless the queue's rules drop it.
-   * @param {import('./speech.js').SpeechItem} item
+   * @param {import('./speech-queue.js').SpeechItem} item
    */
   say(item) {
     const nowMs = this.now();
@@ -57,7 +57,7 @@ export class LiveRegionChannel {
 
   /** Adds the text as a line of the region for its priority. */
   write(item) {
-    const region = item.priority >= PRIORITY.alert ? this.assertive : this.polite;
+    const region = item.priority >= PRIORITY.close ? this.assertive : this.polite;
     const line = region.ownerDocument.createElement('p');
     line.textContent = item.text;
     region.append(line);

@@ -7,7 +7,8 @@
  * Focus is moved only once, and only because the user's own choice removed the focused
  * button: after the first-run choice, focus goes to Start.
  */
-import { DEFAULTS, STORE_SAY, readStore, resolveSettings, saveSettings, writeStore } from './settings.js';
+import { DEFAULTS, resolveSettings } from './settings.js';
+import { STORE_SAY, readStore, saveSettings, writeStore } from './settings-store.js';
 
 /** Settings the running engine was configured with: a change applies at the next Start. */
 const AT_NEXT_START = new Set(['warn', 'close', 'repeat', 'directions', 'units', 'step', 'language', 'height']);

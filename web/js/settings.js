@@ -31,20 +31,11 @@
  * is accepted there. The core words the phrases from `directions`, `units`, `step` and
  * `language`.
  *
- * The store (`localStorage`, key `STORAGE_KEY`) is `{schema: SCHEMA_VERSION, values: {…}}`.
- * `readStore` validates it on load: a value that is damaged or out of range is reset to its
- * default (removed from the store) and described in `problems`, for the page to tell the user;
- * an unreadable store is reset whole. Nothing here throws on what storage holds.
+ * Settings from a link apply to that visit only (`fromQuery` says which); the page stores them
+ * only when the user asks (`link-settings.js`). The store itself is `settings-store.js`.
  *
- * Pure functions only, apart from the `storage` object the caller passes.
+ * Pure functions only.
  */
-
-/** Where settings are kept on the device (`localStorage`). */
-export const STORAGE_KEY = 'sightline.settings';
-/** The store's schema version: 1 was a flat object under `LEGACY_KEY`. */
-export const SCHEMA_VERSION = 2;
-/** Where schema 1 kept settings (migrated on load). */
-export const LEGACY_KEY = 'sightline.settings.v1';
 
 /** Defaults: they match the core's `EngineConfig` defaults (and `VoiceChannel`'s rate). */
 export const DEFAULTS = Object.freeze({
@@ -146,21 +137,34 @@ export function resolveSettings(query, stored = {}) {
   return { settings, errors, fromQuery };
 }
 
-/** Parses one parameter: `{ok: value}` or `{error: text}`. */
-function parseValue(key, raw) {
+/** Longest part of a bad value echoed in a message (characters). */
+export const ECHO_MAX = 20;
+
+/**
+ * A value as it may be echoed in a message: control and format characters (a link can carry
+ * any) dropped, cut to `ECHO_MAX` characters with an ellipsis.
+ * @param {unknown} raw
+ */
+export function echo(raw) {
+  const text = String(raw).replace(/[\p{Cc}\p{Cf}]/gu, '');
+  return text.length > ECHO_MAX ? `${text.slice(0, ECHO_MAX)}…` : text;
+}
+
+/** Parses one parameter: `{ok: value}` or `{error: text}` (any value echoed cut short). */
+export function parseValue(key, raw) {
   if (key === 'voice') {
     const name = String(raw);
     return name.length <= MAX_VOICE_NAME ? { ok: name } : { error: `a voice name longer than ${MAX_VOICE_NAME} characters` };
   }
   const choices = CHOICES[key];
   if (choices) {
-    return choices.includes(raw) ? { ok: raw } : { error: `"${raw}" is not one of ${choices.join(', ')}` };
+    return choices.includes(raw) ? { ok: raw } : { error: `"${echo(raw)}" is not one of ${choices.join(', ')}` };
   }
   const [min, max, what] = RANGES[key];
   const text = String(raw).trim();
   const value = text === '' ? NaN : Number(text);
   if (!Number.isFinite(value) || value < min || value > max) {
-    return { error: `"${raw}" is not a ${what} in ${min}–${max}` };
+    return { error: `"${echo(raw)}" is not a ${what} in ${min}–${max}` };
   }
   return { ok: value };
 }
@@ -169,14 +173,14 @@ function parseValue(key, raw) {
 const within = (value, [min, max]) => typeof value === 'number' && Number.isFinite(value) && value >= min && value <= max;
 
 /** Whether `value` is a plain object (not an array, not null). */
-const isRecord = (value) => typeof value === 'object' && value !== null && !Array.isArray(value);
+export const isRecord = (value) => typeof value === 'object' && value !== null && !Array.isArray(value);
 
 /**
  * Checks of the device records: true when the record can be used as it is.
  * - `calibration`: `{focal_per_long_side, focal_rel_sigma, object, distance_m, shots, checked?}`;
  * - `camera_height`: `{height_m, sigma_m, source}` (the core's `CameraHeight`).
  */
-const RECORDS = {
+export const RECORDS = {
   calibration: (c) =>
     isRecord(c) &&
     Object.entries(CALIBRATION_RANGES).every(([key, range]) => within(c[key], range)) &&
@@ -187,7 +191,7 @@ const RECORDS = {
 };
 
 /** How each setting is named when the user is told it was reset. */
-const SPOKEN_NAME = {
+export const SETTING_NAMES = Object.freeze({
   height: 'camera height',
   hfov: 'field of view',
   focal: 'focal length',
@@ -206,115 +210,7 @@ const SPOKEN_NAME = {
   step: 'step length',
   calibration: 'camera calibration',
   camera_height: 'camera height record',
-};
-
-/** The default as said: "2.5", "metres", or "none" for an unset value. */
-const spokenDefault = (key) => {
-  if (key === 'calibration' || key === 'camera_height' || DEFAULTS[key] === null) return 'none';
-  return DEFAULTS[key] === '' ? "the browser's default" : String(DEFAULTS[key]);
-};
-
-/**
- * Validates stored values: keeps the good ones, describes each bad one (reset to its default).
- * @param {object} values
- * @returns {{stored: object, problems: string[]}}
- */
-function validateStored(values) {
-  const stored = {};
-  const problems = [];
-  const reset = (key, why) => problems.push(`The stored ${SPOKEN_NAME[key]} ${why}, so it was reset to its default (${spokenDefault(key)}).`);
-  for (const [key, value] of Object.entries(values)) {
-    if (key === 'source' || value === null || value === undefined) continue; // never kept
-    if (RECORDS[key]) {
-      if (RECORDS[key](value)) stored[key] = value;
-      else reset(key, 'was damaged');
-      continue;
-    }
-    if (!(key in DEFAULTS)) continue; // from elsewhere: not ours to judge
-    const typed = typeof value === 'number' || typeof value === 'string';
-    const parsed = typed ? parseValue(key, String(value)) : { error: 'not a value' };
-    if (parsed.error) reset(key, `was not valid (${JSON.stringify(value)})`);
-    else stored[key] = parsed.ok;
-  }
-  if (stored.close !== undefined && stored.close > (stored.warn ?? DEFAULTS.warn)) {
-    delete stored.close;
-    reset('close', 'was beyond the warning distance');
-  }
-  return { stored, problems };
-}
-
-/** Whole-store messages. */
-export const STORE_SAY = Object.freeze({
-  unreadable: 'The stored settings could not be read, so every setting was reset to its default.',
-  newer: 'The stored settings come from a newer version of Sightline, so every setting was reset to its default.',
-  reset: 'Every setting was reset to its default, and the calibration was removed.',
 });
-
-/**
- * Reads and validates the stored settings. Damaged values are removed from the store (so the
- * defaults apply from now on) and described in `problems`; schema 1 is migrated. Never throws:
- * without storage (private browsing) there is nothing stored.
- * @param {Storage|undefined} storage
- * @returns {{stored: object, problems: string[]}}
- */
-export function readStore(storage) {
-  let text;
-  let legacy = false;
-  try {
-    text = storage?.getItem(STORAGE_KEY) ?? null;
-    if (text === null) {
-      text = storage?.getItem(LEGACY_KEY) ?? null;
-      legacy = text !== null;
-    }
-  } catch {
-    return { stored: {}, problems: [] };
-  }
-  if (text === null) return { stored: {}, problems: [] };
-  let parsed;
-  try {
-    parsed = JSON.parse(text);
-  } catch {
-    parsed = undefined;
-  }
-  let values;
-  if (legacy && isRecord(parsed)) values = parsed;
-  else if (isRecord(parsed) && parsed.schema === SCHEMA_VERSION && isRecord(parsed.values)) values = parsed.values;
-  else {
-    const newer = isRecord(parsed) && Number.isInteger(parsed.schema) && parsed.schema > SCHEMA_VERSION;
-    writeStore(storage, {});
-    return { stored: {}, problems: [newer ? STORE_SAY.newer : STORE_SAY.unreadable] };
-  }
-  const { stored, problems } = validateStored(values);
-  if (legacy || problems.length) writeStore(storage, stored);
-  return { stored, problems };
-}
-
-/**
- * Writes `values` as the whole store (and drops schema 1's key). False when storage is
- * unavailable or full.
- */
-export function writeStore(storage, values) {
-  try {
-    storage.setItem(STORAGE_KEY, JSON.stringify({ schema: SCHEMA_VERSION, values }));
-    storage.removeItem(LEGACY_KEY);
-    return true;
-  } catch {
-    return false;
-  }
-}
-
-/**
- * Saves `changes` into the store (a value of `undefined` or `null` removes that key).
- * @returns {boolean} false when storage is unavailable (private browsing)
- */
-export function saveSettings(storage, changes) {
-  const { stored } = readStore(storage);
-  for (const [key, value] of Object.entries(changes)) {
-    if (value === undefined || value === null) delete stored[key];
-    else stored[key] = value;
-  }
-  return writeStore(storage, stored);
-}
 
 /**
  * The working size for a video of `width × height`: the long side 320 px, the aspect kept,

@@ -4,7 +4,10 @@
  * `navigator.vibrate` where it exists (not on iOS Safari). Every sound played is passed to
  * `onPlayed`, so the page (and the tests) know what was scheduled.
  *
- * Browsers start audio only after a tap: `unlock()` must run inside the Start tap.
+ * Browsers start audio only after a tap: `unlock()` must run inside the Start tap. The phone can
+ * suspend the audio later (iOS after a call or Siri: `interrupted`; a page in the background):
+ * `state` says whether sound can play, `onState` is told each change, and `resume()` (on the
+ * page coming back and on the next tap) tries to bring it back.
  */
 
 /** Attack and release of every note (seconds): no clicks. */
@@ -13,30 +16,50 @@ const RAMP_S = 0.006;
 export class TonePlayer {
   /**
    * @param {{AudioContext?: typeof AudioContext, vibrate?: (pattern: number[]) => boolean,
-   *          onPlayed?: (sound: import('./earcons.js').Sound) => void}} [options]
+   *          onPlayed?: (sound: import('./earcons.js').Sound) => void,
+   *          onState?: (state: string) => void}} [options]
    */
   constructor({
     AudioContext = globalThis.AudioContext ?? globalThis.webkitAudioContext,
     vibrate = globalThis.navigator?.vibrate?.bind(globalThis.navigator),
     onPlayed = () => {},
+    onState = () => {},
   } = {}) {
     this.AudioContext = AudioContext;
     this.vibrate = vibrate;
     /** Vibration with the tones (the `haptics` setting). */
     this.haptics = true;
     this.onPlayed = onPlayed;
+    this.onState = onState;
     this.context = null;
+  }
+
+  /**
+   * Whether sound can play: the context's state (`running`, `suspended`, `interrupted`,
+   * `closed`), `none` without WebAudio or before the first tap.
+   */
+  get state() {
+    return this.context?.state ?? 'none';
   }
 
   /** Creates or resumes the audio context; call it inside a tap. */
   unlock() {
     if (!this.AudioContext) return;
     try {
-      this.context ??= new this.AudioContext();
-      if (this.context.state === 'suspended') this.context.resume().catch(() => {});
+      if (!this.context) {
+        this.context = new this.AudioContext();
+        this.context.addEventListener?.('statechange', () => this.onState(this.state));
+      }
+      this.resume();
     } catch {
       this.context = null; // no audio output: vibration and the other channels remain
     }
+  }
+
+  /** Asks a suspended or interrupted context to run again (a tap, or the page coming back). */
+  resume() {
+    const context = this.context;
+    if (context && context.state !== 'running' && context.state !== 'closed') context.resume().catch(() => {});
   }
 
   /**

@@ -6,6 +6,7 @@
 //! (chromedriver on PATH). A plain `#[test]` does not run under the wasm runner: every test here
 //! is a `wasm_bindgen_test`.
 #![cfg(target_arch = "wasm32")]
+#![allow(clippy::expect_used, reason = "tests fail loudly")]
 
 use js_sys::{Array, Object, Reflect, Uint8Array, JSON};
 use sightline_web::Engine;
@@ -254,7 +255,11 @@ fn a_valid_frame_returns_a_report_of_the_documented_shape() {
     assert!(get(&report, "observed").as_f64().expect("a count") >= 1.0);
 
     let pose = get(&report, "pose");
-    assert_eq!(keys(&pose), ["horizon_row", "pitch_deg", "roll_deg"]);
+    assert_eq!(
+        keys(&pose),
+        ["floor", "horizon_row", "pitch_deg", "roll_deg"]
+    );
+    assert_eq!(keys(&get(&pose, "floor")), ["far_m", "near_m"]);
     // beta 70 → the camera looks 20° below the horizontal.
     let pitch = get(&pose, "pitch_deg").as_f64().expect("pitch is a number");
     assert!((pitch - 20.0).abs() < 1e-6, "pitch {pitch}");

@@ -4,6 +4,7 @@
 //!
 //! Run: `WASM_BINDGEN_USE_BROWSER=1 cargo test --target wasm32-unknown-unknown -p sightline-web`.
 #![cfg(target_arch = "wasm32")]
+#![allow(clippy::expect_used, reason = "tests fail loudly")]
 
 use js_sys::{Reflect, JSON};
 use sightline_web::{

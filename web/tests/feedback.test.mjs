@@ -163,7 +163,7 @@ test('"path clear" once after a warning, when the path has been clear for a whil
   r.feedback.report(warningReport('Obstacle, 2 metres, ahead', 2));
   for (let t = 100; t <= 5000; t += 100) {
     r.at(t);
-    r.feedback.report({ status: 'ok', obstacles: [], warning: null });
+    r.feedback.report({ status: 'ok', pose: { floor: { near_m: 0.8, far_m: 8.4 } }, obstacles: [], warning: null });
   }
   assert.deepEqual(r.live.filter((l) => l.includes(FEEDBACK_SAY.clear)), [`polite: ${FEEDBACK_SAY.clear}`]);
   assert.ok(r.sounds.includes('clear'));
@@ -178,5 +178,49 @@ test('quiet cancels speech and silences the pulses', () => {
   assert.equal(r.feedback.voice.queue.speaking, null);
   r.feedback.tick();
   assert.deepEqual(r.sounds, []);
+  r.feedback.stop('Sightline stopped.');
+});
+
+test('before the first tap: told on screen, said at the first tap (first, in order); a reader gets it at once', () => {
+  const r = rig('voice');
+  r.feedback.tell('Sightline stopped unexpectedly during the last walk.', 'alert');
+  r.feedback.tell('Setting ignored: warn.');
+  assert.deepEqual(r.spoken, [], 'no speech before a tap');
+  assert.deepEqual(r.shown, ['Sightline stopped unexpectedly during the last walk.', 'Setting ignored: warn.']);
+  r.feedback.unlock('Starting Sightline.');
+  assert.deepEqual(r.spoken, ['Sightline stopped unexpectedly during the last walk.']);
+  r.end();
+  r.end();
+  assert.deepEqual(r.spoken, ['Sightline stopped unexpectedly during the last walk.', 'Starting Sightline.', 'Setting ignored: warn.']);
+  const reader = rig('reader');
+  reader.feedback.tell('Sightline stopped unexpectedly during the last walk.', 'alert');
+  assert.deepEqual(reader.live, ['assertive: Sightline stopped unexpectedly during the last walk.']);
+  reader.feedback.unlock('Starting Sightline.');
+  assert.deepEqual(reader.live.length, 2, 'told once');
+});
+
+test('tones channel: notices about the walk are spoken, notes are not', () => {
+  const r = rig('tones');
+  r.feedback.unlock('Starting Sightline.');
+  r.end();
+  r.feedback.say('Distances use a default camera setting; calibrate for accuracy.');
+  r.feedback.say('Camera working again: warnings are back.', 'notice');
+  assert.deepEqual(r.spoken, ['Starting Sightline.', 'Camera working again: warnings are back.']);
+  assert.equal(r.feedback.pulsesOnly, true);
+});
+
+test('a stuck voice: the warning reaches the live regions within 2 s, with the failure cue', () => {
+  const r = rig('voice', { tones: 'off' });
+  r.feedback.voice.synth.speak = (u) => r.spoken.push(u.text); // accepts, never starts
+  r.feedback.unlock('Starting Sightline.');
+  r.feedback.start(WARN);
+  r.at(300);
+  r.feedback.report(warningReport('Obstacle, about 2 metres, ahead', 2));
+  for (let t = 320; t <= 2300 && !r.live.length; t += 20) {
+    r.at(t);
+    r.feedback.tick();
+  }
+  assert.deepEqual(r.live.slice(0, 2), [`assertive: ${FEEDBACK_SAY.speechFailed}`, 'polite: Obstacle, about 2 metres, ahead']);
+  assert.ok(r.sounds.includes('failure'), 'the failure cue');
   r.feedback.stop('Sightline stopped.');
 });

@@ -4,7 +4,9 @@
  */
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { SpeechQueue, VoiceChannel, PRIORITY, STALE_WARNING_MS, REPEAT_SLACK_MS, maxSpeakMs } from '../js/speech.js';
+import { SpeechQueue, PRIORITY, STALE_WARNING_MS, REPEAT_SLACK_MS } from '../js/speech-queue.js';
+import { VoiceChannel, START_TIMEOUT_MS, RETRY_START_TIMEOUT_MS, maxSpeakMs } from '../js/voice.js';
+import { random } from './support.mjs';
 
 const warning = (text, extra = {}) => ({ text, priority: PRIORITY.warning, kind: 'warning', ...extra });
 const close = (text, extra = {}) => ({ text, priority: PRIORITY.close, kind: 'warning', ...extra });
@@ -14,29 +16,30 @@ const asked = (text) => ({ text, priority: PRIORITY.asked, kind: 'asked', force:
 /** The actions as short strings: "speak TEXT" or "cancel". */
 const show = (actions) => actions.map((a) => (a.type === 'cancel' ? 'cancel' : `speak ${a.item.text}`));
 
-test('priorities: a more urgent item cuts in on a less urgent one being said', () => {
+test('priorities: obstacles outrank advice and answers; only failures outrank obstacles', () => {
   const q = new SpeechQueue();
   assert.deepEqual(show(q.offer(message('Running.'), 0)), ['speak Running.']);
+  assert.deepEqual(show(q.offer(asked('Nothing detected in view.'), 50)), ['cancel', 'speak Nothing detected in view.']);
   assert.deepEqual(show(q.offer(warning('Obstacle, 2 metres, ahead'), 100)), ['cancel', 'speak Obstacle, 2 metres, ahead']);
   assert.deepEqual(show(q.offer(close('Obstacle, 1 metre, ahead'), 200)), ['cancel', 'speak Obstacle, 1 metre, ahead']);
-  // A less urgent one waits for the end, then is said.
-  assert.deepEqual(show(q.offer(message('Obstacle detection stopped. Restarting.', 'alert'), 300)), []);
-  assert.equal(q.speaking.text, 'Obstacle, 1 metre, ahead');
-  assert.deepEqual(show(q.finished(q.speaking, 900)), ['speak Obstacle detection stopped. Restarting.']);
-  // The cut-off message is said again, whole; the cut-off warning is not (it is stale).
+  // A failure cuts in even on a close warning; warnings wait behind it.
+  assert.deepEqual(show(q.offer(message('The camera stopped.', 'alert'), 300)), ['cancel', 'speak The camera stopped.']);
+  assert.deepEqual(show(q.offer(close('Obstacle, under 1 metre, ahead'), 400)), []);
+  assert.deepEqual(show(q.finished(q.speaking, 900)), ['speak Obstacle, under 1 metre, ahead']);
+  // The cut-off message is said again, whole; the cut-off answer and warnings are not.
   assert.deepEqual(show(q.finished(q.speaking, 1500)), ['speak Running.']);
   assert.deepEqual(show(q.finished(q.speaking, 2000)), []);
 });
 
-test('a message cut off is resumed before later messages, and then before the warning that waited', () => {
+test('a message cut off is resumed before later messages, and cut off again by news', () => {
   const q = new SpeechQueue();
   q.offer(message('Distances use a default camera setting.'), 0);
   q.offer(message('A later note.'), 10);
   q.offer(warning('Obstacle, 2 metres, ahead'), 100);
   q.finished(q.speaking, 1000);
   assert.equal(q.speaking.text, 'Distances use a default camera setting.');
-  assert.deepEqual(show(q.offer(warning('Obstacle, 1.5 metres, ahead', { interrupt: true }), 1500)), []);
-  assert.deepEqual(show(q.finished(q.speaking, 2500)), ['speak Obstacle, 1.5 metres, ahead']);
+  assert.deepEqual(show(q.offer(warning('Obstacle, 1.5 metres, ahead', { interrupt: true }), 1500)), ['cancel', 'speak Obstacle, 1.5 metres, ahead']);
+  assert.deepEqual(show(q.finished(q.speaking, 2500)), ['speak Distances use a default camera setting.']);
   assert.deepEqual(show(q.finished(q.speaking, 3500)), ['speak A later note.']);
 });
 
@@ -67,13 +70,16 @@ test('a warning that only repeats the last one waits for a message instead of cu
   assert.deepEqual(show(q.offer(close('Obstacle, 1 metre, ahead'), 13000)), [], 'not even a close repeat: the close tone goes on');
 });
 
-test('a resumed message gets through: only close news cuts it again', () => {
-  const q = new SpeechQueue();
-  q.offer(message('Playing the sample recording: its warnings are not about your surroundings.'), 0);
+test('a message is cut off by every new warning and said whole once they stop; a repeat waits', () => {
+  const q = new SpeechQueue({ repeatMs: 4000 });
+  const note = 'Playing the sample recording: its warnings are not about your surroundings.';
+  q.offer(message(note), 0);
   q.offer(warning('Obstacle, 1.5 metres, left'), 500);
-  assert.deepEqual(show(q.finished(q.speaking, 1900)), ['speak Playing the sample recording: its warnings are not about your surroundings.']);
-  assert.deepEqual(show(q.offer(warning('Obstacle, 1.5 metres, right'), 3400)), [], 'news, but it waits now');
-  assert.deepEqual(show(q.offer(close('Obstacle, under 1 metre, ahead'), 3500)), ['cancel', 'speak Obstacle, under 1 metre, ahead']);
+  assert.deepEqual(show(q.finished(q.speaking, 1900)), [`speak ${note}`]);
+  assert.deepEqual(show(q.offer(warning('Obstacle, 1.5 metres, right'), 3400)), ['cancel', 'speak Obstacle, 1.5 metres, right'], 'news cuts in again');
+  assert.deepEqual(show(q.finished(q.speaking, 4800)), [`speak ${note}`]);
+  assert.deepEqual(show(q.offer(warning('Obstacle, 1.5 metres, right'), 7500)), [], 'a repeat is no news: it waits');
+  assert.deepEqual(show(q.finished(q.speaking, 8500)), ['speak Obstacle, 1.5 metres, right']);
 });
 
 test('only the newest warning waits; messages all wait, most urgent first', () => {
@@ -128,13 +134,13 @@ test('messages are never dropped as repeats', () => {
   assert.deepEqual(show(q.offer(message('Obstacle detection stopped. Restarting.', 'alert'), 200)), ['speak Obstacle detection stopped. Restarting.']);
 });
 
-test('a lost "end" event does not block the queue', () => {
+test('"path clear" never replaces a real warning that waits', () => {
   const q = new SpeechQueue();
-  const text = 'Running. Hold the phone upright, camera facing ahead.';
-  q.offer(message(text), 0);
-  q.offer(message('Next.'), 10);
-  assert.deepEqual(show(q.tick(maxSpeakMs(text))), []);
-  assert.deepEqual(show(q.tick(maxSpeakMs(text) + 1)), ['speak Next.']);
+  q.offer(message('The camera stopped.', 'alert'), 0);
+  q.offer(warning('Obstacle, 2 metres, ahead'), 100);
+  q.offer({ text: 'Path clear.', priority: PRIORITY.info, kind: 'warning' }, 200);
+  assert.deepEqual(show(q.finished(q.speaking, 500)), ['speak Obstacle, 2 metres, ahead']);
+  assert.deepEqual(show(q.finished(q.speaking, 900)), ['speak Path clear.']);
 });
 
 test('events of cancelled items are ignored; hush stops everything', () => {
@@ -202,4 +208,135 @@ test('voice: a synthesis failure hands what was unsaid to onFailure, once', () =
   const none = new VoiceChannel({ synth: undefined, Utterance: undefined });
   assert.equal(none.available, false);
   none.say(message('Nothing happens.'));
+});
+
+test('voice: no "start" within 1 s: cancel and speak again once; stuck again: handed over within 2 s', () => {
+  const { synth, Utterance, log } = fakeSynth();
+  let t = 0;
+  const failures = [];
+  const voice = new VoiceChannel({ synth, Utterance, now: () => t, onFailure: (reason, unsaid) => failures.push({ t, reason, unsaid: unsaid.map((i) => i.text) }) });
+  voice.say(message('Starting Sightline.'));
+  t = 600;
+  voice.say(close('Obstacle, under 1 metre, ahead')); // cuts in; the stuck clock runs on from t = 0
+  for (t = 620; t <= 3000 && !failures.length; t += 20) voice.tick();
+  assert.deepEqual(log, ['speak Starting Sightline.', 'cancel', 'speak Obstacle, under 1 metre, ahead', 'cancel', 'speak Obstacle, under 1 metre, ahead', 'cancel']);
+  assert.equal(failures.length, 1);
+  assert.ok(failures[0].t <= START_TIMEOUT_MS + RETRY_START_TIMEOUT_MS + 2 * 20, `handed over at ${failures[0].t} ms (two ticks of slack)`);
+  assert.ok(failures[0].t <= 2000, 'within 2 s of the first speak(), so of any warning said since');
+  assert.deepEqual(failures[0].unsaid, ['Obstacle, under 1 metre, ahead', 'Starting Sightline.'], 'the warning first, then the cut-off message');
+  assert.equal(voice.failed, true);
+  voice.say(message('After.'));
+  assert.equal(log.length, 6, 'a failed voice is never used again');
+});
+
+test('voice: no "end" long after its start: one more try, then handed over; a voice that recovers goes on', () => {
+  const { synth, Utterance, log, end } = fakeSynth();
+  let t = 0;
+  const failures = [];
+  const voice = new VoiceChannel({ synth, Utterance, now: () => t, onFailure: (reason) => failures.push(reason) });
+  const text = 'Running. Hold the phone upright, camera facing ahead.';
+  voice.say(message(text));
+  synth.spoken[0].dispatchEvent(new Event('start'));
+  t = maxSpeakMs(text);
+  voice.tick();
+  assert.deepEqual(log, [`speak ${text}`], 'within its time');
+  t += 21;
+  voice.tick();
+  assert.deepEqual(log.slice(1), ['cancel', `speak ${text}`], 'retried once');
+  // The retry works: it starts and ends, and the next utterance gets a second chance of its own.
+  synth.spoken[1].dispatchEvent(new Event('start'));
+  end(synth.spoken[0]); // a late event of the cancelled one: ignored
+  assert.equal(voice.queue.speaking?.text, text);
+  end(synth.spoken[1]);
+  voice.say(message('Next.'));
+  t += START_TIMEOUT_MS + 1;
+  voice.tick();
+  assert.deepEqual(log.slice(3), ['speak Next.', 'cancel', 'speak Next.']);
+  assert.deepEqual(failures, []);
+  t += RETRY_START_TIMEOUT_MS + 1;
+  voice.tick();
+  assert.equal(failures.length, 1, 'stuck twice in a row: handed over');
+});
+
+test('queue properties on seeded random runs: one voice, obstacles first, messages never lost, nothing stale', () => {
+  const RUNS = 400;
+  const STEPS = 80;
+  const texts = ['Obstacle, about 2 metres, ahead', 'Obstacle, about 1 metre, left', 'Person, under 1 metre, ahead', 'Path clear.'];
+  let checked = 0;
+  for (let seed = 1; seed <= RUNS; seed++) {
+    const next = random(seed);
+    const pick = (list) => list[Math.floor(next() * list.length)];
+    const q = new SpeechQueue({ repeatMs: pick([2000, 4000, 10000]) });
+    let t = 0;
+    let current = null; // what the "browser" is saying
+    const offeredMessages = [];
+    const finishedWhole = [];
+    const offeredAt = new Map();
+    const apply = (actions) => {
+      for (const action of actions) {
+        if (action.type === 'cancel') {
+          current = null;
+        } else {
+          assert.equal(current, null, `seed ${seed}: a second utterance while one is said`);
+          if (action.item.kind === 'warning') assert.ok(t - offeredAt.get(action.item) <= STALE_WARNING_MS, `seed ${seed}: a stale warning said`);
+          current = { item: action.item, at: t };
+        }
+      }
+    };
+    for (let step = 0; step < STEPS; step++) {
+      t += Math.floor(next() * 1500);
+      const roll = next();
+      if (roll < 0.35 && current) {
+        finishedWhole.push({ text: current.item.text, t });
+        const item = current.item;
+        current = null;
+        apply(q.finished(item, t));
+        continue;
+      }
+      let item;
+      if (roll < 0.6) item = warning(pick(texts), { interrupt: next() < 0.3 });
+      else if (roll < 0.72) item = close(pick(texts), { interrupt: next() < 0.5 });
+      else if (roll < 0.8) item = asked(`Answer ${step}.`);
+      else item = message(`Note ${seed}.${step}.`, pick(['info', 'info', 'alert']));
+      if (item.text === 'Path clear.') item.priority = PRIORITY.info;
+      if (item.kind === 'message') offeredMessages.push({ text: item.text, t });
+      offeredAt.set(item, t);
+      const saying = current?.item;
+      const repeat = item.kind === 'warning' && item.text === q.lastWarningText;
+      const before = q.lastWarned.get(item.text);
+      const dropped = item.kind === 'warning' && before !== undefined && t - before < q.repeatMs - REPEAT_SLACK_MS;
+      apply(q.offer(item, t));
+      // Obstacles first: a warning that is news cuts off any page message or answer.
+      if (!dropped && item.priority >= PRIORITY.warning && saying && saying.priority < PRIORITY.warning && !repeat) {
+        assert.equal(current?.item, item, `seed ${seed} step ${step}: "${item.text}" waited behind "${saying.text}"`);
+        checked++;
+      }
+      // Only failures outrank a close warning.
+      if (!dropped && item.priority === PRIORITY.close && saying && saying.priority < PRIORITY.close && !repeat) {
+        assert.equal(current?.item, item, `seed ${seed} step ${step}: a close warning waited`);
+      }
+    }
+    // Drain: every message offered is eventually said to its end.
+    for (let guard = 0; current && guard < 1000; guard++) {
+      t += 100;
+      finishedWhole.push({ text: current.item.text, t });
+      const item = current.item;
+      current = null;
+      apply(q.finished(item, t));
+    }
+    for (const m of offeredMessages) {
+      assert.ok(finishedWhole.some((f) => f.text === m.text && f.t >= m.t), `seed ${seed}: "${m.text}" was never said whole`);
+    }
+  }
+  assert.ok(checked > 200, `the "obstacles first" case came up ${checked} times`);
+  console.log(`speech queue: ${RUNS} seeded runs of ${STEPS} steps; "obstacles first" checked ${checked} times`);
+});
+
+test('after "no warnings now", the same warning is news again', () => {
+  const q = new SpeechQueue({ repeatMs: 4000 });
+  q.offer(warning('Obstacle, about 2 metres, ahead'), 0);
+  q.finished(q.speaking, 1500);
+  assert.deepEqual(show(q.offer(warning('Obstacle, about 2 metres, ahead'), 2000)), [], 'within the interval');
+  q.forgetWarnings();
+  assert.deepEqual(show(q.offer(warning('Obstacle, about 2 metres, ahead'), 2100)), ['speak Obstacle, about 2 metres, ahead']);
 });

@@ -1,40 +1,53 @@
 //! `cargo xtask build | serve | test | ci`: the project's one entry point (STYLE.md #15).
 //!
-//! - `build`: the WASM crate in release → `wasm-bindgen --target web` into `web/pkg/` → the
-//!   sample recording (`web/sample/walk/`, re-rendered when its generator changed) → the service
-//!   worker's precache list and content-hash version (`web/pkg/precache.js`) → sizes.
+//! - `build`: the WASM crates (release profile: fat LTO) → `wasm-bindgen --target web` into
+//!   `web/pkg/` and `web/pkg-ssd/` → the sample recording (`web/sample/walk/`, re-rendered when
+//!   its generator changed) → the service worker's precache list and content-hash version
+//!   (`web/pkg/precache.js`) → sizes.
 //! - `serve [--port 8080] [--host 127.0.0.1] [--https]`: build, then serve the repo root.
-//! - `test` / `ci`: formatting, the page's JS unit tests (`node --test web/tests/`), clippy (host
-//!   and wasm), native tests, the WASM boundary tests in headless Chromium, build, and the browser
-//!   end-to-end tests; stops at the first failure.
+//! - `test` / `ci`: formatting, the page's JS unit tests (`node --test web/tests/`), then two
+//!   lanes side by side: the host lane (every native target built, the native tests) and the
+//!   wasm lane (the wasm-bindgen CLI installed when missing, the WASM tests in headless Chromium
+//!   and in Node, the build in the `ci` profile: no LTO, shared with the WASM tests; the browser
+//!   end-to-end tests); stops at the first
+//!   failure. Clippy's lints, warnings denied, run inside those builds (see [`linted`]): every
+//!   target of the workspace's crates, on the host and on wasm32. Every test binary and test
+//!   file must pass at least one test.
+//! - `lane host | wasm`: one lane of `test` alone.
+//!
+//! Every step prints its wall time, CPU time and the load, and the run ends with a table of them.
 //!
 //! Plain std: external tools (cargo, wasm-bindgen, node, openssl) are run as processes.
 
+mod counts;
+mod lanes;
 mod model;
+mod steps;
+mod tools;
+mod workspace;
 
 use std::ffi::OsStr;
 use std::fmt::Write as _;
-use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
-use std::process::{Command, ExitCode, Stdio};
+use std::process::{Command, ExitCode};
 use std::time::SystemTime;
 use std::{env, fs};
 
-/// A failed step: what it was and why.
-struct Failure {
-    step: String,
-    reason: String,
-}
-
-type Outcome = Result<(), Failure>;
+use lanes::Lane;
+use steps::{banner, failure, run, run_merged, Failure, Outcome};
 
 fn main() -> ExitCode {
     let args: Vec<String> = env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
-        Some("build") => build(),
+        Some("build") => build(Profile::Release),
         Some("model") => model::model(),
         Some("serve") => serve(&args[1..]),
         Some("test" | "ci") => test(),
+        Some("lane") => match args.get(1).map(String::as_str) {
+            Some("host") => host_lane(),
+            Some("wasm") => wasm_lane(),
+            _ => Err(failure("lane", "usage: cargo xtask lane host | wasm")),
+        },
         _ => {
             eprintln!(
                 "usage: cargo xtask build | model | serve [--port N] [--host H] [--https] | test | ci"
@@ -42,6 +55,7 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    steps::print_summary();
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(failure) => {
@@ -74,66 +88,6 @@ fn tool(program: &str) -> Command {
     command
 }
 
-/// Prints the step's banner.
-fn banner(step: &str) {
-    eprintln!("\n==> {step}");
-}
-
-/// Runs `command` as the step named `step`, inheriting stdio.
-fn run(step: &str, command: &mut Command) -> Outcome {
-    banner(step);
-    let status = command.status().map_err(|err| Failure {
-        step: step.to_owned(),
-        reason: format!("could not start {:?}: {err}", command.get_program()),
-    })?;
-    if status.success() {
-        Ok(())
-    } else {
-        Err(Failure {
-            step: step.to_owned(),
-            reason: format!("exited with {status}"),
-        })
-    }
-}
-
-/// Runs `command` as `step`, echoing its stdout, and returns the stdout text.
-fn run_capturing(step: &str, command: &mut Command) -> Result<String, Failure> {
-    banner(step);
-    let fail = |reason: String| Failure {
-        step: step.to_owned(),
-        reason,
-    };
-    let mut child = command.stdout(Stdio::piped()).spawn().map_err(|err| {
-        fail(format!(
-            "could not start {:?}: {err}",
-            command.get_program()
-        ))
-    })?;
-    let mut text = String::new();
-    if let Some(stdout) = child.stdout.take() {
-        for line in BufReader::new(stdout).lines().map_while(Result::ok) {
-            println!("{line}");
-            text.push_str(&line);
-            text.push('\n');
-        }
-    }
-    let status = child.wait().map_err(|err| fail(err.to_string()))?;
-    if status.success() {
-        Ok(text)
-    } else {
-        Err(fail(format!("exited with {status}")))
-    }
-}
-
-/// Sum of `N passed` over every `test result:` line of libtest-style output.
-fn passed_tests(output: &str) -> u64 {
-    output
-        .lines()
-        .filter_map(|line| line.trim().strip_prefix("test result: ok."))
-        .filter_map(|rest| rest.split_whitespace().next()?.parse::<u64>().ok())
-        .sum()
-}
-
 // ---------------------------------------------------------------------------------------------
 // build
 
@@ -158,10 +112,7 @@ fn app_files() -> Result<Vec<String>, Failure> {
     let root = root();
     for file in &files {
         if !root.join(file).is_file() {
-            return Err(Failure {
-                step: "precache".into(),
-                reason: format!("{file} is missing"),
-            });
+            return Err(failure("precache", format!("{file} is missing")));
         }
     }
     Ok(files)
@@ -177,10 +128,7 @@ fn lazy_files() -> Result<Vec<String>, Failure> {
     ];
     for file in files {
         if !root().join(file).is_file() {
-            return Err(Failure {
-                step: "precache".into(),
-                reason: format!("{file} is missing"),
-            });
+            return Err(failure("precache", format!("{file} is missing")));
         }
     }
     Ok(files.map(String::from).to_vec())
@@ -188,10 +136,8 @@ fn lazy_files() -> Result<Vec<String>, Failure> {
 
 /// Files directly in `dir` (relative to the root) ending in `.ext`, sorted.
 fn list(dir: &str, ext: &str) -> Result<Vec<String>, Failure> {
-    let entries = fs::read_dir(root().join(dir)).map_err(|err| Failure {
-        step: "precache".into(),
-        reason: format!("cannot read {dir}: {err}"),
-    })?;
+    let entries = fs::read_dir(root().join(dir))
+        .map_err(|err| failure("precache", format!("cannot read {dir}: {err}")))?;
     let mut names: Vec<String> = entries
         .filter_map(Result::ok)
         .map(|entry| entry.path())
@@ -209,6 +155,23 @@ fn fnv1a(hash: u64, bytes: &[u8]) -> u64 {
     })
 }
 
+/// The `hashes` entry of `web/pkg/precache.js`: every precached and lazy file's SHA-256 (hex),
+/// which the service worker checks each file against before caching it (`./` is `index.html`).
+fn precache_hashes(files: &[String], lazy: &[String]) -> Result<String, Failure> {
+    use sha2::{Digest, Sha256};
+    let root = root();
+    let mut js = String::from("  hashes: {\n");
+    let entries = std::iter::once(("", "index.html"))
+        .chain(files.iter().chain(lazy).map(|f| (f.as_str(), f.as_str())));
+    for (name, file) in entries {
+        let bytes = fs::read(root.join(file))
+            .map_err(|err| failure("precache", format!("{file}: {err}")))?;
+        let _ = writeln!(js, "    './{name}': '{:x}',", Sha256::digest(&bytes));
+    }
+    js.push_str("  },\n");
+    Ok(js)
+}
+
 /// Writes `web/pkg/precache.js`: the file list and a version hashing every file's content.
 fn write_precache() -> Outcome {
     banner("precache list for the service worker");
@@ -217,10 +180,8 @@ fn write_precache() -> Outcome {
     let root = root();
     let mut hash = 0xcbf2_9ce4_8422_2325;
     for file in files.iter().chain(&lazy) {
-        let bytes = fs::read(root.join(file)).map_err(|err| Failure {
-            step: "precache".into(),
-            reason: format!("{file}: {err}"),
-        })?;
+        let bytes = fs::read(root.join(file))
+            .map_err(|err| failure("precache", format!("{file}: {err}")))?;
         hash = fnv1a(fnv1a(hash, file.as_bytes()), &bytes);
     }
     // sw.js itself changes the behaviour of the cache too.
@@ -240,11 +201,11 @@ fn write_precache() -> Outcome {
     for file in &lazy {
         let _ = writeln!(js, "    './{file}',");
     }
-    js.push_str("  ],\n};\n");
-    fs::write(root.join("web/pkg/precache.js"), js).map_err(|err| Failure {
-        step: "precache".into(),
-        reason: err.to_string(),
-    })?;
+    js.push_str("  ],\n");
+    js.push_str(&precache_hashes(&files, &lazy)?);
+    js.push_str("};\n");
+    fs::write(root.join("web/pkg/precache.js"), js)
+        .map_err(|err| failure("precache", err.to_string()))?;
     eprintln!("{} files, version {hash:016x}", files.len() + 1);
     Ok(())
 }
@@ -271,41 +232,98 @@ fn render_sample() -> Outcome {
     )
 }
 
-/// Builds one wasm-bindgen crate in release and writes its ES module + `.wasm` into `out_dir`
-/// (no `wasm-opt`: Debian's corrupts wasm-bindgen output, see TOOLCHAIN.md).
-fn wasm_module(package: &str, artifact: &str, out_dir: &str) -> Outcome {
-    run(
-        &format!("cargo build --release --target wasm32-unknown-unknown -p {package}"),
-        cargo().args([
-            "build",
-            "--release",
-            "--target",
-            "wasm32-unknown-unknown",
-            "-p",
-            package,
-        ]),
-    )?;
-    let wasm = format!("target/wasm32-unknown-unknown/release/{artifact}.wasm");
-    run(
-        &format!("wasm-bindgen --target web → {out_dir}"),
-        tool("wasm-bindgen").args([
-            "--target",
-            "web",
-            "--remove-name-section",
-            "--remove-producers-section",
-            "--out-dir",
-            out_dir,
-            &wasm,
-        ]),
-    )
+/// The cargo profile of the WASM modules.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Profile {
+    /// What ships (`cargo xtask build`, `serve`): fat LTO, one codegen unit.
+    Release,
+    /// What CI tests (`cargo xtask test`): the release settings without LTO, over 16 codegen
+    /// units, shared with the WASM tests (see the root `Cargo.toml`); linted as it builds.
+    Ci,
 }
 
-/// `cargo xtask build`.
-fn build() -> Outcome {
-    model::model()?;
-    wasm_module("sightline-web", "sightline_web", "web/pkg")?;
+impl Profile {
+    /// The profile's name, as `cargo --profile` takes it and `target/<triple>/` names its folder.
+    fn name(self) -> &'static str {
+        match self {
+            Self::Release => "release",
+            Self::Ci => "ci",
+        }
+    }
+}
+
+/// The wasm-bindgen crates of the page, their `.wasm` artifact and where their ES module goes.
+const WASM_MODULES: [(&str, &str, &str); 2] = [
+    ("sightline-web", "sightline_web", "web/pkg"),
     // The learned detector: a second module, loaded lazily by the page (tract is megabytes).
-    wasm_module("sightline-web-ssd", "sightline_web_ssd", "web/pkg-ssd")?;
+    ("sightline-web-ssd", "sightline_web_ssd", "web/pkg-ssd"),
+];
+
+/// Builds the page's WASM crates in `profile` (one cargo run, so that both crates' dependencies
+/// compile side by side) and writes each one's ES module + `.wasm` (no `wasm-opt`: Debian's
+/// corrupts wasm-bindgen output, see TOOLCHAIN.md).
+fn wasm_modules(profile: Profile) -> Outcome {
+    let mut command = cargo();
+    if profile == Profile::Ci {
+        linted(&mut command);
+    }
+    command.args([
+        "build",
+        "--profile",
+        profile.name(),
+        "--target",
+        "wasm32-unknown-unknown",
+    ]);
+    // In CI every wasm32-only crate, so that each is linted on wasm32 (the ones without a
+    // module of the page are small).
+    let packages: Vec<String> = match profile {
+        Profile::Release => WASM_MODULES
+            .map(|(package, _, _)| package.to_owned())
+            .to_vec(),
+        Profile::Ci => workspace::wasm_only()?,
+    };
+    for package in &packages {
+        command.args(["-p", package]);
+    }
+    let packages = packages.join(" ");
+    run(
+        &format!(
+            "cargo build --profile {} --target wasm32-unknown-unknown ({packages}){}",
+            profile.name(),
+            if profile == Profile::Ci {
+                ", clippy -D warnings"
+            } else {
+                ""
+            }
+        ),
+        &mut command,
+    )?;
+    for (_, artifact, out_dir) in WASM_MODULES {
+        let wasm = format!(
+            "target/wasm32-unknown-unknown/{}/{artifact}.wasm",
+            profile.name()
+        );
+        run(
+            &format!("wasm-bindgen --target web → {out_dir}"),
+            tool("wasm-bindgen").args([
+                "--target",
+                "web",
+                "--remove-name-section",
+                "--remove-producers-section",
+                "--out-dir",
+                out_dir,
+                &wasm,
+            ]),
+        )?;
+    }
+    Ok(())
+}
+
+/// `cargo xtask build` (in `profile`).
+fn build(profile: Profile) -> Outcome {
+    tools::wasm_bindgen_cli()?;
+    model::model()?;
+    wasm_modules(profile)?;
     render_sample()?;
     write_precache()?;
     let mut sizes = tool("node");
@@ -337,15 +355,10 @@ fn serve(args: &[String]) -> Outcome {
             "--port" => port = rest.next().cloned().unwrap_or(port),
             "--host" => host = rest.next().cloned().unwrap_or(host),
             "--https" => https = true,
-            other => {
-                return Err(Failure {
-                    step: "serve".into(),
-                    reason: format!("unknown option {other}"),
-                })
-            }
+            other => return Err(failure("serve", format!("unknown option {other}"))),
         }
     }
-    build()?;
+    build(Profile::Release)?;
     let mut command = tool("node");
     command.args([
         "web/tools/serve.mjs",
@@ -374,10 +387,7 @@ fn self_signed_cert() -> Result<(PathBuf, PathBuf), Failure> {
     if cert.is_file() && key.is_file() {
         return Ok((cert, key));
     }
-    fs::create_dir_all(&dir).map_err(|err| Failure {
-        step: "certificate".into(),
-        reason: err.to_string(),
-    })?;
+    fs::create_dir_all(&dir).map_err(|err| failure("certificate", err.to_string()))?;
     run(
         "self-signed certificate (openssl)",
         tool("openssl")
@@ -401,92 +411,160 @@ fn self_signed_cert() -> Result<(PathBuf, PathBuf), Failure> {
 // ---------------------------------------------------------------------------------------------
 // test
 
-/// `cargo xtask test`: every check, in order, stopping at the first failure.
+/// `command` with clippy's lints, denying every warning, in whatever it builds of the workspace's
+/// own crates: clippy-driver as the workspace wrapper, as `cargo clippy -- -D warnings` runs it,
+/// but in the build that tests them instead of a check build beside it. The dependencies, which
+/// clippy does not lint, are then compiled once for both; the crates of the workspace are linted
+/// in every target and on every platform they are built for (the host's tests and benchmarks,
+/// and wasm32's tests and e2e modules).
+fn linted(command: &mut Command) -> &mut Command {
+    command
+        .env("RUSTC_WORKSPACE_WRAPPER", "clippy-driver")
+        // `cargo clippy -- ARGS` hands ARGS to clippy-driver so, joined by this marker.
+        .env(
+            "CLIPPY_ARGS",
+            "-D__CLIPPY_HACKERY__warnings__CLIPPY_HACKERY__",
+        )
+}
+
+/// `cargo xtask test`: every check, stopping at the first failure. The quick ones first, then
+/// the host lane and the wasm lane side by side (see [`lanes`]).
 fn test() -> Outcome {
     run(
         "cargo fmt --check",
         cargo().args(["fmt", "--all", "--check"]),
     )?;
-    run(
+    node_tests(
         "node --test web/tests/ (the page's feedback logic)",
-        tool("node").args(["--test", "web/tests/"]),
+        &["web/tests/"],
     )?;
-    run(
-        "cargo clippy --workspace --all-targets -- -D warnings",
-        cargo().args([
-            "clippy",
-            "--workspace",
-            "--all-targets",
-            "--",
-            "-D",
-            "warnings",
-        ]),
-    )?;
-    run(
-        "cargo clippy --target wasm32-unknown-unknown -p sightline-web -- -D warnings",
-        cargo().args([
-            "clippy",
-            "--target",
-            "wasm32-unknown-unknown",
-            "-p",
-            "sightline-web",
-            "--",
-            "-D",
-            "warnings",
-        ]),
-    )?;
-    // The learned detector's tests read the model file.
+    // The learned detector's tests and the e2e build read the model file.
     model::model()?;
+    steps::timed("host lane | wasm lane, side by side", || {
+        lanes::run_side_by_side(
+            "host lane | wasm lane",
+            &[
+                Lane {
+                    name: "host",
+                    low_priority: true,
+                },
+                Lane {
+                    name: "wasm",
+                    low_priority: false,
+                },
+            ],
+        )
+    })?;
+    e2e_tests()
+}
+
+/// `cargo xtask lane host`: every host target of the crates that are not wasm32-only (see
+/// [`workspace`]) linted and built (benchmarks are built, not run), then the tests run.
+fn host_lane() -> Outcome {
+    let wasm_only = workspace::wasm_only()?;
+    let host = |command: &mut Command| {
+        command.args(["test", "--workspace"]);
+        for package in &wasm_only {
+            command.args(["--exclude", package]);
+        }
+    };
+    let mut build_all = cargo();
+    host(linted(&mut build_all));
+    build_all.args(["--lib", "--bins", "--tests", "--benches", "--no-run"]);
     run(
-        "cargo test --workspace",
-        cargo().args(["test", "--workspace"]),
+        "clippy -D warnings + build: the host's targets (cargo test --no-run, benches too)",
+        &mut build_all,
     )?;
-    wasm_tests(
-        "WASM boundary tests in headless Chromium (WASM_BINDGEN_USE_BROWSER=1)",
-        "sightline-web",
-        true,
-    )?;
-    // The SIMD128 paths of the vision kernels exist only on wasm32: test them there, in Node.
-    wasm_tests("WASM SIMD kernel tests in Node", "sightline-bench", false)?;
-    build()?;
-    run(
-        "node --test --test-concurrency=1 tests/e2e/",
-        tool("node").args(["--test", "--test-concurrency=1", "tests/e2e/"]),
+    let mut tests = cargo();
+    host(linted(&mut tests));
+    cargo_tests(
+        &format!("cargo test --workspace (but {})", wasm_only.join(", ")),
+        &mut tests,
     )
 }
 
-/// Runs the wasm32 tests of `package` (in headless Chromium when `in_browser`, else in Node)
-/// and fails when none ran: a runner that finds no browser or no tests must not look green.
-fn wasm_tests(step: &str, package: &str, in_browser: bool) -> Result<(), Failure> {
+/// `cargo xtask lane wasm`: the wasm32 tests, in the profile of the e2e build so that the
+/// dependencies compile once, then that build.
+fn wasm_lane() -> Outcome {
+    // On a fresh machine its install compiles beside the host lane's build.
+    tools::wasm_bindgen_cli()?;
+    // One run for every wasm32-only crate: a test file that says `run_in_browser` runs in
+    // headless Chromium (the page's boundary), the others in Node (the SIMD128 paths of the
+    // vision kernels, which exist only on wasm32).
+    wasm_tests(&workspace::wasm_only()?)?;
+    build(Profile::Ci)
+}
+
+/// The browser end-to-end tests, on the `ci` build of the wasm lane. They run alone, after both
+/// lanes: they judge timing in real time (a warning within 1 s, a stuck voice handed over within
+/// 2 s), and a compile beside them, even at nice 19, starved the page on a 2-core machine (load
+/// 7: orientation samples and frames arrived late, and checks of them failed).
+fn e2e_tests() -> Outcome {
+    // Three files at a time: each spends most of its time waiting on the page in real time.
+    // A test that hangs (a page that never answers, a timer left running) fails after 15 minutes
+    // instead of holding the run until CI's limit. Node applies the limit to each file as well
+    // as to each test: the longest file (latency.test.mjs, 4 runs) takes over 5 minutes.
+    node_tests(
+        "node --test --test-concurrency=3 --test-timeout=900000 tests/e2e/",
+        &[
+            "--test-concurrency=3",
+            "--test-timeout=900000",
+            "tests/e2e/",
+        ],
+    )
+}
+
+/// Runs `command` (a `cargo test`) as `step` and fails it when a test binary passed nothing.
+fn cargo_tests(step: &str, command: &mut Command) -> Outcome {
+    let output = run_merged(step, command)?;
+    counts::check(step, &counts::cargo_counts(&output)).map(|_| ())
+}
+
+/// Lints and runs the wasm32 tests of `packages` in the `ci` profile, so that they reuse the
+/// dependencies the e2e build compiles (wasm-bindgen-test-runner: in headless Chromium where a
+/// test file says `run_in_browser`, else in Node). A runner that finds no browser fails; a test
+/// file whose `#[test]`s it skips runs 0 tests, and that fails too.
+fn wasm_tests(packages: &[String]) -> Outcome {
     let mut command = cargo();
-    if in_browser {
-        command.env("WASM_BINDGEN_USE_BROWSER", "1");
+    linted(&mut command);
+    command.args([
+        "test",
+        "--profile",
+        Profile::Ci.name(),
+        "--target",
+        "wasm32-unknown-unknown",
+    ]);
+    for package in packages {
+        command.args(["-p", package]);
     }
-    command.args(["test", "--target", "wasm32-unknown-unknown", "-p", package]);
-    let output = run_capturing(step, &mut command)?;
-    let passed = passed_tests(&output);
-    if passed == 0 {
-        return Err(Failure {
-            step: step.into(),
-            reason: "ran 0 tests (is chromedriver on PATH? are the tests wasm_bindgen_test?)"
-                .into(),
-        });
-    }
-    eprintln!("{step}: {passed} passed");
-    Ok(())
+    cargo_tests(
+        &format!(
+            "WASM tests, in headless Chromium and Node ({})",
+            packages.join(", ")
+        ),
+        &mut command,
+    )
+}
+
+/// Runs `node --test` with `args` as `step` (the spec reporter, and the counting one) and fails
+/// it when a test file passed nothing.
+fn node_tests(step: &str, args: &[&str]) -> Outcome {
+    let mut command = tool("node");
+    command.args([
+        "--test",
+        "--test-reporter=spec",
+        "--test-reporter-destination=stdout",
+        &format!("--test-reporter={}", counts::NODE_REPORTER),
+        "--test-reporter-destination=stdout",
+    ]);
+    command.args(args);
+    let output = run_merged(step, &mut command)?;
+    counts::check(step, &counts::node_counts(&output)).map(|_| ())
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn counts_passed_tests_over_every_binary() {
-        let output = "running 0 tests\ntest result: ok. 0 passed; 0 failed\n\
-                      running 6 tests\ntest result: ok. 6 passed; 0 failed; 0 ignored\n";
-        assert_eq!(passed_tests(output), 6);
-        assert_eq!(passed_tests("no tests here"), 0);
-    }
 
     #[test]
     fn fnv1a_matches_the_published_vectors() {

@@ -15,7 +15,7 @@ use sightline::detect::ssd::Detection;
 use sightline::estimate::{estimate_box, BoxEstimates, EVAL_METHODS};
 use sightline::priors::built_in;
 
-use super::{disnet, report, Models};
+use super::{disnet, report, through_app, Models};
 use crate::datasets::{kitti_csv_in, kitti_objects};
 use crate::detect::{
     best_match, detect_kitti_frames, frames_of, load_detector, model_path, MIN_SCORE,
@@ -23,7 +23,16 @@ use crate::detect::{
 use crate::flags::Flags;
 
 /// The flags `eval kitti` accepts.
-const FLAGS: &[&str] = &["boxes", "per-object", "disnet"];
+const FLAGS: &[&str] = &[
+    "boxes",
+    "through",
+    "view",
+    "hold-ms",
+    "inference-ms",
+    "frames",
+    "per-object",
+    "disnet",
+];
 
 /// The summary printed on stdout.
 #[derive(Serialize)]
@@ -77,6 +86,15 @@ pub fn run(args: &[String]) -> Result<String, String> {
             "eval kitti takes one directory: the KITTI folder or the data directory".into(),
         );
     };
+    if let Some(through) = flags.get::<String>("through")? {
+        if through != "app" {
+            return Err(format!("--through {through:?}: expected app"));
+        }
+        if flags.get::<String>("boxes")?.is_some() {
+            return Err("--through app measures the app's own boxes: drop --boxes".into());
+        }
+        return run_through_app(Path::new(dir), &flags);
+    }
     let boxes = match flags.get::<String>("boxes")?.as_deref().unwrap_or("truth") {
         "truth" => Boxes::Truth,
         "detector" => Boxes::Detector,
@@ -113,6 +131,44 @@ pub fn run(args: &[String]) -> Result<String, String> {
     for cost in &out.what_priors_cost {
         report::prior_cost(&cost.nearest_face, cost.knowing);
     }
+    serde_json::to_string(&out).map_err(|e| e.to_string())
+}
+
+/// `--through app`: every frame held still in front of the app's own pipeline.
+fn run_through_app(dir: &Path, flags: &Flags) -> Result<String, String> {
+    let per_object: String = flags.required("per-object")?;
+    let view = through_app::View::parse(flags.get::<String>("view")?.as_deref().unwrap_or("crop"))?;
+    let hold_ms = flags.get::<f64>("hold-ms")?.unwrap_or(through_app::HOLD_MS);
+    let inference_ms = flags
+        .get::<f64>("inference-ms")?
+        .unwrap_or(crate::app_path::PAGE_INFERENCE_MS);
+    if !(hold_ms.is_finite() && (0.0..=600_000.0).contains(&hold_ms)) {
+        return Err(format!("--hold-ms {hold_ms}: expected 0–600000"));
+    }
+    if !(inference_ms.is_finite() && (0.0..=10_000.0).contains(&inference_ms)) {
+        return Err(format!("--inference-ms {inference_ms}: expected 0–10000"));
+    }
+    let csv = kitti_csv_in(dir);
+    let mut objects = kitti_objects(&csv)?;
+    if let Some(list) = flags.get::<String>("frames")? {
+        let wanted: Vec<&str> = list.split(',').map(str::trim).collect();
+        objects.retain(|o| wanted.contains(&o.frame.as_str()));
+        if objects.is_empty() {
+            return Err(format!(
+                "--frames {list}: no labelled objects in those frames"
+            ));
+        }
+    }
+    let kitti_dir = csv.parent().unwrap_or(Path::new("."));
+    let mut models = disnet(flags)?;
+    let options = through_app::Options {
+        view,
+        hold_ms,
+        cadence: crate::app_path::Cadence { inference_ms },
+    };
+    let (out, rows) = through_app::evaluate(kitti_dir, &objects, &mut models, options)?;
+    std::fs::write(&per_object, rows).map_err(|e| format!("cannot write {per_object}: {e}"))?;
+    through_app::print(&out);
     serde_json::to_string(&out).map_err(|e| e.to_string())
 }
 

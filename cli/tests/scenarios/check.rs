@@ -63,7 +63,24 @@ pub struct FirstWarning {
     pub why: String,
 }
 
-/// A scenario's `expected.json`.
+/// A scenario's `expected.json`: what kind of scenario, and its expectations.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Scenario {
+    /// A recorded walk (synthetic), replayed.
+    Walk(Expected),
+    /// A KITTI frame held still, through the CLI's app path.
+    Kitti(crate::kitti::KittiExpected),
+}
+
+impl Scenario {
+    /// As pretty JSON.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).unwrap() + "\n"
+    }
+}
+
+/// A walk's expectations.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Expected {
@@ -78,13 +95,6 @@ pub struct Expected {
     /// "Path clear." must not be said while the obstacle is nearer than the warning distance
     /// plus this (metres; the page's `CLEAR_MARGIN_M`).
     pub clear_margin_m: f64,
-}
-
-impl Expected {
-    /// As pretty JSON.
-    pub fn to_json(&self) -> String {
-        serde_json::to_string_pretty(self).unwrap() + "\n"
-    }
 }
 
 /// One warning of `sightline replay`.
@@ -114,15 +124,19 @@ pub struct Replay {
 /// The measured figures of a run, for the table.
 #[derive(Debug, Default)]
 pub struct Figures {
-    pub warnings: usize,
-    /// Largest |error| over the allowed error, of any warning.
+    /// What was checked: "4 warnings", "3 of 3 found, 2 named".
+    pub checked: String,
+    /// Largest |error| over the allowed error.
     pub worst_share: f64,
-    /// Median of (spoken − expected)/expected over the warnings.
+    /// Median of (reported − expected)/expected.
     pub median_rel: f64,
     /// First warning after the truth came within the warning distance (ms).
     pub first_delay_ms: Option<f64>,
-    pub phantom_frames: usize,
-    pub wrong_clears: usize,
+    /// Frames with an obstacle nearer than the truth allows (walks, judged), or obstacles at
+    /// no labelled object (KITTI, not judged).
+    pub phantoms: String,
+    /// Times "Path clear." would be said with the obstacle there.
+    pub wrong_clears: Option<usize>,
 }
 
 /// The result of a run: the failures found and the figures.
@@ -172,35 +186,39 @@ pub fn check(recording: &Recording, expected: &Expected, replay: &Replay) -> Out
         }
         check_bearing(w, truth, expected.half_width_m, f, &mut out.failures);
     }
-    out.figures.warnings = replay.warnings.len();
+    out.figures.checked = format!("{} warnings", replay.warnings.len());
     rel.sort_by(f64::total_cmp);
     out.figures.median_rel = rel.get(rel.len() / 2).copied().unwrap_or(f64::NAN);
     check_first_warning(recording, expected, replay, warn_m, &mut out);
-    for frame in &replay.per_frame {
-        let (Some(d), Some(truth)) = (frame.nearest_m, truth_at(frame.t_ms)) else {
-            continue;
-        };
-        if d < model.scale * truth.distance_m - allowed(truth) {
-            out.figures.phantom_frames += 1;
-        }
-    }
-    if out.figures.phantom_frames > 0 {
+    let phantoms = replay
+        .per_frame
+        .iter()
+        .filter(|frame| {
+            let (Some(d), Some(truth)) = (frame.nearest_m, truth_at(frame.t_ms)) else {
+                return false;
+            };
+            d < model.scale * truth.distance_m - allowed(truth)
+        })
+        .count();
+    out.figures.phantoms = format!("{phantoms} frames");
+    if phantoms > 0 {
         out.failures.push(format!(
-            "{} frames report an obstacle nearer than the truth allows",
-            out.figures.phantom_frames
+            "{phantoms} frames report an obstacle nearer than the truth allows"
         ));
     }
+    let mut wrong_clears = 0;
     for t in clear_times(replay, warn_m + expected.clear_margin_m) {
         let there = truth_at(t)
             .is_some_and(|e| model.scale * e.distance_m <= warn_m + expected.clear_margin_m);
         if there {
-            out.figures.wrong_clears += 1;
+            wrong_clears += 1;
             out.failures.push(format!(
                 "{t} ms: \"Path clear.\" would be said with the obstacle {:.2} m away",
                 truth_at(t).map_or(f64::NAN, |e| e.distance_m)
             ));
         }
     }
+    out.figures.wrong_clears = Some(wrong_clears);
     out
 }
 

@@ -22,7 +22,7 @@ use sightline::pose::{OrientationSample, Reading};
 use sightline::record::{FrameEntry, Recording, TruthEntry, FORMAT, VERSION};
 use sightline::warn::WarnSettings;
 
-use crate::check::{DistanceModel, Expected, FirstWarning};
+use crate::check::{DistanceModel, Expected, FirstWarning, Scenario};
 use crate::common::world::{add_sensor_noise, Floor, Object, Shadow, View, World};
 
 /// Frame size, field of view, frame rate and sample rate of every synthetic walk.
@@ -460,7 +460,7 @@ impl Synthetic {
             }),
             clear_margin_m: 0.5,
         };
-        expected.to_json()
+        Scenario::Walk(expected).to_json()
     }
 }
 

@@ -5,7 +5,8 @@
 //! with truncation ≤ 0.3 and occlusion ≤ 1; the camera is level at the rig's nominal 1.65 m with
 //! the horizon at `cy`; the truth is the horizontal distance from the camera (image_2's centre)
 //! to the nearest point of the object's footprint, and, for comparison, the depth `Z` of its
-//! centre. DisNet's split is by frame, in three folds by frame number modulo 3 ([`frame_fold`]).
+//! centre. DisNet's split is by frame, in three folds, frames that show the same object always
+//! in the same fold ([`assign_folds`]).
 
 use crate::eval::footprint::Footprint;
 use serde::Serialize;
@@ -68,6 +69,8 @@ pub struct KittiObject {
     /// Offset of image_2's centre along `x` from camera 0 (metres): image_2's frame is camera
     /// 0's shifted by `+P2_tx_m`.
     pub p2_tx_m: f64,
+    /// The DisNet fold of its frame ([`assign_folds`]; `None` until assigned).
+    pub fold: Option<u64>,
 }
 
 impl KittiObject {
@@ -86,13 +89,27 @@ impl KittiObject {
     /// True for objects of frames held out from the shipped DisNet's training (fold 0).
     #[must_use]
     pub fn held_out(&self) -> bool {
-        held_out_frame(&self.frame)
+        self.fold == Some(0)
     }
 
-    /// The DisNet fold of the object's frame (see [`frame_fold`]).
+    /// The DisNet fold of the object's frame (see [`assign_folds`]).
     #[must_use]
     pub fn fold(&self) -> Option<u64> {
-        frame_fold(&self.frame)
+        self.fold
+    }
+
+    /// What identifies one physical object across frames: KITTI labels an object with the same
+    /// class and 3-D size (to the centimetre) wherever it appears.
+    fn identity(&self) -> (&str, [i64; 3]) {
+        let cm = |v: f64| (v * 100.0).round() as i64;
+        (
+            self.class.as_str(),
+            [
+                cm(self.height_m),
+                cm(self.footprint.width_m),
+                cm(self.footprint.length_m),
+            ],
+        )
     }
 
     /// The setup the methods use for this object's frame: level camera, the rig's nominal
@@ -246,19 +263,63 @@ pub fn summarise(
 /// Number of folds the frames are split into for DisNet.
 pub const FOLDS: u64 = 3;
 
-/// The fold of frame `frame` (its number, as text): the number modulo [`FOLDS`], or `None` for
-/// text that is not a frame number. Fold 0 (000000, 000003, …; 34 of the 101 frames) is held out
-/// from the shipped model's training; the models of folds 1 and 2, each trained without its
-/// fold, give every frame an estimate from a model that never saw it.
-#[must_use]
-pub fn frame_fold(frame: &str) -> Option<u64> {
-    frame.trim().parse::<u64>().ok().map(|n| n % FOLDS)
-}
-
-/// True when frame `frame` is held out from the shipped DisNet's training (fold 0).
-#[must_use]
-pub fn held_out_frame(frame: &str) -> bool {
-    frame_fold(frame) == Some(0)
+/// Splits the frames of `objects` into [`FOLDS`] folds, setting every object's `fold`: frames
+/// that show the same object ([`KittiObject::identity`]) are kept in one fold, so that no
+/// object is both trained on and scored (neighbouring KITTI frames show the same cars: frames
+/// 000001, 000023 and 000081 one truck). Groups of frames go, largest first, to the fold with the
+/// fewest usable objects so far (ties to the lowest fold, then by first frame), which is
+/// deterministic. Fold 0 is held out from the shipped model's training; the models of folds 1
+/// and 2, each trained without its fold, give every frame an estimate from a model that never
+/// saw it.
+pub fn assign_folds(objects: &mut [KittiObject]) {
+    let mut frames: Vec<String> = objects.iter().map(|o| o.frame.clone()).collect();
+    frames.sort_unstable();
+    frames.dedup();
+    let index = |frame: &str| {
+        frames
+            .binary_search_by(|f| f.as_str().cmp(frame))
+            .unwrap_or(0)
+    };
+    // Union–find over frames, joined by shared objects.
+    let mut parent: Vec<usize> = (0..frames.len()).collect();
+    fn root(parent: &mut [usize], mut i: usize) -> usize {
+        while parent[i] != i {
+            parent[i] = parent[parent[i]];
+            i = parent[i];
+        }
+        i
+    }
+    let mut first_seen: std::collections::BTreeMap<(String, [i64; 3]), usize> =
+        std::collections::BTreeMap::new();
+    for o in objects.iter() {
+        let frame = index(&o.frame);
+        let (class, size) = o.identity();
+        let seen = *first_seen.entry((class.to_owned(), size)).or_insert(frame);
+        let (a, b) = (root(&mut parent, seen), root(&mut parent, frame));
+        parent[a.max(b)] = a.min(b);
+    }
+    // Each group's frames and usable objects, largest group first.
+    let mut usable = vec![0usize; frames.len()];
+    for o in objects.iter().filter(|o| o.usable()) {
+        usable[root(&mut parent, index(&o.frame))] += 1;
+    }
+    let mut groups: Vec<usize> = (0..frames.len())
+        .filter(|&i| root(&mut parent, i) == i)
+        .collect();
+    groups.sort_by_key(|&g| (std::cmp::Reverse(usable[g]), g));
+    let mut fold_of_group = vec![0u64; frames.len()];
+    let mut load = [0usize; FOLDS as usize];
+    for g in groups {
+        let lightest = (0..load.len()).min_by_key(|&f| (load[f], f)).unwrap_or(0);
+        load[lightest] += usable[g];
+        fold_of_group[g] = lightest as u64;
+    }
+    let folds: Vec<u64> = (0..frames.len())
+        .map(|i| fold_of_group[root(&mut parent, i)])
+        .collect();
+    for o in objects.iter_mut() {
+        o.fold = Some(folds[index(&o.frame)]);
+    }
 }
 
 /// Reads `kitti_objects_gt.csv`.
@@ -267,7 +328,11 @@ pub fn held_out_frame(frame: &str) -> bool {
 /// [`TableError`] for a missing column or a field that does not parse.
 pub fn parse_objects(csv: &str) -> Result<Vec<KittiObject>, TableError> {
     let t = Table::parse(csv)?;
-    (0..t.len()).map(|i| object(&t, i)).collect()
+    let mut objects = (0..t.len())
+        .map(|i| object(&t, i))
+        .collect::<Result<Vec<_>, _>>()?;
+    assign_folds(&mut objects);
+    Ok(objects)
 }
 
 /// Record `i` of the table.
@@ -294,6 +359,7 @@ fn object(t: &Table, i: usize) -> Result<KittiObject, TableError> {
         cx_px: n("cx_px")?,
         cy_px: n("cy_px")?,
         p2_tx_m: n("P2_tx_m")?,
+        fold: None,
     })
 }
 
@@ -381,10 +447,26 @@ mod tests {
     }
 
     #[test]
-    fn split_by_frame() {
-        assert!(held_out_frame("000000") && held_out_frame("000099"));
-        assert!(!held_out_frame("000100") && !held_out_frame("x"));
-        assert_eq!(frame_fold("000100"), Some(1));
-        assert_eq!(frame_fold("x"), None);
+    fn frames_showing_one_object_share_a_fold() {
+        // Frames 000001 and 000002 show the same truck (class and 3-D size), 000003 another.
+        let row = |frame: &str, class: &str, h: f64| {
+            format!("{frame},image_2/{frame}.jpg,0,{class},0.0,0,0,1,2,3,4,2,2,{h},2.63,12.34,0.47,1.49,69.44,-1.56,69,69,721.5,721.5,609.5,172.8,0.06,615,188,158,29,1.65")
+        };
+        let head = TWO.lines().next().unwrap();
+        let csv = [
+            head.to_string(),
+            row("000001", "Truck", 2.85),
+            row("000002", "Truck", 2.85),
+            row("000003", "Truck", 3.10),
+            row("000004", "Car", 1.50),
+        ]
+        .join("\n");
+        let objects = parse_objects(&csv).unwrap();
+        let fold = |i: usize| objects[i].fold().unwrap();
+        assert_eq!(fold(0), fold(1));
+        assert_ne!(fold(0), fold(2));
+        assert!(objects.iter().all(|o| o.fold().is_some_and(|f| f < FOLDS)));
+        // The larger group goes first, to fold 0; the others spread over the lighter folds.
+        assert_eq!((fold(0), fold(2), fold(3)), (0, 1, 2));
     }
 }

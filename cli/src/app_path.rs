@@ -1,0 +1,402 @@
+//! The page's pipeline, natively: a camera stream fed to the engine exactly as `web/js/` feeds
+//! it, so that what is measured here is what a user's phone runs (issue 12).
+//!
+//! What the page does, and where:
+//! 1. Each camera frame is scaled to the working size: long side 320 px, the aspect kept, never
+//!    upscaled, both sides even (`settings.js` `workingSize`), and written to the engine.
+//! 2. Frames are taken at the pacer's rate (`pace.js`): every [`FAST_FRAME_MS`] while a report
+//!    in the last [`SLOW_DOWN_AFTER_MS`] had an obstacle within [`NEAR_FACTOR`] × the warning
+//!    distance, every [`SLOW_FRAME_MS`] otherwise.
+//! 3. After each frame, the learned detector, when idle, takes the same camera frame scaled to
+//!    the detector size (long side [`DETECTOR_LONG_SIDE`], `detector-link.js`), with the
+//!    horizon row of the latest report; its detections scoring at least [`DETECTOR_MIN_SCORE`]
+//!    reach the engine when it has finished, stamped with their frame's time and scaled to the
+//!    working frame.
+//!
+//! The detector's run time in the page is modelled, not timed, so that every evaluation is
+//! repeatable: [`Cadence::inference_ms`] per tile of the frame's [`TilePlan`]. The detector is
+//! taken as loaded (a walker's steady state). With `SIGHTLINE_TRACE=1` in the environment every
+//! frame's confirmed obstacles and every detector answer are written to stderr.
+
+use image::imageops::{self, FilterType};
+use image::RgbaImage;
+use sightline::detect::ssd::{Detection, TilePlan};
+use sightline::engine::{Engine, EngineConfig, FrameReport};
+use sightline::pose::{OrientationSample, Reading};
+use sightline_ssd::SsdDetector;
+
+/// Long side of the engine's working frame (pixels), as `settings.js` `workingSize`.
+pub const WORKING_LONG_SIDE: u32 = 320;
+/// Long side of the learned detector's frame (pixels), as `detector-link.js`.
+pub const DETECTOR_LONG_SIDE: u32 = 640;
+/// Lowest score of a detection the page forwards, as `detector-link.js` `MIN_SCORE`.
+pub const DETECTOR_MIN_SCORE: f32 = 0.4;
+/// Frame interval while something is near (ms), as `pace.js`.
+pub const FAST_FRAME_MS: f64 = 1000.0 / 15.0;
+/// Frame interval while nothing is near (ms), as `pace.js`.
+pub const SLOW_FRAME_MS: f64 = 200.0;
+/// "Near" is within this multiple of the warning distance, as `pace.js`.
+pub const NEAR_FACTOR: f64 = 1.5;
+/// The pacer stays fast this long after the last near report (ms), as `pace.js`.
+pub const SLOW_DOWN_AFTER_MS: f64 = 2000.0;
+/// One 300×300 inference of the page's detector (ms): tract in WASM with SIMD128 in Chromium on
+/// this project's machines (issue 14's measurement: 87.6 ms; 6 tiles, 524 ms a frame).
+pub const PAGE_INFERENCE_MS: f64 = 87.6;
+
+/// The working size of a `width × height` camera frame, as `settings.js` `workingSize`.
+#[must_use]
+pub fn working_size(width: u32, height: u32) -> (u32, u32) {
+    let scale = (f64::from(WORKING_LONG_SIDE) / f64::from(width.max(height))).min(1.0);
+    let even = |v: u32| (2.0 * (f64::from(v) * scale / 2.0).round()).max(2.0) as u32;
+    (even(width), even(height))
+}
+
+/// The detector size for a working size, as `detector-link.js` `detectorSize`.
+#[must_use]
+pub fn detector_size(working: (u32, u32)) -> (u32, u32) {
+    let scale = f64::from(DETECTOR_LONG_SIDE) / f64::from(working.0.max(working.1));
+    let side = |v: u32| (f64::from(v) * scale).round() as u32;
+    (side(working.0), side(working.1))
+}
+
+/// How the page's learned detector keeps pace with the camera.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cadence {
+    /// Time of one network inference in the page (ms); a detector frame takes one per tile.
+    pub inference_ms: f64,
+}
+
+impl Default for Cadence {
+    fn default() -> Self {
+        Self {
+            inference_ms: PAGE_INFERENCE_MS,
+        }
+    }
+}
+
+/// One camera frame: its pixels and an identity. Frames with the same `id` are the same picture
+/// (a still held), so the detector's answer for one is the answer for all.
+pub struct CameraFrame<'a> {
+    /// Which picture it is.
+    pub id: u64,
+    /// Its pixels at the camera's resolution.
+    pub image: &'a RgbaImage,
+}
+
+/// A detector run in flight: when it ends, the frame it saw, what it found.
+struct Pending {
+    ready_ms: f64,
+    frame_ms: f64,
+    detections: Vec<Detection>,
+}
+
+/// The learned detector as the page runs it, with the answers it gave each picture.
+struct PageDetector {
+    ssd: SsdDetector,
+    size: (u32, u32),
+    cadence: Cadence,
+    pending: Option<Pending>,
+    /// The last picture, horizon row and answer (a still gives the same answer every time).
+    memo: Option<(u64, Option<u64>, Vec<Detection>)>,
+}
+
+impl PageDetector {
+    /// Runs the detector on `frame` (taken at `t_ms`) with `horizon_row` in working-frame
+    /// pixels, unless it is busy.
+    fn offer(
+        &mut self,
+        frame: &CameraFrame<'_>,
+        t_ms: f64,
+        horizon_row: Option<f64>,
+        working: (u32, u32),
+    ) -> Result<(), String> {
+        if self.pending.is_some() {
+            return Ok(());
+        }
+        let (w, h) = self.size;
+        let horizon = horizon_row.map(|r| r * f64::from(h) / f64::from(working.1));
+        let plan = TilePlan::new(w as usize, h as usize, horizon, horizon.is_some());
+        let key = (frame.id, horizon.map(f64::to_bits));
+        let detections = match &self.memo {
+            Some((id, row, found)) if (*id, *row) == key => found.clone(),
+            _ => {
+                let scaled = imageops::resize(frame.image, w, h, FilterType::Triangle);
+                let mut found = Vec::new();
+                self.ssd
+                    .detect(
+                        scaled.as_raw(),
+                        w as usize,
+                        h as usize,
+                        &plan,
+                        DETECTOR_MIN_SCORE,
+                        &mut found,
+                    )
+                    .map_err(|e| e.to_string())?;
+                self.memo = Some((key.0, key.1, found.clone()));
+                found
+            }
+        };
+        self.pending = Some(Pending {
+            ready_ms: t_ms + self.cadence.inference_ms * plan.tiles.len() as f64,
+            frame_ms: t_ms,
+            detections,
+        });
+        Ok(())
+    }
+}
+
+/// The engine fed as the page feeds it.
+pub struct AppPath {
+    engine: Engine,
+    working: (u32, u32),
+    detector: Option<PageDetector>,
+    near_m: f64,
+    last_near_ms: f64,
+    horizon_row: Option<f64>,
+    scaled: RgbaImage,
+}
+
+impl AppPath {
+    /// The page's pipeline for camera frames of `camera` size: `config` is the engine's, for the
+    /// working size of `camera`; `detector`, when given, runs with `cadence`.
+    ///
+    /// # Errors
+    /// A one-line reason when `config` is invalid or not for the working size.
+    pub fn new(
+        config: EngineConfig,
+        camera: (u32, u32),
+        detector: Option<SsdDetector>,
+        cadence: Cadence,
+    ) -> Result<Self, String> {
+        let working = working_size(camera.0, camera.1);
+        if (config.width_px, config.height_px) != working {
+            return Err(format!(
+                "the engine is configured for {}×{}, but the page works {}×{} frames at {}×{}",
+                config.width_px, config.height_px, camera.0, camera.1, working.0, working.1
+            ));
+        }
+        let near_m = config.warn.warn_distance_m * NEAR_FACTOR;
+        let engine = Engine::new(config).map_err(|e| e.to_string())?;
+        Ok(Self {
+            engine,
+            working,
+            detector: detector.map(|ssd| PageDetector {
+                ssd,
+                size: detector_size(working),
+                cadence,
+                pending: None,
+                memo: None,
+            }),
+            near_m,
+            last_near_ms: f64::NEG_INFINITY,
+            horizon_row: None,
+            scaled: RgbaImage::new(working.0, working.1),
+        })
+    }
+
+    /// Ends the run, handing back the learned detector (it is slow to load).
+    #[must_use]
+    pub fn into_detector(self) -> Option<SsdDetector> {
+        self.detector.map(|d| d.ssd)
+    }
+
+    /// The working frame size (pixels).
+    #[must_use]
+    pub fn working(&self) -> (u32, u32) {
+        self.working
+    }
+
+    /// Gives the engine an orientation sample.
+    pub fn orientation(&mut self, sample: &OrientationSample) {
+        let _ = self.engine.push_orientation(sample);
+    }
+
+    /// The interval to the next frame after a frame at `t_ms` (ms), as the pacer chooses it.
+    #[must_use]
+    pub fn next_frame_in_ms(&self, t_ms: f64) -> f64 {
+        if t_ms - self.last_near_ms < SLOW_DOWN_AFTER_MS {
+            FAST_FRAME_MS
+        } else {
+            SLOW_FRAME_MS
+        }
+    }
+
+    /// One camera frame taken at `t_ms`: detections that have arrived go to the engine, the
+    /// frame is scaled and analysed, then offered to the detector.
+    ///
+    /// # Errors
+    /// A one-line reason when the engine or the detector fails.
+    pub fn frame(&mut self, frame: &CameraFrame<'_>, t_ms: f64) -> Result<&FrameReport, String> {
+        let (w, h) = self.working;
+        let (fw, fh) = frame.image.dimensions();
+        if working_size(fw, fh) != (w, h) {
+            return Err(format!(
+                "a {fw}×{fh} frame does not match the recording's frame size ({w}×{h} working)"
+            ));
+        }
+        self.deliver(t_ms);
+        if (fw, fh) == (w, h) {
+            self.scaled.copy_from_slice(frame.image.as_raw());
+        } else {
+            self.scaled = imageops::resize(frame.image, w, h, FilterType::Triangle);
+        }
+        self.engine
+            .set_input_rgba(self.scaled.as_raw())
+            .map_err(|e| e.to_string())?;
+        let report = self.engine.process_frame(t_ms).map_err(|e| e.to_string())?;
+        if tracing() {
+            trace_report(report);
+        }
+        let nearest = report
+            .obstacles
+            .iter()
+            .map(|o| o.track.distance_m)
+            .fold(f64::INFINITY, f64::min);
+        if nearest <= self.near_m {
+            self.last_near_ms = t_ms;
+        }
+        let horizon = self.horizon_row;
+        self.horizon_row = report.pose.and_then(|p| p.horizon_row);
+        if let Some(detector) = &mut self.detector {
+            detector.offer(frame, t_ms, horizon, self.working)?;
+        }
+        Ok(report)
+    }
+
+    /// Pushes the detector's answer to the engine once it has arrived by `t_ms`.
+    fn deliver(&mut self, t_ms: f64) {
+        let Some(detector) = &mut self.detector else {
+            return;
+        };
+        if detector
+            .pending
+            .as_ref()
+            .is_some_and(|p| p.ready_ms <= t_ms)
+        {
+            if let Some(p) = detector.pending.take() {
+                let scale = f64::from(self.working.0) / f64::from(detector.size.0);
+                let scaled: Vec<Detection> = p
+                    .detections
+                    .iter()
+                    .map(|d| Detection {
+                        box_px: d.box_px.map(|v| v * scale),
+                        ..*d
+                    })
+                    .collect();
+                if tracing() {
+                    trace_delivery(p.frame_ms, t_ms, &scaled);
+                }
+                self.engine.push_detections(p.frame_ms, &scaled);
+            }
+        }
+    }
+}
+
+/// True when `SIGHTLINE_TRACE` is set: every frame's confirmed obstacles and every delivery of
+/// the detector's answer are written to stderr, to see what the app made of a scene.
+fn tracing() -> bool {
+    std::env::var_os("SIGHTLINE_TRACE").is_some()
+}
+
+/// One frame's line of the trace: its time, observations and confirmed tracks.
+fn trace_report(report: &FrameReport) {
+    let tracks: Vec<String> = report
+        .obstacles
+        .iter()
+        .map(|o| {
+            let t = &o.track;
+            let [x1, y1, x2, y2] = t.box_px;
+            let label = t.label.unwrap_or("Obstacle");
+            format!(
+                "#{} {label} {:.2} m [{x1:.0},{y1:.0},{x2:.0},{y2:.0}]",
+                t.id, t.distance_m
+            )
+        })
+        .collect();
+    eprintln!(
+        "t={:.0} observed={} confirmed: {}",
+        report.t_ms,
+        report.observed,
+        tracks.join("; ")
+    );
+}
+
+/// The trace's line for detections of the frame at `frame_ms` reaching the engine at `t_ms`.
+fn trace_delivery(frame_ms: f64, t_ms: f64, detections: &[Detection]) {
+    let found: Vec<String> = detections
+        .iter()
+        .map(|d| {
+            let [x1, y1, x2, y2] = d.box_px;
+            format!(
+                "{} {:.2} [{x1:.0},{y1:.0},{x2:.0},{y2:.0}]",
+                d.label, d.score
+            )
+        })
+        .collect();
+    eprintln!(
+        "  detections of t={frame_ms:.0} at {t_ms:.0}: {}",
+        found.join("; ")
+    );
+}
+
+/// A level camera's orientation sample at `t_ms` (device upright, facing ahead), pitched down by
+/// `pitch_deg`.
+#[must_use]
+pub fn level_sample(t_ms: f64, pitch_deg: f64) -> OrientationSample {
+    OrientationSample {
+        t_ms,
+        screen_angle_deg: 0.0,
+        reading: Reading::Euler {
+            alpha_deg: Some(0.0),
+            beta_deg: Some(90.0 - pitch_deg),
+            gamma_deg: Some(0.0),
+        },
+    }
+}
+
+/// Interval of the orientation samples of a still (ms): 60 a second, as phones send them.
+const SAMPLE_MS: f64 = 1000.0 / 60.0;
+
+/// Holds one picture still in front of the app, level, for at least `hold_ms` and `min_frames`
+/// frames; returns the last frame's report.
+///
+/// # Errors
+/// As [`AppPath::frame`].
+pub fn hold_still<'a>(
+    app: &'a mut AppPath,
+    image: &RgbaImage,
+    hold_ms: f64,
+    min_frames: usize,
+) -> Result<&'a FrameReport, String> {
+    let frame = CameraFrame { id: 0, image };
+    let (mut t_ms, mut sample_ms, mut frames) = (0.0, 0.0, 0);
+    loop {
+        while sample_ms <= t_ms {
+            app.orientation(&level_sample(sample_ms, 0.0));
+            sample_ms += SAMPLE_MS;
+        }
+        app.frame(&frame, t_ms)?;
+        frames += 1;
+        if frames >= min_frames && t_ms >= hold_ms {
+            break;
+        }
+        t_ms += app.next_frame_in_ms(t_ms);
+    }
+    Ok(app.engine.last_report())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sizes_are_the_pages() {
+        // workingSize(640, 480) = 320×240; detectorSize(320, 240) = 640×480.
+        assert_eq!(working_size(640, 480), (320, 240));
+        assert_eq!(detector_size((320, 240)), (640, 480));
+        // Never upscaled; both sides even.
+        assert_eq!(working_size(200, 150), (200, 150));
+        assert_eq!(working_size(1242, 375), (320, 96));
+        assert_eq!(working_size(459, 344), (320, 240));
+    }
+}

@@ -1,0 +1,78 @@
+/**
+ * Settings from a link: parsed safely from anything (seeded random query strings), echoed
+ * short, applied for the visit and never stored by themselves; and the walk's crash flag.
+ */
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { resolveSettings, echo, DEFAULTS, CHOICES, ECHO_MAX } from '../js/settings.js';
+import { readStore, STORAGE_KEY } from '../js/settings-store.js';
+import { linkChanges, describeChanges } from '../js/link-settings.js';
+import { markWalking, markEnded, endedUncleanly } from '../js/walk-flag.js';
+import { random, memoryStorage } from './support.mjs';
+
+/** The numeric settings' ranges, as the README states them. */
+const RANGES = { height: [0.2, 2.5], hfov: [20, 150], focal: [0.2, 5], warn: [0.5, 8], close: [0.5, 8], repeat: [2, 30], rate: [0.5, 2], step: [0.3, 1.5] };
+
+test('settings parsing on seeded random links: never throws; every value in range or a choice; errors short', () => {
+  const keys = [...Object.keys(DEFAULTS), 'calibration', 'camera_height', 'x'];
+  const wild = ['', 'NaN', 'Infinity', '-0', '1e309', '0x10', ' 2 ', '１', '\u202e3', 'on', 'sample', '<b>', '%00', '2.5.5'];
+  const runs = 2000;
+  for (let seed = 1; seed <= runs; seed++) {
+    const next = random(seed);
+    const params = new URLSearchParams();
+    const n = Math.floor(next() * 6);
+    for (let i = 0; i < n; i++) {
+      const key = keys[Math.floor(next() * keys.length)];
+      const roll = next();
+      let value;
+      if (roll < 0.3 && RANGES[key]) value = String(RANGES[key][0] + next() * (RANGES[key][1] - RANGES[key][0]) * 1.4 - 0.2);
+      else if (roll < 0.5 && CHOICES[key]) value = CHOICES[key][Math.floor(next() * CHOICES[key].length)];
+      else if (roll < 0.75) value = wild[Math.floor(next() * wild.length)];
+      else value = Array.from({ length: Math.floor(next() * 3000) }, () => String.fromCharCode(Math.floor(next() * 0x3000))).join('');
+      params.append(key, value);
+    }
+    const { settings, errors, fromQuery } = resolveSettings(params);
+    for (const [key, [min, max]] of Object.entries(RANGES)) {
+      const v = settings[key];
+      assert.ok(v === null || (Number.isFinite(v) && v >= min && v <= max), `seed ${seed}: ${key} = ${v}`);
+    }
+    for (const [key, choices] of Object.entries(CHOICES)) assert.ok(choices.includes(settings[key]), `seed ${seed}: ${key}`);
+    assert.ok(settings.close <= settings.warn, `seed ${seed}: close beyond warn`);
+    assert.ok(settings.hfov === null || settings.focal === null, `seed ${seed}: both hfov and focal`);
+    assert.ok(fromQuery.every((key) => key in DEFAULTS), `seed ${seed}: ${fromQuery}`);
+    for (const error of errors) assert.ok(error.length <= 120, `seed ${seed}: an error of ${error.length} characters`);
+  }
+  console.log(`settings parsing: ${runs} seeded random links`);
+});
+
+test('an echoed value is cut short and stripped of control and direction characters', () => {
+  assert.equal(echo('abc'), 'abc');
+  assert.equal(echo('x'.repeat(5000)), `${'x'.repeat(ECHO_MAX)}…`);
+  assert.equal(echo('\u202emetres\u0000'), 'metres');
+  const { errors } = resolveSettings(`?output=${'reader'.repeat(1000)}`);
+  assert.equal(errors.length, 1);
+  assert.ok(errors[0].length < 100, errors[0]);
+});
+
+test('a link changes the settings of this visit only; the store is not touched', () => {
+  const storage = memoryStorage({ [STORAGE_KEY]: JSON.stringify({ schema: 2, values: { warn: 3 } }) });
+  const { stored } = readStore(storage);
+  const { settings, fromQuery } = resolveSettings('?output=reader&tones=off&warn=3&source=sample&height=1.4', stored);
+  assert.deepEqual(linkChanges(settings, fromQuery, stored), [['output', 'reader'], ['tones', 'off']], 'what equals the store or the default is no change; source is never kept');
+  assert.equal(describeChanges(linkChanges(settings, fromQuery, stored)), 'way warnings reach you reader, tones with speech off');
+  assert.deepEqual(JSON.parse(storage.items[STORAGE_KEY]).values, { warn: 3 });
+});
+
+test('the walk flag: set while walking, cleared by a clean end, found once after an unclean one', () => {
+  const storage = memoryStorage();
+  assert.equal(endedUncleanly(storage), false);
+  markWalking(storage);
+  markEnded(storage);
+  assert.equal(endedUncleanly(storage), false);
+  markWalking(storage);
+  assert.equal(endedUncleanly(storage), true, 'the page was reloaded mid-walk');
+  assert.equal(endedUncleanly(storage), false, 'told once');
+  const throwing = { getItem() { throw new Error('SecurityError'); }, setItem() { throw new Error('SecurityError'); }, removeItem() {} };
+  markWalking(throwing);
+  assert.equal(endedUncleanly(throwing), false, 'no storage: nothing to tell, nothing thrown');
+});
