@@ -8,7 +8,9 @@
  *   proxy's page, a half-deployed server) fails the install, and the old version stays.
  * - On activate, deletes every other Sightline cache.
  * - The learned detector's files (`lazy`: megabytes) are not precached: they are cached, checked
- *   the same way, the first time the page loads them. When the phone has no room for them
+ *   the same way, the first time the page loads them. Of `lazyAlternatives` (LiteRT's WASM
+ *   builds, each a list of files) a browser loads one: the detector is cached when every `lazy`
+ *   file and one whole alternative are. When the phone has no room for them
  *   (a quota error) they are served this time but left out of the cache, the pages are told,
  *   and the rest goes on.
  * - Serves cache-first (query strings ignored: `/?height=1.2` is the cached page).
@@ -22,9 +24,9 @@
 /* global self, caches, importScripts, crypto */
 importScripts('./web/pkg/precache.js');
 
-const { version, files, lazy = [], hashes = {} } = self.SIGHTLINE_PRECACHE;
+const { version, files, lazy = [], lazyAlternatives = [], hashes = {} } = self.SIGHTLINE_PRECACHE;
 const href = (file) => new URL(file, self.location).href;
-const LAZY = new Set(lazy.map(href));
+const LAZY = new Set([...lazy, ...lazyAlternatives.flat()].map(href));
 const HASHES = new Map(Object.entries(hashes).map(([file, hex]) => [href(file), hex]));
 const PREFIX = 'sightline-';
 const CACHE = `${PREFIX}${version}`;
@@ -53,8 +55,10 @@ async function checked(url, response) {
 async function offlineStatus() {
   const cache = await caches.open(CACHE);
   const has = async (file) => Boolean(await cache.match(file));
-  const core = (await Promise.all(files.map(has))).every(Boolean);
-  const lazyCached = (await Promise.all(lazy.map(has))).every(Boolean);
+  const all = async (list) => (await Promise.all(list.map(has))).every(Boolean);
+  const core = await all(files);
+  const oneBuild = lazyAlternatives.length === 0 || (await Promise.all(lazyAlternatives.map(all))).some(Boolean);
+  const lazyCached = (await all(lazy)) && oneBuild;
   return { type: 'offline-status', core, detector: lazyCached ? 'cached' : noRoom ? 'quota' : 'missing' };
 }
 

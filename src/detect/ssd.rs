@@ -1,12 +1,14 @@
 //! Decoding of MediaPipe's SSD-MobileNetV2 (OpenImages v4, 24 classes) — everything around the
-//! network, which itself runs in the `sightline-ssd` crate:
+//! network, which itself runs elsewhere: natively in the `sightline-ssd` crate (tract, on the
+//! ONNX conversion), in the browser in LiteRT.js (on the original TFLite file, driven by
+//! `sightline-web-ssd`):
 //!
 //! 1. [`TilePlan`]: which square crops of a frame to feed the 300×300 network. A wide frame
 //!    (KITTI's 1242×375) squeezed to a square shrinks objects 3× horizontally; square tiles keep
 //!    their shape, and extra half-height tiles along the horizon band magnify the far, small
 //!    objects that sit there (the camera model says where the horizon is).
 //! 2. [`input_from_rgba`]: bilinear resampling of a crop into the network's input, RGB in
-//!    [−1, 1], channels first (what the converted model takes).
+//!    [−1, 1], channels first (the ONNX conversion) or last (the TFLite original).
 //! 3. [`SsdDecoder::decode`]: anchors (MediaPipe's `SsdAnchorsCalculator`: 6 layers, scales
 //!    0.2–0.95, strides 16…512, aspect ratios 1, 2, ½, 3, ⅓ plus one interpolated scale, a
 //!    reduced lowest layer, offset 0.5 → 1917 anchors), box decoding (`x, y` scaled by 10,
@@ -247,8 +249,32 @@ fn push_row_of_tiles(tiles: &mut Vec<Tile>, w: f64, h: f64, side: f64, y0: f64, 
     }
 }
 
+/// How a runtime lays out the network's 300 × 300 × 3 input.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum InputLayout {
+    /// `1 × 3 × 300 × 300`: one plane per channel (the ONNX conversion, run by tract natively).
+    ChannelsFirst,
+    /// `1 × 300 × 300 × 3`: the channels of each pixel together (the original TFLite model,
+    /// run by LiteRT.js in the browser).
+    ChannelsLast,
+}
+
+impl InputLayout {
+    /// Index in the input of channel `c` of output pixel (`ox`, `oy`).
+    #[inline]
+    fn index(self, c: usize, ox: usize, oy: usize) -> usize {
+        match self {
+            Self::ChannelsFirst => (c * INPUT_SIDE + oy) * INPUT_SIDE + ox,
+            Self::ChannelsLast => (oy * INPUT_SIDE + ox) * 3 + c,
+        }
+    }
+}
+
+/// Boxes of one class overlapping by more than this (IoU, 0–1) are one object.
+pub const NMS_IOU: f64 = 0.45;
+
 /// Resamples the square `tile` of an RGBA frame into the network input `dst`
-/// (3 × 300 × 300, RGB channels first, values in [−1, 1]) by bilinear interpolation.
+/// (300 × 300 × 3 in `layout`, RGB, values in [−1, 1]) by bilinear interpolation.
 ///
 /// # Errors
 /// [`SightlineError::FrameSizeMismatch`] when `rgba` is not `4 × width × height` bytes or `dst`
@@ -258,6 +284,7 @@ pub fn input_from_rgba(
     width: usize,
     height: usize,
     tile: &Tile,
+    layout: InputLayout,
     dst: &mut [f32],
 ) -> Result<(), SightlineError> {
     check_len(rgba.len(), width * height * 4)?;
@@ -266,7 +293,6 @@ pub fn input_from_rgba(
         return Ok(());
     }
     let scale = tile.side / INPUT_SIDE as f64;
-    let plane = INPUT_SIDE * INPUT_SIDE;
     for oy in 0..INPUT_SIDE {
         let (y0, y1, fy) = taps(tile.y0 + (oy as f64 + 0.5) * scale - 0.5, height);
         for ox in 0..INPUT_SIDE {
@@ -276,7 +302,7 @@ pub fn input_from_rgba(
                 let top = at(x0, y0, c) * (1.0 - fx) + at(x1, y0, c) * fx;
                 let bottom = at(x0, y1, c) * (1.0 - fx) + at(x1, y1, c) * fx;
                 let value = top * (1.0 - fy) + bottom * fy;
-                dst[c * plane + oy * INPUT_SIDE + ox] = value / 127.5 - 1.0;
+                dst[layout.index(c, ox, oy)] = value / 127.5 - 1.0;
             }
         }
     }
@@ -655,27 +681,36 @@ mod tests {
     }
 
     #[test]
-    fn input_is_rgb_channels_first_in_minus_one_to_one() {
+    fn input_is_rgb_in_minus_one_to_one_in_either_layout() {
         let (w, h) = (4, 4);
-        let rgba: Vec<u8> = (0..w * h).flat_map(|_| [255u8, 0, 51, 255]).collect();
-        let mut dst = vec![0.0; INPUT_LEN];
-        input_from_rgba(
-            &rgba,
-            w,
-            h,
-            &Tile::in_frame(0.0, 0.0, 4.0, 4.0, 4.0),
-            &mut dst,
-        )
-        .unwrap();
+        // Every pixel differs, so that a transposed index would be caught.
+        let rgba: Vec<u8> = (0..w * h)
+            .flat_map(|i| [255u8, (i * 16) as u8, 51, 255])
+            .collect();
+        let tile = Tile::in_frame(0.0, 0.0, 4.0, 4.0, 4.0);
+        let mut first = vec![0.0; INPUT_LEN];
+        let mut last = vec![0.0; INPUT_LEN];
+        input_from_rgba(&rgba, w, h, &tile, InputLayout::ChannelsFirst, &mut first).unwrap();
+        input_from_rgba(&rgba, w, h, &tile, InputLayout::ChannelsLast, &mut last).unwrap();
         let plane = INPUT_SIDE * INPUT_SIDE;
-        assert!((dst[0] - 1.0).abs() < 1e-6 && (dst[plane] + 1.0).abs() < 1e-6);
-        assert!((dst[2 * plane + 1234] - (51.0 / 127.5 - 1.0)).abs() < 1e-6);
+        assert!((first[0] - 1.0).abs() < 1e-6 && (first[plane] + 1.0).abs() < 1e-6);
+        assert!((first[2 * plane + 1234] - (51.0 / 127.5 - 1.0)).abs() < 1e-6);
+        for (ox, oy) in [(0, 0), (299, 0), (17, 250), (299, 299)] {
+            for c in 0..3 {
+                let a = first[(c * INPUT_SIDE + oy) * INPUT_SIDE + ox];
+                let b = last[(oy * INPUT_SIDE + ox) * 3 + c];
+                assert_eq!(a, b, "channel {c} at ({ox}, {oy})");
+            }
+        }
+        // The green ramp rises along the row in both.
+        assert!(last[3 * 299 + 1] > last[1] && first[plane + 299] > first[plane]);
         assert!(input_from_rgba(
             &rgba[4..],
             w,
             h,
-            &Tile::in_frame(0.0, 0.0, 4.0, 4.0, 4.0),
-            &mut dst
+            &tile,
+            InputLayout::ChannelsLast,
+            &mut last
         )
         .is_err());
     }

@@ -7,13 +7,11 @@
 use std::fmt;
 
 use sightline::detect::ssd::{
-    input_from_rgba, non_max_suppression, Detection, SsdDecoder, TilePlan, INPUT_LEN, INPUT_SIDE,
+    input_from_rgba, non_max_suppression, Detection, InputLayout, SsdDecoder, TilePlan, INPUT_LEN,
+    INPUT_SIDE, NMS_IOU,
 };
 use sightline::SightlineError;
 use tract_onnx::prelude::*;
-
-/// Boxes of one class overlapping by more than this are one object.
-pub const NMS_IOU: f64 = 0.45;
 
 /// What can go wrong loading or running the model.
 #[derive(Debug)]
@@ -179,7 +177,14 @@ impl SsdDetector {
     ) -> Result<(), SsdError> {
         out.clear();
         for tile in &plan.tiles {
-            input_from_rgba(rgba, width, height, tile, self.model.input_mut())?;
+            input_from_rgba(
+                rgba,
+                width,
+                height,
+                tile,
+                InputLayout::ChannelsFirst,
+                self.model.input_mut(),
+            )?;
             let decoder = &self.decoder;
             self.model
                 .run(|boxes, logits| decoder.decode(boxes, logits, tile, min_score, out))??;

@@ -150,18 +150,11 @@ async function watch(clip, query) {
     const context = await spiedContext(browser, { serviceWorkers: 'block' });
     await context.addInitScript(() => {
       window.__detections = [];
-      const Original = window.Worker;
-      window.Worker = class extends Original {
-        constructor(url, options) {
-          super(url, options);
-          if (options?.name !== 'sightline-detector') return;
-          this.addEventListener('message', (e) => {
-            if (e.data?.type !== 'detections') return;
-            window.__detections.push({ t_ms: e.data.t_ms, ms: e.data.ms, lag_ms: performance.now() - e.data.t_ms });
-            if (window.__detections.length > 50) window.__detections.shift();
-          });
-        }
-      };
+      // The page announces every detector frame (issue 14): its time, cost and detections.
+      window.addEventListener('sightline:detections', ({ detail }) => {
+        window.__detections.push({ t_ms: detail.t_ms, ms: detail.ms, count: detail.count, lag_ms: performance.now() - detail.t_ms });
+        if (window.__detections.length > 50) window.__detections.shift();
+      });
     });
     const { page, errors } = await openPage(context, env.server.url + query);
     let readyAt = null;

@@ -186,9 +186,10 @@ test('an update waits while Sightline runs, and takes over after Stop (the page 
 
 test('no room for the learned detector: said once, the rest goes on', async () => {
   const server = await serve();
-  const { files, lazy } = await precache();
+  const { files, lazy, lazyAlternatives } = await precache();
   const size = async (list) => (await Promise.all(list.map((f) => stat(join(ROOT, f === './' ? 'index.html' : f))))).reduce((s, st) => s + st.size, 0);
-  const [core, detector] = [await size(files), await size(lazy)];
+  // The detector as this browser loads it: the shared files and one of LiteRT's builds.
+  const [core, detector] = [await size(files), await size([...lazy, ...lazyAlternatives[0]])];
   browser ??= (requireBuild(), await launch());
   const context = await spiedContext(browser, { serviceWorkers: 'allow' });
   const page = await context.newPage();

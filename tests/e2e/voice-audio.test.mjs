@@ -37,6 +37,21 @@ async function print(name, page, zeroMs) {
   for (const { at, line } of lines) console.log(`[${name}] ${((at - zeroMs) / 1000).toFixed(2)} s: ${line}`);
 }
 
+/**
+ * True once the reports after `fromMs` hold a stretch of at least `holdMs` in which every report
+ * is `ok` and holds no obstacle within `reachM` (the sample's warning distance, 2.5 m, plus the
+ * 0.5 m the page keeps as a margin).
+ */
+function outOfReachSince(all, fromMs, reachM = 3, holdMs = 1000) {
+  let since = null;
+  for (const r of all.filter((r) => r.arrived_ms > fromMs)) {
+    const clear = r.status === 'ok' && !r.obstacles.some((o) => o.distance_m <= reachM);
+    since = clear ? (since ?? r.arrived_ms) : null;
+    if (since !== null && r.arrived_ms - since >= holdMs) return true;
+  }
+  return false;
+}
+
 /** The first report holding an obstacle within the sample's warning distance (2.5 m), after `fromMs`. */
 const firstObstacleReport = async (page, fromMs) =>
   (await reports(page)).find((r) => r.arrived_ms >= fromMs && r.obstacles.some((o) => o.distance_m <= 2.5));
@@ -66,10 +81,13 @@ test('a voice stuck from the start: the obstacle is written for the screen reade
 test('a voice that gets stuck mid-walk, on a warning: the warning is written within 2 s of its report', async () => {
   await inPage('?source=sample', async (page) => {
     await page.click('#start');
-    // Run until the voice has said a warning and then "Path clear." (the sample loops: the box
-    // goes out of reach), then make the voice stuck: the next warning is the one that gets stuck.
-    assert.ok(await waitFor(async () => (await spokenTimed(page)).some((s) => parseWarning(s.text)), 25000), 'a warning spoken');
-    assert.ok(await waitFor(async () => (await spokenTimed(page)).some((s) => s.text === 'Path clear.' && s.whole), 25000, 100), '"Path clear." said');
+    // Run until the voice has said a warning and the box has then gone out of reach (the sample
+    // loops), then make the voice stuck: the next warning is the one that gets stuck. Out of
+    // reach is read from the reports, not from "Path clear.": on a loaded machine the page
+    // rightly withholds "clear" when reports come more than 1 s apart.
+    const warned = await waitFor(async () => (await spokenTimed(page)).find((s) => parseWarning(s.text) && s.whole), 25000);
+    assert.ok(warned, 'a warning spoken');
+    assert.ok(await waitFor(async () => outOfReachSince(await reports(page), warned.at_ms), 30000, 100), 'the box went out of reach');
     const stuckAt = await page.evaluate(() => {
       window.__voiceStuck = true;
       return performance.now();

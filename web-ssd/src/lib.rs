@@ -1,104 +1,196 @@
-//! # sightline-web-ssd: the learned detector in the browser
+//! # sightline-web-ssd: the learned detector's Rust half in the browser
 //!
-//! A second WASM module, loaded by the worker only after the classical path is already warning
-//! (tract makes it megabytes; the app must not wait for it). One opaque [`Detector`] handle:
-//! the model's bytes cross once, frames are written by JS straight into the detector's input
-//! buffer, each call returns the detections (a few dozen small objects).
+//! The network itself runs in LiteRT.js (Google's TFLite runtime for the web, XNNPACK in WASM),
+//! on the model's original TFLite file: on one page it ran an inference in 0.56× tract's time
+//! (issue 14's table), and it spares the page tract's megabytes. Everything around the network
+//! is the core's (`sightline::detect::ssd`), as natively: the tile plan, the input resampling,
+//! the anchors, the box decoding and the NMS. So the worker drives one frame in steps:
 //!
-//! Errors become JS `Error`s named `ModelError` or the core's error name.
+//! 1. the frame's RGBA bytes are written straight into [`Detector::input_ptr`];
+//! 2. [`Detector::plan`] lays the tiles out and says how many there are;
+//! 3. for each tile, [`Detector::tile_input`] writes the network's input (300 × 300 × 3, RGB,
+//!    channels last, in [−1, 1]) at [`Detector::tensor_ptr`]; LiteRT runs it; its two outputs
+//!    are copied to [`Detector::boxes_ptr`] and [`Detector::logits_ptr`]; [`Detector::decode_tile`]
+//!    decodes them;
+//! 4. [`Detector::finish`] merges the tiles' boxes and returns them.
+//!
+//! Every buffer is allocated once, by [`Detector::new`]. Errors become JS `Error`s named after
+//! the core's error (`InvalidConfig`, `FrameSizeMismatch`).
 #![deny(missing_docs)]
 
 use std::sync::Once;
 
-use sightline::detect::ssd::{Detection, TilePlan};
-use sightline_ssd::{SsdDetector, SsdError};
+use sightline::detect::ssd::{
+    input_from_rgba, non_max_suppression, Detection, InputLayout, SsdDecoder, TilePlan, INPUT_LEN,
+    NMS_IOU, NUM_ANCHORS, NUM_CLASSES,
+};
+use sightline::SightlineError;
 use wasm_bindgen::prelude::*;
 
 static PANIC_HOOK: Once = Once::new();
 
-fn js_error(err: &SsdError) -> JsValue {
-    let error = js_sys::Error::new(&err.to_string());
-    error.set_name(err.name());
+/// A JS `Error` with `message`, named `name`.
+fn js_error(name: &str, message: &str) -> JsValue {
+    let error = js_sys::Error::new(message);
+    error.set_name(name);
     error.into()
 }
 
-/// The SSD detector for frames of one size, with its RGBA input buffer.
+fn core_error(err: &SightlineError) -> JsValue {
+    js_error(err.name(), &err.to_string())
+}
+
+/// The learned detector's state for frames of one size: the frame, the tile plan, the
+/// network's input and outputs, and the boxes found so far in the frame.
 #[wasm_bindgen]
 pub struct Detector {
-    inner: SsdDetector,
     rgba: Vec<u8>,
     width: usize,
     height: usize,
-    out: Vec<Detection>,
+    plan: TilePlan,
+    tensor: Vec<f32>,
+    boxes: Vec<f32>,
+    logits: Vec<f32>,
+    decoder: SsdDecoder,
+    found: Vec<Detection>,
 }
 
 #[wasm_bindgen]
 impl Detector {
-    /// Loads the ONNX model (`model`: the file's bytes) for `width × height` RGBA frames.
+    /// A detector for `width × height` RGBA frames (pixels).
     ///
     /// # Errors
-    /// A JS `Error` named `ModelError` when the bytes are not the model, `InvalidConfig` for a
-    /// zero or huge frame size.
+    /// A JS `Error` named `InvalidConfig` for a zero or huge frame size.
     #[wasm_bindgen(constructor)]
-    pub fn new(model: &[u8], width: u32, height: u32) -> Result<Detector, JsValue> {
+    pub fn new(width: u32, height: u32) -> Result<Detector, JsValue> {
         PANIC_HOOK.call_once(console_error_panic_hook::set_once);
         let max = sightline::camera::MAX_SIDE_PX;
         if width == 0 || height == 0 || width > max || height > max {
-            let error =
-                js_sys::Error::new(&format!("detector frame {width}×{height} is out of range"));
-            error.set_name("InvalidConfig");
-            return Err(error.into());
+            let message = format!("detector frame {width}×{height} is out of range");
+            return Err(js_error("InvalidConfig", &message));
         }
-        let inner = SsdDetector::from_onnx(model).map_err(|e| js_error(&e))?;
         let (width, height) = (width as usize, height as usize);
         Ok(Detector {
-            inner,
             rgba: vec![0; width * height * 4],
             width,
             height,
-            out: Vec::with_capacity(64),
+            plan: TilePlan {
+                tiles: Vec::with_capacity(TilePlan::MAX_TILES),
+            },
+            tensor: vec![0.0; INPUT_LEN],
+            boxes: vec![0.0; NUM_ANCHORS * 4],
+            logits: vec![0.0; NUM_ANCHORS * NUM_CLASSES],
+            decoder: SsdDecoder::new(),
+            found: Vec::with_capacity(64),
         })
     }
 
-    /// Address of the RGBA input buffer in WASM memory; make a fresh view right before writing.
+    /// Address of the RGBA frame buffer in WASM memory; make a fresh view right before writing.
     #[must_use]
     pub fn input_ptr(&mut self) -> usize {
         self.rgba.as_ptr() as usize
     }
 
-    /// Length of the input buffer (bytes): width × height × 4.
+    /// Length of the frame buffer (bytes): width × height × 4.
     #[must_use]
     pub fn input_len(&self) -> usize {
         self.rgba.len()
     }
 
-    /// Detects objects in the input frame: square tiles over the frame, plus tiles of half the
-    /// side along the horizon when `horizon_row` (pixels) is given. Returns a flat
-    /// `Float64Array` of `[class, score, x1, y1, x2, y2]` per detection, in pixels of the input
-    /// frame — what the engine's `push_detections` takes.
+    /// Starts a frame: square tiles over it, plus tiles of half the side along the horizon
+    /// when `horizon_row` (pixels) is given and in the frame. Returns the number of tiles.
+    pub fn plan(&mut self, horizon_row: Option<f64>) -> u32 {
+        self.plan = TilePlan::new(self.width, self.height, horizon_row, horizon_row.is_some());
+        self.found.clear();
+        self.plan.tiles.len() as u32
+    }
+
+    /// Writes tile `index`'s network input at [`Detector::tensor_ptr`].
     ///
     /// # Errors
-    /// A JS `Error` named `ModelError` when the network fails.
-    pub fn detect(
-        &mut self,
-        horizon_row: Option<f64>,
-        min_score: f32,
-    ) -> Result<Vec<f64>, JsValue> {
-        let plan = TilePlan::new(self.width, self.height, horizon_row, horizon_row.is_some());
-        self.inner
-            .detect(
-                &self.rgba,
-                self.width,
-                self.height,
-                &plan,
-                min_score,
-                &mut self.out,
-            )
-            .map_err(|e| js_error(&e))?;
-        let mut flat = Vec::with_capacity(self.out.len() * Detection::FLAT_LEN);
-        for d in &self.out {
+    /// A JS `Error` named `InvalidConfig` for a tile the plan does not have.
+    pub fn tile_input(&mut self, index: u32) -> Result<(), JsValue> {
+        let tile = self.tile(index)?;
+        input_from_rgba(
+            &self.rgba,
+            self.width,
+            self.height,
+            &tile,
+            InputLayout::ChannelsLast,
+            &mut self.tensor,
+        )
+        .map_err(|e| core_error(&e))
+    }
+
+    /// Address of the network's input (`f32`, 1 × 300 × 300 × 3).
+    #[must_use]
+    pub fn tensor_ptr(&mut self) -> usize {
+        self.tensor.as_ptr() as usize
+    }
+
+    /// Length of the network's input (values): 270 000.
+    #[must_use]
+    pub fn tensor_len(&self) -> usize {
+        self.tensor.len()
+    }
+
+    /// Address where the network's box encodings go (`f32`, 1917 × 4).
+    #[must_use]
+    pub fn boxes_ptr(&mut self) -> usize {
+        self.boxes.as_ptr() as usize
+    }
+
+    /// Address where the network's class logits go (`f32`, 1917 × 24).
+    #[must_use]
+    pub fn logits_ptr(&mut self) -> usize {
+        self.logits.as_ptr() as usize
+    }
+
+    /// Length of the box encodings (values): 7668.
+    #[must_use]
+    pub fn boxes_len(&self) -> usize {
+        self.boxes.len()
+    }
+
+    /// Length of the class logits (values): 46 008.
+    #[must_use]
+    pub fn logits_len(&self) -> usize {
+        self.logits.len()
+    }
+
+    /// Decodes the outputs written for tile `index`: every box whose best class scores at
+    /// least `min_score` (0–1) is kept for [`Detector::finish`].
+    ///
+    /// # Errors
+    /// A JS `Error` named `InvalidConfig` for a tile the plan does not have.
+    pub fn decode_tile(&mut self, index: u32, min_score: f32) -> Result<(), JsValue> {
+        let tile = self.tile(index)?;
+        self.decoder
+            .decode(&self.boxes, &self.logits, &tile, min_score, &mut self.found)
+            .map_err(|e| core_error(&e))
+    }
+
+    /// Ends the frame: the tiles' boxes merged by per-class NMS, as a flat `Float64Array` of
+    /// `[class, score, x1, y1, x2, y2]` per detection, in pixels of the frame — what the
+    /// engine's `push_detections` takes.
+    #[must_use]
+    pub fn finish(&mut self) -> Vec<f64> {
+        non_max_suppression(&mut self.found, NMS_IOU);
+        let mut flat = Vec::with_capacity(self.found.len() * Detection::FLAT_LEN);
+        for d in &self.found {
             d.push_flat(&mut flat);
         }
-        Ok(flat)
+        flat
+    }
+
+    /// Tile `index` of the current plan.
+    fn tile(&self, index: u32) -> Result<sightline::detect::ssd::Tile, JsValue> {
+        self.plan.tiles.get(index as usize).copied().ok_or_else(|| {
+            let count = self.plan.tiles.len();
+            js_error(
+                "InvalidConfig",
+                &format!("tile {index} of a plan of {count}"),
+            )
+        })
     }
 }

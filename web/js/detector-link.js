@@ -10,6 +10,8 @@
 export const DETECTOR_LONG_SIDE = 640;
 /** Detections scoring below this are dropped. */
 const MIN_SCORE = 0.4;
+/** How many of the last detector frames the median time is taken over. */
+const TIMES_KEPT = 15;
 
 /** The detector frame size for a working size, keeping its aspect. */
 export function detectorSize(width, height) {
@@ -22,18 +24,30 @@ export class DetectorLink {
    * @param {{width_px: number, height_px: number}} config the engine's configuration
    * @param {{detections: (t_ms: number, flat: Float64Array, scale: number) => void}} engine
    * @param {(state: string) => void} onState told 'loading', 'ready' or 'unavailable: …'
+   * @param {(medianMs: number) => void} onTiming told the median time of the last frames (ms)
    */
-  constructor(config, engine, onState = () => {}) {
+  constructor(config, engine, onState = () => {}, onTiming = () => {}) {
     this.working = { width: config.width_px, height: config.height_px };
     this.size = detectorSize(config.width_px, config.height_px);
     this.engine = engine;
     this.onState = onState;
+    this.onTiming = onTiming;
     this.worker = null;
     this.state = 'idle';
     this.busy = false;
     this.horizonRow = null;
-    /** Inference times (ms) of the last runs, for the status text. */
-    this.lastMs = null;
+    /** Processing times (ms) of the last detector frames, for the status text. */
+    this.times = [];
+  }
+
+  /** Records one detector frame's reply and announces it. */
+  timed({ t_ms, ms, flat, tiles, networkMs }) {
+    this.times.push(ms);
+    if (this.times.length > TIMES_KEPT) this.times.shift();
+    const sorted = [...this.times].sort((a, b) => a - b);
+    this.onTiming(sorted[Math.floor(sorted.length / 2)]);
+    const detail = { t_ms, ms, count: flat.length / 6, tiles, networkMs };
+    globalThis.dispatchEvent?.(new CustomEvent('sightline:detections', { detail }));
   }
 
   /** Called with every engine report: starts the detector after the first, keeps the horizon. */
@@ -51,7 +65,8 @@ export class DetectorLink {
     }
     this.state = 'loading';
     this.onState('loading');
-    const worker = new Worker(new URL('./detector-worker.js', import.meta.url), { type: 'module', name: 'sightline-detector' });
+    // A classic worker: LiteRT loads its emscripten build with `importScripts`.
+    const worker = new Worker(new URL('./detector-worker.js', import.meta.url), { name: 'sightline-detector' });
     worker.onmessage = (event) => {
       const message = event.data;
       if (message.type === 'ready') {
@@ -59,7 +74,7 @@ export class DetectorLink {
         this.onState('ready');
       } else if (message.type === 'detections') {
         this.busy = false;
-        this.lastMs = message.ms;
+        this.timed(message);
         this.engine.detections(message.t_ms, message.flat, this.working.width / this.size.width);
       } else if (message.type === 'error') {
         this.fail(`${message.name}: ${message.message}`);

@@ -1,55 +1,125 @@
 /**
- * The learned detector's Web Worker (SSD-MobileNetV2, OpenImages v4, run by tract in its own
- * WASM module — megabytes, so loaded only once the classical path already warns). It never
- * blocks the engine's worker: detections are sent back with their frame's time and the page
- * forwards them to the engine, which fuses them with what it sees itself.
+ * The learned detector's Web Worker (SSD-MobileNetV2, OpenImages v4): the network runs in
+ * LiteRT.js on the model's original TFLite file; the tiles, the network's input, the box
+ * decoding and the NMS are the core's, in a small WASM module (`sightline_web_ssd`). Megabytes
+ * in all, so loaded only once the classical path already warns. It never blocks the engine's
+ * worker: detections are sent back with their frame's time and the page forwards them to the
+ * engine, which fuses them with what it sees itself.
+ *
+ * A classic worker, not a module one: LiteRT loads its emscripten build with `importScripts`.
+ * Both ES modules are loaded with `import()`.
  *
  * Messages in:
- * - `{type: 'init', width, height, minScore}` → `{type: 'ready', loadMs}`
+ * - `{type: 'init', width, height, minScore}` → `{type: 'ready', loadMs, build}`
  * - `{type: 'frame', t_ms, bitmap, horizonRow}` (an `ImageBitmap` of `width × height`,
- *   transferred; `horizonRow` in its pixels or null) → `{type: 'detections', t_ms, flat, ms}`
- *   with `flat` = `[class, score, x1, y1, x2, y2]` per detection, in its pixels.
+ *   transferred; `horizonRow` in its pixels or null) → `{type: 'detections', t_ms, flat, ms,
+ *   networkMs, tiles}` with `flat` = `[class, score, x1, y1, x2, y2]` per detection, in its
+ *   pixels; `ms` the whole frame's time, `networkMs` LiteRT's share of it, both in ms.
  *
  * Any error → `{type: 'error', name, message}`; the page then goes on without it.
  */
-import init, { Detector } from '../pkg-ssd/sightline_web_ssd.js';
+/* global self */
+const base = self.location.href;
+const SSD_JS = new URL('../pkg-ssd/sightline_web_ssd.js', base).href;
+const SSD_WASM = new URL('../pkg-ssd/sightline_web_ssd_bg.wasm', base).href;
+const LITERT_DIR = new URL('../vendor/litert/', base).href;
+const MODEL_URL = new URL('../models/ssd_mobilenetv2_oidv4_fp16.tflite', base).href;
 
-const MODEL_URL = new URL('../models/ssd_mobilenetv2_oidv4.onnx', import.meta.url);
-const WASM_URL = new URL('../pkg-ssd/sightline_web_ssd_bg.wasm', import.meta.url);
+/** The network's input and output shapes (the model's, checked at load). */
+const INPUT_SHAPE = [1, 300, 300, 3];
+const OUTPUTS = [
+  [1, 1917, 4],
+  [1, 1917, 24],
+];
 
-/** The loaded module's exports (memory), the detector, its drawing surface and settings. */
+/** The core module's memory and detector, LiteRT's `Tensor` class and compiled model, settings. */
 let wasm = null;
 let detector = null;
+let Tensor = null;
+let network = null;
 let context = null;
 let settings = null;
 
-/** Loads the module and the model (cached by the service worker after the first time). */
+/** Fails unless LiteRT's model has the shapes the decoder expects. */
+function checkShapes(model) {
+  const shape = (d) => Array.from(d.shape).join('×');
+  const inputs = model.getInputDetails().map(shape);
+  const outputs = model.getOutputDetails().map(shape);
+  const expected = [INPUT_SHAPE.join('×'), OUTPUTS.map((s) => s.join('×'))];
+  if (inputs.length !== 1 || inputs[0] !== expected[0] || outputs.join() !== expected[1].join()) {
+    const error = new Error(`the model takes ${inputs.join(', ')} and gives ${outputs.join(', ')}`);
+    error.name = 'ModelError';
+    throw error;
+  }
+}
+
+/** Loads both modules and the model (cached by the service worker after the first time). */
 async function load({ width, height, minScore }) {
   const started = performance.now();
-  wasm = await init({ module_or_path: WASM_URL });
+  const ssd = await import(SSD_JS);
+  wasm = await ssd.default({ module_or_path: SSD_WASM });
+  detector = new ssd.Detector(width, height);
+  const litert = await import(new URL('litert.js', LITERT_DIR).href);
+  // LiteRT's emscripten build logs its set-up (INFO, WARNING: no NPU, …) to stderr, which
+  // becomes console errors; they are its chatter, not the page's failures, so they go to the
+  // debug log. A real failure rejects a promise below and is reported as an error.
+  const log = (text) => console.debug(`LiteRT: ${text}`);
+  // And it finds its `.wasm` beside the worker unless told otherwise.
+  self.Module = { print: log, printErr: log, locateFile: (file) => new URL(file, LITERT_DIR).href };
+  await litert.loadLiteRt(LITERT_DIR);
   const response = await fetch(MODEL_URL);
   if (!response.ok) throw new Error(`detector model: HTTP ${response.status}`);
-  const model = new Uint8Array(await response.arrayBuffer());
-  detector = new Detector(model, width, height);
+  network = await litert.loadAndCompile(new Uint8Array(await response.arrayBuffer()), { accelerator: 'wasm' });
+  checkShapes(network);
+  Tensor = litert.Tensor;
   context = new OffscreenCanvas(width, height).getContext('2d', { willReadFrequently: true, alpha: false });
   settings = { width, height, minScore };
-  return { type: 'ready', loadMs: performance.now() - started };
+  const relaxed = await litert.supportsFeature('relaxedSimd');
+  return { type: 'ready', loadMs: performance.now() - started, build: relaxed ? 'relaxed-simd' : 'compat' };
+}
+
+/** A fresh `Float32Array` view of the core module's memory (it may have grown since the last). */
+const f32 = (ptr, len) => new Float32Array(wasm.memory.buffer, ptr, len);
+
+/**
+ * Runs the network on the core's input for one tile and hands its outputs back to the core.
+ * Returns the network's time (ms).
+ */
+async function runTile(index) {
+  detector.tile_input(index);
+  const input = new Tensor(f32(detector.tensor_ptr(), detector.tensor_len()), INPUT_SHAPE);
+  let outputs = [];
+  let ms = 0;
+  try {
+    const before = performance.now();
+    outputs = await network.run(input);
+    ms = performance.now() - before;
+    f32(detector.boxes_ptr(), detector.boxes_len()).set(outputs[0].toTypedArray());
+    f32(detector.logits_ptr(), detector.logits_len()).set(outputs[1].toTypedArray());
+  } finally {
+    input.delete();
+    for (const output of outputs) output.delete();
+  }
+  detector.decode_tile(index, settings.minScore);
+  return ms;
 }
 
 /** Runs the detector on one frame. */
-function detect({ t_ms, bitmap, horizonRow }) {
-  const { width, height, minScore } = settings;
+async function detect({ t_ms, bitmap, horizonRow }) {
+  const { width, height } = settings;
   try {
     context.drawImage(bitmap, 0, 0, width, height);
   } finally {
     bitmap.close();
   }
   const rgba = context.getImageData(0, 0, width, height).data;
-  // A fresh view right before the write: WASM memory may have grown since the last one.
   new Uint8Array(wasm.memory.buffer, detector.input_ptr(), detector.input_len()).set(rgba);
   const started = performance.now();
-  const flat = detector.detect(horizonRow ?? undefined, minScore);
-  return { type: 'detections', t_ms, flat, ms: performance.now() - started };
+  const tiles = detector.plan(horizonRow ?? undefined);
+  let networkMs = 0;
+  for (let i = 0; i < tiles; i++) networkMs += await runTile(i);
+  const flat = detector.finish();
+  return { type: 'detections', t_ms, flat, ms: performance.now() - started, networkMs, tiles };
 }
 
 let queue = Promise.resolve();

@@ -33,6 +33,7 @@ const ui = {
   start: byId('start'),
   state: byId('state'),
   said: byId('said'),
+  detectorTime: byId('detector-time'),
   preview: byId('preview'),
   video: byId('camera'),
 };
@@ -102,6 +103,10 @@ function toggle() {
     onDetector: (state) => {
       console.info(`Sightline detector: ${state}`);
       if (state.startsWith('unavailable')) offline.detectorUnavailable();
+    },
+    onDetectorTiming: (medianMs) => {
+      ui.detectorTime.hidden = false;
+      ui.detectorTime.textContent = `Object detector: ${Math.round(medianMs)} ms a frame.`;
     },
   });
   session = current;

@@ -47,6 +47,7 @@ function showPreview(canvas, bitmap) {
  * @property {(text: string, running: boolean) => void} setState
  * @property {(session: Session) => void} onEnd told once the session has ended
  * @property {(state: string) => void} onDetector told the learned detector's state
+ * @property {(medianMs: number) => void} onDetectorTiming told its median time a frame (ms)
  */
 
 export class Session {
@@ -148,7 +149,12 @@ export class Session {
     });
     this.stops.push(() => this.engine.stop());
     // The learned detector loads after the first report and helps when it can; never required.
-    this.detector = new DetectorLink(config, this.engine, (state) => this.page.onDetector(state));
+    this.detector = new DetectorLink(
+      config,
+      this.engine,
+      (state) => this.page.onDetector(state),
+      (medianMs) => this.page.onDetectorTiming(medianMs),
+    );
     this.stops.push(() => this.detector.stop());
     this.feedback.start(config.warn);
     this.watchdog.arm(performance.now(), { starting: true });

@@ -1,72 +1,39 @@
 #!/usr/bin/env node
 /**
- * The learned detector's time per 300×300 inference in WASM (Node, SIMD) against native code in
- * the same run: `node web/tools/bench-ssd.mjs [--iters 20] [--rounds 5] [--native target/release/sightline]`.
- * Both run the same model on the same synthetic frame; the ratio is what matters (absolute times
- * drift between runs and machines). Prints one JSON line.
+ * The learned detector's cost in the browser engine: `node web/tools/bench-ssd.mjs [--browser]
+ * [--rounds 5] [--iters 5]`. In one headless Chromium page (Debian's, `CHROMIUM` to change it),
+ * rounds interleaved so that all three see the same machine load, it times:
+ * - one app-sized detector frame: the app's own worker (`web/js/detector-worker.js`) at the
+ *   detector's frame size (640 × 480) with a level phone's horizon, so the app's tile plan;
+ * - one inference through the app's detector: the same worker on a 300 × 300 frame (one tile),
+ *   core input and decoding included;
+ * - one bare LiteRT.js inference of the same model: the network's share of the previous line.
+ * Prints one JSON line with the medians (ms) and the ratios to LiteRT's inference. `--browser`
+ * is the only mode (the network no longer runs outside a browser) and is accepted for the
+ * scripts that pass it. A benchmark, never a timed assertion: CI runs it as a smoke test.
  */
-import { readFileSync } from 'node:fs';
-import { execFileSync } from 'node:child_process';
-import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+import { startServer } from './serve.mjs';
 import { dirname, join } from 'node:path';
+import { fileURLToPath } from 'node:url';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '../..');
 const arg = (name, fallback) => {
   const i = process.argv.indexOf(`--${name}`);
-  return i > 0 ? process.argv[i + 1] : fallback;
+  return i > 0 ? Number(process.argv[i + 1]) : fallback;
 };
-const iters = Number(arg('iters', '20'));
-const native = arg('native', join(root, 'target/release/sightline'));
+const rounds = arg('rounds', 5);
+const iters = arg('iters', 5);
 
-const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
-
-/** A deterministic 300×300 RGBA frame: gradients and blocks (the content does not change the cost). */
-function frame() {
-  const rgba = new Uint8Array(300 * 300 * 4);
-  for (let y = 0; y < 300; y++) {
-    for (let x = 0; x < 300; x++) {
-      const i = (y * 300 + x) * 4;
-      const block = ((x >> 5) + (y >> 5)) & 1;
-      rgba.set([x % 256, y % 256, block ? 200 : 40, 255], i);
-    }
-  }
-  return rgba;
+const server = await startServer({ root, port: 0, host: '127.0.0.1' });
+const browser = await chromium.launch({ executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium' });
+try {
+  const page = await browser.newPage();
+  page.on('pageerror', (error) => console.error(`page error: ${error.message}`));
+  await page.goto(`${server.url}web/tools/bench-ssd.html`);
+  const result = await page.evaluate(({ rounds, iters }) => window.benchSsd(rounds, iters), { rounds, iters });
+  console.log(JSON.stringify(result));
+} finally {
+  await browser.close();
+  await server.close();
 }
-
-const { default: init, Detector } = await import(join(root, 'web/pkg-ssd/sightline_web_ssd.js'));
-const wasm = await init({ module_or_path: readFileSync(join(root, 'web/pkg-ssd/sightline_web_ssd_bg.wasm')) });
-const detector = new Detector(readFileSync(join(root, 'web/models/ssd_mobilenetv2_oidv4.onnx')), 300, 300);
-new Uint8Array(wasm.memory.buffer, detector.input_ptr(), detector.input_len()).set(frame());
-// Rounds alternate WASM and native, so that both see the same machine load; the ratio is taken
-// per round and its median reported with its range.
-const rounds = Number(arg('rounds', '5'));
-const wasmRound = () => {
-  const times = [];
-  for (let i = 0; i < iters; i++) {
-    const t0 = performance.now();
-    detector.detect(undefined, 0.4);
-    times.push(performance.now() - t0);
-  }
-  return median(times);
-};
-const nativeRound = () =>
-  JSON.parse(execFileSync(native, ['bench-ssd', '--iters', String(iters)], { encoding: 'utf8' })).median_ms;
-for (let i = 0; i < 3; i++) detector.detect(undefined, 0.4); // warm-up
-const wasmMs = [];
-const nativeMs = [];
-for (let r = 0; r < rounds; r++) {
-  wasmMs.push(wasmRound());
-  nativeMs.push(nativeRound());
-}
-const ratios = wasmMs.map((w, r) => w / nativeMs[r]);
-const fixed = (v) => Number(v.toFixed(2));
-console.log(
-  JSON.stringify({
-    iters,
-    rounds,
-    wasm_ms: fixed(median(wasmMs)),
-    native_ms: fixed(median(nativeMs)),
-    wasm_over_native: fixed(median(ratios)),
-    ratio_range: [fixed(Math.min(...ratios)), fixed(Math.max(...ratios))],
-  }),
-);

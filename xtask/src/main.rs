@@ -1,8 +1,9 @@
 //! `cargo xtask build | serve | test | ci`: the project's one entry point (STYLE.md #15).
 //!
 //! - `build`: the WASM crates (release profile: fat LTO) → `wasm-bindgen --target web` into
-//!   `web/pkg/` and `web/pkg-ssd/` → the sample recording (`web/sample/walk/`, re-rendered when
-//!   its generator changed) → the service worker's precache list and content-hash version
+//!   `web/pkg/` and `web/pkg-ssd/` → LiteRT.js's files from `node_modules` into `web/vendor/litert/`
+//!   → the sample recording (`web/sample/walk/`, re-rendered when its generator changed) → the
+//!   service worker's precache list and content-hash version
 //!   (`web/pkg/precache.js`) → sizes.
 //! - `serve [--port 8080] [--host 127.0.0.1] [--https]`: build, then serve the repo root.
 //! - `test` / `ci`: formatting, the page's JS unit tests (`node --test web/tests/`), then two
@@ -21,6 +22,7 @@
 
 mod counts;
 mod lanes;
+mod litert;
 mod model;
 mod steps;
 mod tools;
@@ -119,19 +121,24 @@ fn app_files() -> Result<Vec<String>, Failure> {
 }
 
 /// The learned detector's files: not precached at install (megabytes the first start must not
-/// wait for), cached by the service worker when the page first loads them.
-fn lazy_files() -> Result<Vec<String>, Failure> {
-    let files = [
+/// wait for), cached by the service worker when the page first loads them. First the files every
+/// browser loads, then LiteRT's WASM builds, of which a browser loads one.
+fn lazy_files() -> Result<(Vec<String>, Vec<Vec<String>>), Failure> {
+    let (shared, builds) = litert::files();
+    let mut files: Vec<String> = [
         "web/pkg-ssd/sightline_web_ssd.js",
         "web/pkg-ssd/sightline_web_ssd_bg.wasm",
-        model::MODEL_OUT,
-    ];
-    for file in files {
+        model::TFLITE_OUT,
+    ]
+    .map(String::from)
+    .to_vec();
+    files.extend(shared);
+    for file in files.iter().chain(builds.iter().flatten()) {
         if !root().join(file).is_file() {
             return Err(failure("precache", format!("{file} is missing")));
         }
     }
-    Ok(files.map(String::from).to_vec())
+    Ok((files, builds))
 }
 
 /// Files directly in `dir` (relative to the root) ending in `.ext`, sorted.
@@ -176,7 +183,12 @@ fn precache_hashes(files: &[String], lazy: &[String]) -> Result<String, Failure>
 fn write_precache() -> Outcome {
     banner("precache list for the service worker");
     let files = app_files()?;
-    let lazy = lazy_files()?;
+    let (lazy_shared, alternatives) = lazy_files()?;
+    let lazy: Vec<String> = lazy_shared
+        .iter()
+        .chain(alternatives.iter().flatten())
+        .cloned()
+        .collect();
     let root = root();
     let mut hash = 0xcbf2_9ce4_8422_2325;
     for file in files.iter().chain(&lazy) {
@@ -198,8 +210,13 @@ fn write_precache() -> Outcome {
         let _ = writeln!(js, "    './{file}',");
     }
     js.push_str("  ],\n  lazy: [\n");
-    for file in &lazy {
+    for file in &lazy_shared {
         let _ = writeln!(js, "    './{file}',");
+    }
+    js.push_str("  ],\n  lazyAlternatives: [\n");
+    for group in &alternatives {
+        let quoted: Vec<String> = group.iter().map(|f| format!("'./{f}'")).collect();
+        let _ = writeln!(js, "    [{}],", quoted.join(", "));
     }
     js.push_str("  ],\n");
     js.push_str(&precache_hashes(&files, &lazy)?);
@@ -255,7 +272,8 @@ impl Profile {
 /// The wasm-bindgen crates of the page, their `.wasm` artifact and where their ES module goes.
 const WASM_MODULES: [(&str, &str, &str); 2] = [
     ("sightline-web", "sightline_web", "web/pkg"),
-    // The learned detector: a second module, loaded lazily by the page (tract is megabytes).
+    // The learned detector's tiles, input and decoding (its network runs in LiteRT.js), loaded
+    // lazily by the page with the model.
     ("sightline-web-ssd", "sightline_web_ssd", "web/pkg-ssd"),
 ];
 
@@ -324,17 +342,25 @@ fn build(profile: Profile) -> Outcome {
     tools::wasm_bindgen_cli()?;
     model::model()?;
     wasm_modules(profile)?;
+    litert::vendor()?;
     render_sample()?;
     write_precache()?;
     let mut sizes = tool("node");
+    let litert_wasm = |b: usize| format!("{}/{}", litert::VENDOR_DIR, litert::BUILDS[b][1]);
+    let litert_js = |name: &str| format!("{}/{name}", litert::VENDOR_DIR);
     sizes.args([
         "web/tools/sizes.mjs",
         "web/pkg/sightline_web_bg.wasm",
         "web/pkg-ssd/sightline_web_ssd_bg.wasm",
-        crate::model::MODEL_OUT,
+        &litert_wasm(0),
+        &litert_wasm(1),
+        model::TFLITE_OUT,
         "--",
         "web/pkg/sightline_web.js",
         "web/pkg-ssd/sightline_web_ssd.js",
+        &litert_js(litert::SHARED[0]),
+        &litert_js(litert::SHARED[1]),
+        &litert_js(litert::BUILDS[0][0]),
     ]);
     sizes.args(list("web/js", "js")?);
     sizes.args(["sw.js", "web/pkg/precache.js"]);
@@ -455,7 +481,19 @@ fn test() -> Outcome {
             ],
         )
     })?;
-    e2e_tests()
+    e2e_tests()?;
+    // A smoke test of the detector's benchmark page (its figures are printed, never judged).
+    run(
+        "node web/tools/bench-ssd.mjs --browser (smoke: 1 round)",
+        tool("node").args([
+            "web/tools/bench-ssd.mjs",
+            "--browser",
+            "--rounds",
+            "1",
+            "--iters",
+            "2",
+        ]),
+    )
 }
 
 /// `cargo xtask lane host`: every host target of the crates that are not wasm32-only (see

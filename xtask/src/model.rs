@@ -5,12 +5,13 @@
 //!    `objectron_solution_packed_assets.data`: bytes [0, 184) are the label map, bytes
 //!    [184, 9 987 912) are `object_detection_ssd_mobilenetv2_oidv4_fp16.tflite`.
 //! 2. The label map must be the core's `LABELS`, the model's sha256 the one below.
-//! 3. tract cannot load the fp16 TFLite file (no DEQUANTIZE), so PyPI's `tflite2onnx` 0.4.1
-//!    (pinned with its dependencies in `xtask/model-requirements.txt`, in a venv under `target/`)
-//!    converts it to ONNX with f32 weights.
-//! 4. The result goes to `web/models/` (git-ignored), where the service worker precaches it.
+//! 3. The TFLite file itself goes to `web/models/` (git-ignored): the page runs it in LiteRT.js,
+//!    and the service worker caches it when the page first loads it.
+//! 4. Natively, tract cannot load the fp16 TFLite file (no DEQUANTIZE), so PyPI's `tflite2onnx`
+//!    0.4.1 (pinned with its dependencies in `xtask/model-requirements.txt`, in a venv under
+//!    `target/`) converts it to ONNX with f32 weights, for the CLI and the native tests.
 //!
-//! The conversion is skipped when the output is newer than the package and the requirements.
+//! Both are skipped when their output is newer than the package (and the requirements).
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -27,8 +28,10 @@ const LABELS_END: usize = 184;
 const MODEL_END: usize = 9_987_912;
 /// sha256 of `object_detection_ssd_mobilenetv2_oidv4_fp16.tflite`.
 const MODEL_SHA256: &str = "d0a5255bf8c4f5a0bc4240741a76c41d5e939f7655078f945f50ab53a9375da6";
-/// The converted model, relative to the workspace root (the CLI and the app read it there).
+/// The converted model, relative to the workspace root (the CLI reads it there).
 pub const MODEL_OUT: &str = "web/models/ssd_mobilenetv2_oidv4.onnx";
+/// The original model, relative to the workspace root (the page loads it there).
+pub const TFLITE_OUT: &str = "web/models/ssd_mobilenetv2_oidv4_fp16.tflite";
 
 fn fail(reason: impl Into<String>) -> Failure {
     Failure {
@@ -42,22 +45,20 @@ pub fn model() -> Outcome {
     let root = root();
     let packed = root.join(PACKED);
     let out = root.join(MODEL_OUT);
+    let tflite_path = root.join(TFLITE_OUT);
     let requirements = root.join("xtask/model-requirements.txt");
-    if is_newer(&out, &[&packed, &requirements]) {
-        eprintln!("\n==> model: {MODEL_OUT} is up to date");
+    if is_newer(&out, &[&packed, &requirements]) && is_newer(&tflite_path, &[&packed]) {
+        eprintln!("\n==> model: {TFLITE_OUT} and {MODEL_OUT} are up to date");
         return Ok(());
     }
     let bytes = fs::read(&packed)
         .map_err(|e| fail(format!("{} ({e}): run `npm ci` first", packed.display())))?;
     let tflite = extract(&bytes)?;
-    let work = root.join("target/model");
-    fs::create_dir_all(&work).map_err(|e| fail(e.to_string()))?;
-    let tflite_path = work.join("ssd_mobilenetv2_oidv4_fp16.tflite");
-    fs::write(&tflite_path, tflite).map_err(|e| fail(e.to_string()))?;
-    let converter = converter(&root, &requirements)?;
     if let Some(dir) = out.parent() {
         fs::create_dir_all(dir).map_err(|e| fail(e.to_string()))?;
     }
+    fs::write(&tflite_path, tflite).map_err(|e| fail(e.to_string()))?;
+    let converter = converter(&root, &requirements)?;
     run(
         "model: tflite2onnx",
         tool(&converter.to_string_lossy())
