@@ -7,7 +7,8 @@
 //! 2. Frames are taken at the pacer's rate (`pace.js`): every [`FAST_FRAME_MS`] while a report
 //!    in the last [`SLOW_DOWN_AFTER_MS`] had an obstacle within [`NEAR_FACTOR`] × the warning
 //!    distance, every [`SLOW_FRAME_MS`] otherwise.
-//! 3. After each frame, the learned detector, when idle, takes the same camera frame scaled to
+//! 3. After each frame, the learned detector, when idle and within its budget (while nothing was
+//!    near, at most one frame every [`DETECTOR_CALM_MS`], `pace.js`), takes the same camera frame scaled to
 //!    the detector size (long side [`DETECTOR_LONG_SIDE`], `detector-link.js`), with the
 //!    horizon row of the latest report; its detections scoring at least [`DETECTOR_MIN_SCORE`]
 //!    reach the engine when it has finished, stamped with their frame's time and scaled to the
@@ -39,9 +40,12 @@ pub const SLOW_FRAME_MS: f64 = 200.0;
 pub const NEAR_FACTOR: f64 = 1.5;
 /// The pacer stays fast this long after the last near report (ms), as `pace.js`.
 pub const SLOW_DOWN_AFTER_MS: f64 = 2000.0;
-/// One 300×300 inference of the page's detector (ms): tract in WASM with SIMD128 in Chromium on
-/// this project's machines (issue 14's measurement: 87.6 ms; 6 tiles, 524 ms a frame).
-pub const PAGE_INFERENCE_MS: f64 = 87.6;
+/// While nothing is near, the detector starts a frame at most this often (ms), as `pace.js`.
+pub const DETECTOR_CALM_MS: f64 = 1000.0;
+/// One tile of the page's detector frame (ms): LiteRT.js (XNNPACK, relaxed SIMD) in Chromium on
+/// this project's machines, with the core's input and decoding: `web/tools/bench-ssd.mjs`'s
+/// 6-tile frame took 357 and 385 ms in two idle runs (tract, before it, took 87.6 ms a tile).
+pub const PAGE_INFERENCE_MS: f64 = 62.0;
 
 /// The working size of a `width × height` camera frame, as `settings.js` `workingSize`.
 #[must_use]
@@ -96,23 +100,27 @@ struct PageDetector {
     size: (u32, u32),
     cadence: Cadence,
     pending: Option<Pending>,
+    /// When the last frame it took was taken (ms).
+    last_taken_ms: f64,
     /// The last picture, horizon row and answer (a still gives the same answer every time).
     memo: Option<(u64, Option<u64>, Vec<Detection>)>,
 }
 
 impl PageDetector {
     /// Runs the detector on `frame` (taken at `t_ms`) with `horizon_row` in working-frame
-    /// pixels, unless it is busy.
+    /// pixels, unless it is busy or took a frame less than `period_ms` ago.
     fn offer(
         &mut self,
         frame: &CameraFrame<'_>,
         t_ms: f64,
+        period_ms: f64,
         horizon_row: Option<f64>,
         working: (u32, u32),
     ) -> Result<(), String> {
-        if self.pending.is_some() {
+        if self.pending.is_some() || t_ms - self.last_taken_ms < period_ms {
             return Ok(());
         }
+        self.last_taken_ms = t_ms;
         let (w, h) = self.size;
         let horizon = horizon_row.map(|r| r * f64::from(h) / f64::from(working.1));
         let plan = TilePlan::new(w as usize, h as usize, horizon, horizon.is_some());
@@ -185,6 +193,7 @@ impl AppPath {
                 size: detector_size(working),
                 cadence,
                 pending: None,
+                last_taken_ms: f64::NEG_INFINITY,
                 memo: None,
             }),
             near_m,
@@ -234,6 +243,12 @@ impl AppPath {
                 "a {fw}×{fh} frame does not match the recording's frame size ({w}×{h} working)"
             ));
         }
+        // The page offers the frame to the detector before this frame's report is in.
+        let detector_period_ms = if t_ms - self.last_near_ms < SLOW_DOWN_AFTER_MS {
+            0.0
+        } else {
+            DETECTOR_CALM_MS
+        };
         self.deliver(t_ms);
         if (fw, fh) == (w, h) {
             self.scaled.copy_from_slice(frame.image.as_raw());
@@ -258,7 +273,7 @@ impl AppPath {
         let horizon = self.horizon_row;
         self.horizon_row = report.pose.and_then(|p| p.horizon_row);
         if let Some(detector) = &mut self.detector {
-            detector.offer(frame, t_ms, horizon, self.working)?;
+            detector.offer(frame, t_ms, detector_period_ms, horizon, self.working)?;
         }
         Ok(report)
     }

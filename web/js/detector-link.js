@@ -38,6 +38,8 @@ export class DetectorLink {
     this.horizonRow = null;
     /** Processing times (ms) of the last detector frames, for the status text. */
     this.times = [];
+    /** When the last frame it took was taken (ms). */
+    this.lastTakenMs = -Infinity;
   }
 
   /** Records one detector frame's reply and announces it. */
@@ -102,13 +104,17 @@ export class DetectorLink {
   }
 
   /**
-   * Offers a frame taken at `t_ms`: when idle, `grab(width, height)` is called for an
-   * `ImageBitmap` of the detector's size, which is transferred to the worker.
+   * Offers a frame taken at `t_ms`: when idle and at least `periodMs` after the last frame it
+   * took (the battery budget, `pace.js`), `grab(width, height)` is called for an `ImageBitmap`
+   * of the detector's size, which is transferred to the worker.
    * @param {(width: number, height: number) => Promise<ImageBitmap>} grab
+   * @param {number} t_ms
+   * @param {number} [periodMs]
    */
-  async offer(grab, t_ms) {
-    if (!this.idle) return;
+  async offer(grab, t_ms, periodMs = 0) {
+    if (!this.idle || t_ms - this.lastTakenMs < periodMs) return;
     this.busy = true;
+    this.lastTakenMs = t_ms;
     try {
       const bitmap = await grab(this.size.width, this.size.height);
       if (!this.worker) return bitmap.close();

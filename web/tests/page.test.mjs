@@ -2,7 +2,8 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { describeAhead, AHEAD_FRESH_MS } from '../js/ahead.js';
-import { FramePacer, FAST_FRAME_MS, SLOW_FRAME_MS, SLOW_DOWN_AFTER_MS } from '../js/pace.js';
+import { DetectorLink } from '../js/detector-link.js';
+import { FramePacer, FAST_FRAME_MS, SLOW_FRAME_MS, SLOW_DOWN_AFTER_MS, DETECTOR_CALM_MS } from '../js/pace.js';
 import { actionOfKey } from '../js/controls.js';
 import { resolveSettings, engineConfig, withWording, DEFAULTS } from '../js/settings.js';
 
@@ -43,6 +44,35 @@ test('frame pacing: slow with nothing near, fast at once when something is, slow
   pacer.observe({ status: 'no_pose', obstacles: [{ distance_m: 1, bearing_deg: 0 }] }, 5000 + SLOW_DOWN_AFTER_MS);
   assert.equal(pacer.periodMs(5000 + SLOW_DOWN_AFTER_MS), SLOW_FRAME_MS, 'no pose: nothing is measured as near');
   assert.ok(SLOW_FRAME_MS < 1000 / 2, 'even slow, reports come well inside the 1 s watchdog');
+});
+
+test('detector budget: one frame a second with nothing near, as fast as it runs when something is', () => {
+  const pacer = new FramePacer({ warnM: 2.5 });
+  assert.equal(pacer.detectorPeriodMs(0), DETECTOR_CALM_MS);
+  pacer.observe(ok({ distance_m: 3, bearing_deg: 0 }), 100);
+  assert.equal(pacer.detectorPeriodMs(100), 0, 'something within 1.5 × the warning distance');
+  assert.equal(pacer.detectorPeriodMs(100 + SLOW_DOWN_AFTER_MS), DETECTOR_CALM_MS, 'calm again');
+});
+
+test('the detector link takes a frame only when idle and the budget allows', async () => {
+  const link = new DetectorLink({ width_px: 320, height_px: 240 }, { detections() {} });
+  let grabbed = 0;
+  const grab = async (width, height) => {
+    grabbed += 1;
+    assert.deepEqual([width, height], [640, 480], 'the detector frame size');
+    return { close() {} };
+  };
+  link.state = 'ready';
+  link.worker = { postMessage() {} };
+  await link.offer(grab, 0, DETECTOR_CALM_MS);
+  assert.equal(grabbed, 1, 'the first frame');
+  await link.offer(grab, 10, 0);
+  assert.equal(grabbed, 1, 'busy: not taken');
+  link.busy = false;
+  await link.offer(grab, DETECTOR_CALM_MS - 1, DETECTOR_CALM_MS);
+  assert.equal(grabbed, 1, 'calm: too soon after the last');
+  await link.offer(grab, DETECTOR_CALM_MS - 1, 0);
+  assert.equal(grabbed, 2, 'something near: at once');
 });
 
 test('shortcuts: single keys without modifiers, never while typing in a field', () => {
