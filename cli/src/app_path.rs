@@ -8,7 +8,8 @@
 //!    in the last [`SLOW_DOWN_AFTER_MS`] had an obstacle within [`NEAR_FACTOR`] × the warning
 //!    distance, every [`SLOW_FRAME_MS`] otherwise.
 //! 3. After each frame, the learned detector, when idle and within its budget (while nothing was
-//!    near, at most one frame every [`DETECTOR_CALM_MS`], `pace.js`), takes the same camera frame scaled to
+//!    near, no sooner than [`DETECTIONS_STALE_MS`] less twice its last frame's time after its
+//!    last frame, `pace.js`), takes the same camera frame scaled to
 //!    the detector size (long side [`DETECTOR_LONG_SIDE`], `detector-link.js`), with the
 //!    horizon row of the latest report; its detections scoring at least [`DETECTOR_MIN_SCORE`]
 //!    reach the engine when it has finished, stamped with their frame's time and scaled to the
@@ -23,6 +24,7 @@ use image::imageops::{self, FilterType};
 use image::RgbaImage;
 use sightline::detect::ssd::{Detection, TilePlan};
 use sightline::engine::{Engine, EngineConfig, FrameReport};
+use sightline::observe::DETECTIONS_STALE_MS;
 use sightline::pose::{OrientationSample, Reading};
 use sightline_ssd::SsdDetector;
 
@@ -40,8 +42,6 @@ pub const SLOW_FRAME_MS: f64 = 200.0;
 pub const NEAR_FACTOR: f64 = 1.5;
 /// The pacer stays fast this long after the last near report (ms), as `pace.js`.
 pub const SLOW_DOWN_AFTER_MS: f64 = 2000.0;
-/// While nothing is near, the detector starts a frame at most this often (ms), as `pace.js`.
-pub const DETECTOR_CALM_MS: f64 = 1000.0;
 /// One tile of the page's detector frame (ms): LiteRT.js (XNNPACK, relaxed SIMD) in Chromium on
 /// this project's machines, with the core's input and decoding: `web/tools/bench-ssd.mjs`'s
 /// 6-tile frame took 357 and 385 ms in two idle runs (tract, before it, took 87.6 ms a tile).
@@ -102,21 +102,28 @@ struct PageDetector {
     pending: Option<Pending>,
     /// When the last frame it took was taken (ms).
     last_taken_ms: f64,
+    /// How long its last frame took (ms; 0 before the first).
+    last_frame_ms: f64,
     /// The last picture, horizon row and answer (a still gives the same answer every time).
     memo: Option<(u64, Option<u64>, Vec<Detection>)>,
 }
 
 impl PageDetector {
     /// Runs the detector on `frame` (taken at `t_ms`) with `horizon_row` in working-frame
-    /// pixels, unless it is busy or took a frame less than `period_ms` ago.
+    /// pixels, unless it is busy or, when `calm` (nothing near), its budget says wait.
     fn offer(
         &mut self,
         frame: &CameraFrame<'_>,
         t_ms: f64,
-        period_ms: f64,
+        calm: bool,
         horizon_row: Option<f64>,
         working: (u32, u32),
     ) -> Result<(), String> {
+        let period_ms = if calm {
+            (DETECTIONS_STALE_MS - 2.0 * self.last_frame_ms).max(0.0)
+        } else {
+            0.0
+        };
         if self.pending.is_some() || t_ms - self.last_taken_ms < period_ms {
             return Ok(());
         }
@@ -144,8 +151,9 @@ impl PageDetector {
                 found
             }
         };
+        self.last_frame_ms = self.cadence.inference_ms * plan.tiles.len() as f64;
         self.pending = Some(Pending {
-            ready_ms: t_ms + self.cadence.inference_ms * plan.tiles.len() as f64,
+            ready_ms: t_ms + self.last_frame_ms,
             frame_ms: t_ms,
             detections,
         });
@@ -194,6 +202,7 @@ impl AppPath {
                 cadence,
                 pending: None,
                 last_taken_ms: f64::NEG_INFINITY,
+                last_frame_ms: 0.0,
                 memo: None,
             }),
             near_m,
@@ -244,11 +253,7 @@ impl AppPath {
             ));
         }
         // The page offers the frame to the detector before this frame's report is in.
-        let detector_period_ms = if t_ms - self.last_near_ms < SLOW_DOWN_AFTER_MS {
-            0.0
-        } else {
-            DETECTOR_CALM_MS
-        };
+        let calm = t_ms - self.last_near_ms >= SLOW_DOWN_AFTER_MS;
         self.deliver(t_ms);
         if (fw, fh) == (w, h) {
             self.scaled.copy_from_slice(frame.image.as_raw());
@@ -273,7 +278,7 @@ impl AppPath {
         let horizon = self.horizon_row;
         self.horizon_row = report.pose.and_then(|p| p.horizon_row);
         if let Some(detector) = &mut self.detector {
-            detector.offer(frame, t_ms, detector_period_ms, horizon, self.working)?;
+            detector.offer(frame, t_ms, calm, horizon, self.working)?;
         }
         Ok(report)
     }

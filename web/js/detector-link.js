@@ -98,6 +98,11 @@ export class DetectorLink {
     this.onState(`unavailable: ${reason}`);
   }
 
+  /** The last detector frame's processing time (ms; 0 before the first). */
+  get lastFrameMs() {
+    return this.times.at(-1) ?? 0;
+  }
+
   /** True when it can take a frame now. */
   get idle() {
     return this.state === 'ready' && !this.busy;

@@ -3,8 +3,10 @@
  * looks 5 times a second (a walker covers under 0.3 m between looks); as soon as something is
  * within `NEAR_FACTOR` × the warning distance it looks 15 times a second, and it stays fast
  * for `SLOW_DOWN_AFTER_MS` after the last near report. The learned detector follows the same
- * state (`detector-link.js`): at most one frame every `DETECTOR_CALM_MS` while nothing is
- * near, as often as it can while something is. Pure: it is told the time.
+ * state (`detector-link.js`): while nothing is near it waits between frames as long as its
+ * answers stay in use (`DETECTIONS_STALE_MS`, less twice its last frame's time, so that the
+ * next answer arrives before the last goes stale); while something is near it runs as often as
+ * it can. Pure: it is told the time.
  */
 import { nearestM } from './report.js';
 
@@ -17,11 +19,13 @@ export const NEAR_FACTOR = 1.5;
 /** Stay fast this long after the last near report (ms). */
 export const SLOW_DOWN_AFTER_MS = 2000;
 /**
- * While nothing is near, the learned detector starts a frame at most this often (ms, start to
- * start): it is most of the app's CPU (a detector frame is 6 network runs), and what it adds
- * then is a name for something beyond reach; the classical detectors warn without it.
+ * How long the engine uses a learned-detector answer (ms), as `DETECTIONS_STALE_MS` in
+ * src/observe.rs. While nothing is near, the detector starts a frame no sooner than this less
+ * twice its last frame's time after the last: it is most of the app's CPU, and answers that
+ * never lapse keep far tracks confirmed as if it ran all the time (a lapse each second lost
+ * 3 of 110 KITTI objects at 10–30 m).
  */
-export const DETECTOR_CALM_MS = 1000;
+export const DETECTIONS_STALE_MS = 1200;
 
 export class FramePacer {
   /** @param {{warnM: number}} options the warning distance (metres) */
@@ -52,11 +56,12 @@ export class FramePacer {
   }
 
   /**
-   * The shortest interval between two learned-detector frames at `nowMs` (ms): 0 while
-   * something is near.
+   * The shortest interval between two learned-detector frames at `nowMs` (ms), when its last
+   * frame took `lastFrameMs`: 0 while something is near.
    * @param {number} nowMs
+   * @param {number} lastFrameMs
    */
-  detectorPeriodMs(nowMs) {
-    return this.near(nowMs) ? 0 : DETECTOR_CALM_MS;
+  detectorPeriodMs(nowMs, lastFrameMs) {
+    return this.near(nowMs) ? 0 : Math.max(0, DETECTIONS_STALE_MS - 2 * lastFrameMs);
   }
 }

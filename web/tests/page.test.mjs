@@ -3,7 +3,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { describeAhead, AHEAD_FRESH_MS } from '../js/ahead.js';
 import { DetectorLink } from '../js/detector-link.js';
-import { FramePacer, FAST_FRAME_MS, SLOW_FRAME_MS, SLOW_DOWN_AFTER_MS, DETECTOR_CALM_MS } from '../js/pace.js';
+import { FramePacer, FAST_FRAME_MS, SLOW_FRAME_MS, SLOW_DOWN_AFTER_MS, DETECTIONS_STALE_MS } from '../js/pace.js';
 import { actionOfKey } from '../js/controls.js';
 import { resolveSettings, engineConfig, withWording, DEFAULTS } from '../js/settings.js';
 
@@ -46,12 +46,14 @@ test('frame pacing: slow with nothing near, fast at once when something is, slow
   assert.ok(SLOW_FRAME_MS < 1000 / 2, 'even slow, reports come well inside the 1 s watchdog');
 });
 
-test('detector budget: one frame a second with nothing near, as fast as it runs when something is', () => {
+test('detector budget: while nothing is near, its answers never lapse and no more; near, as fast as it runs', () => {
   const pacer = new FramePacer({ warnM: 2.5 });
-  assert.equal(pacer.detectorPeriodMs(0), DETECTOR_CALM_MS);
+  assert.equal(pacer.detectorPeriodMs(0, 0), DETECTIONS_STALE_MS);
+  assert.equal(pacer.detectorPeriodMs(0, 200), DETECTIONS_STALE_MS - 400, 'the next answer is in before the last lapses');
+  assert.equal(pacer.detectorPeriodMs(0, 900), 0, 'a slow detector runs back to back');
   pacer.observe(ok({ distance_m: 3, bearing_deg: 0 }), 100);
-  assert.equal(pacer.detectorPeriodMs(100), 0, 'something within 1.5 × the warning distance');
-  assert.equal(pacer.detectorPeriodMs(100 + SLOW_DOWN_AFTER_MS), DETECTOR_CALM_MS, 'calm again');
+  assert.equal(pacer.detectorPeriodMs(100, 200), 0, 'something within 1.5 × the warning distance');
+  assert.equal(pacer.detectorPeriodMs(100 + SLOW_DOWN_AFTER_MS, 200), DETECTIONS_STALE_MS - 400, 'calm again');
 });
 
 test('the detector link takes a frame only when idle and the budget allows', async () => {
@@ -64,14 +66,15 @@ test('the detector link takes a frame only when idle and the budget allows', asy
   };
   link.state = 'ready';
   link.worker = { postMessage() {} };
-  await link.offer(grab, 0, DETECTOR_CALM_MS);
+  const period = 800;
+  await link.offer(grab, 0, period);
   assert.equal(grabbed, 1, 'the first frame');
   await link.offer(grab, 10, 0);
   assert.equal(grabbed, 1, 'busy: not taken');
   link.busy = false;
-  await link.offer(grab, DETECTOR_CALM_MS - 1, DETECTOR_CALM_MS);
+  await link.offer(grab, period - 1, period);
   assert.equal(grabbed, 1, 'calm: too soon after the last');
-  await link.offer(grab, DETECTOR_CALM_MS - 1, 0);
+  await link.offer(grab, period - 1, 0);
   assert.equal(grabbed, 2, 'something near: at once');
 });
 
