@@ -15,8 +15,16 @@ const TOLERANCE = 0.1;
 
 const env = setUp();
 
-/** The page's JS heap after a collection, and the engine worker's WASM memory (bytes). */
+/**
+ * The page's JS heap after a collection, and the engine worker's WASM memory (bytes). The
+ * test's own records (every report, up to 600 of them, every sound, spoken text and live-region
+ * line: `helpers.mjs`) are emptied first: they grow for the first minute of any run, by about
+ * 0.25 MiB over this soak, and they are not the app's.
+ */
 async function memory(page, cdp) {
+  await page.evaluate(() => {
+    for (const records of [window.__reports, window.__tones, window.__spoken, window.__live]) records.length = 0;
+  });
   await cdp.send('HeapProfiler.collectGarbage');
   const { usedSize } = await cdp.send('Runtime.getHeapUsage');
   const worker = page.workers().find((w) => w.url().endsWith('/worker.js'));
@@ -45,6 +53,7 @@ test(`soak: ${SECONDS} s of the sample, memory flat after the warm-up`, async ()
       samples.push(await memory(page, cdp));
     }
     const last = samples.at(-1);
+    assert.ok(await waitFor(async () => (await reports(page)).length > 0, 5000), 'still running');
     const count = await page.evaluate(() => window.__reports.at(-1)?.t_ms);
     console.log(
       `[soak] ${SECONDS} s (warm-up ${WARM_UP_S} s), sample time ${(count / 1000).toFixed(0)} s: JS heap ${mib(warm.heap)} → ${mib(last.heap)} MiB, ` +
