@@ -271,7 +271,8 @@ test('three KITTI frames as the camera: the page reports what the CLI reports, w
   const allowed = (o, seen) => Math.max(AGREE * o.distance_m, AGREE_SIGMAS * Math.SQRT2 * seen.sigma_m);
   const disagree = compared.filter(({ o, seen }) => !seen || Math.abs(seen.distance_m - o.distance_m) > allowed(o, seen));
   assert.deepEqual(
-    disagree.map(({ frame, o }) => `${frame}/${o.obj_index}`),
+    // Each with its figures, so that a failure in CI says what the page and the CLI reported.
+    disagree.map(({ frame, o, seen }) => `${frame}/${o.obj_index}: ${describe(o, seen)}${seen ? `, allowed ± ${allowed(o, seen).toFixed(2)} m` : ''}`),
     [],
     `the page agrees with the CLI within ${100 * AGREE} % or ${AGREE_SIGMAS} SDs of the difference`,
   );

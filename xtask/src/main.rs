@@ -533,23 +533,50 @@ fn wasm_lane() -> Outcome {
     build(Profile::Ci)
 }
 
+/// The e2e files that run by themselves, after the others: they compare the page with the CLI
+/// at the learned detector's cadence as the page measured it, and at load 6 (three files at a
+/// time on two cores) the page's answers came up to 1.2 s late, where they go stale, so that an
+/// object found by the detector alone came and went (CI, stop 19: 000031's car at 11.6 m was
+/// judged absent while the CLI, modelling the median delay, held it).
+const E2E_ALONE: &[&str] = &["kitti.test.mjs"];
+
 /// The browser end-to-end tests, on the `ci` build of the wasm lane. They run alone, after both
 /// lanes: they judge timing in real time (a warning within 1 s, a stuck voice handed over within
 /// 2 s), and a compile beside them, even at nice 19, starved the page on a 2-core machine (load
-/// 7: orientation samples and frames arrived late, and checks of them failed).
+/// 7: orientation samples and frames arrived late, and checks of them failed). Then the files of
+/// [`E2E_ALONE`], one at a time.
 fn e2e_tests() -> Outcome {
+    let dir = Path::new("tests/e2e");
+    let mut shared = Vec::new();
+    for entry in fs::read_dir(dir).map_err(|err| failure("tests/e2e/", err.to_string()))? {
+        let name = entry
+            .map_err(|err| failure("tests/e2e/", err.to_string()))?
+            .file_name()
+            .to_string_lossy()
+            .into_owned();
+        if name.ends_with(".test.mjs") && !E2E_ALONE.contains(&name.as_str()) {
+            shared.push(format!("tests/e2e/{name}"));
+        }
+    }
+    shared.sort();
     // Three files at a time: each spends most of its time waiting on the page in real time.
     // A test that hangs (a page that never answers, a timer left running) fails after 15 minutes
     // instead of holding the run until CI's limit. Node applies the limit to each file as well
     // as to each test: the longest file (latency.test.mjs, 4 runs) takes over 5 minutes.
+    let mut args = vec!["--test-concurrency=3", "--test-timeout=900000"];
+    args.extend(shared.iter().map(String::as_str));
     node_tests(
-        "node --test --test-concurrency=3 --test-timeout=900000 tests/e2e/",
-        &[
-            "--test-concurrency=3",
-            "--test-timeout=900000",
-            "tests/e2e/",
-        ],
-    )
+        "node --test --test-concurrency=3 tests/e2e/ (but those run alone)",
+        &args,
+    )?;
+    for name in E2E_ALONE {
+        let file = format!("tests/e2e/{name}");
+        node_tests(
+            &format!("node --test {file} (alone)"),
+            &["--test-timeout=900000", &file],
+        )?;
+    }
+    Ok(())
 }
 
 /// Runs `command` (a `cargo test`) as `step` and fails it when a test binary passed nothing.
