@@ -64,6 +64,23 @@ pub struct OrientationSample {
     pub reading: Reading,
 }
 
+impl OrientationSample {
+    /// A phone held upright in portrait, facing ahead with no roll, pitched `pitch_deg` below
+    /// the horizontal (degrees; `beta` = 90 − pitch), at `t_ms` (ms): the pose of a still scene.
+    #[must_use]
+    pub fn portrait_pitched(t_ms: f64, pitch_deg: f64) -> Self {
+        Self {
+            t_ms,
+            screen_angle_deg: 0.0,
+            reading: Reading::Euler {
+                alpha_deg: Some(0.0),
+                beta_deg: Some(90.0 - pitch_deg),
+                gamma_deg: Some(0.0),
+            },
+        }
+    }
+}
+
 /// What became of a pushed sample.
 #[must_use]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]

@@ -12,7 +12,7 @@ use sightline::camera::{CameraIntrinsics, CameraModel};
 use sightline::detect::ground::{GroundParams, GroundPlaneDetector, Scene as GroundScene};
 use sightline::engine::{Engine, EngineConfig};
 use sightline::phrase::Direction;
-use sightline::pose::{OrientationSample, Pose, Reading};
+use sightline::pose::{OrientationSample, Pose};
 use sightline::warn::WarnSettings;
 
 const W: u32 = 320;
@@ -26,18 +26,6 @@ fn config() -> EngineConfig {
             ..WarnSettings::default()
         },
         ..EngineConfig::new(W, H)
-    }
-}
-
-fn sample(t_ms: f64, pitch_deg: f64) -> OrientationSample {
-    OrientationSample {
-        t_ms,
-        screen_angle_deg: 0.0,
-        reading: Reading::Euler {
-            alpha_deg: Some(0.0),
-            beta_deg: Some(90.0 - pitch_deg),
-            gamma_deg: Some(0.0),
-        },
     }
 }
 
@@ -55,7 +43,7 @@ fn run(boxes: Vec<BoxObstacle>, pitch_deg: f64) -> (f64, f64, Option<Direction>)
     let mut direction = None;
     for i in 0..3 {
         let t = f64::from(i) * 100.0;
-        let _ = engine.push_orientation(&sample(t, pitch_deg));
+        let _ = engine.push_orientation(&OrientationSample::portrait_pitched(t, pitch_deg));
         engine.set_input_rgba(&frame).unwrap();
         let report = engine.process_frame(t).unwrap();
         if let Some(w) = report.warning() {

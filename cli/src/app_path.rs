@@ -25,7 +25,7 @@ use image::RgbaImage;
 use sightline::detect::ssd::{Detection, TilePlan};
 use sightline::engine::{Engine, EngineConfig, FrameReport};
 use sightline::observe::DETECTIONS_STALE_MS;
-use sightline::pose::{OrientationSample, Reading};
+use sightline::pose::OrientationSample;
 use sightline_ssd::SsdDetector;
 
 /// Long side of the engine's working frame (pixels), as `settings.js` `workingSize`.
@@ -359,21 +359,6 @@ fn trace_delivery(frame_ms: f64, t_ms: f64, detections: &[Detection]) {
     );
 }
 
-/// A level camera's orientation sample at `t_ms` (device upright, facing ahead), pitched down by
-/// `pitch_deg`.
-#[must_use]
-pub fn level_sample(t_ms: f64, pitch_deg: f64) -> OrientationSample {
-    OrientationSample {
-        t_ms,
-        screen_angle_deg: 0.0,
-        reading: Reading::Euler {
-            alpha_deg: Some(0.0),
-            beta_deg: Some(90.0 - pitch_deg),
-            gamma_deg: Some(0.0),
-        },
-    }
-}
-
 /// Interval of the orientation samples of a still (ms): 60 a second, as phones send them.
 const SAMPLE_MS: f64 = 1000.0 / 60.0;
 
@@ -392,7 +377,7 @@ pub fn hold_still<'a>(
     let (mut t_ms, mut sample_ms, mut frames) = (0.0, 0.0, 0);
     loop {
         while sample_ms <= t_ms {
-            app.orientation(&level_sample(sample_ms, 0.0));
+            app.orientation(&OrientationSample::portrait_pitched(sample_ms, 0.0));
             sample_ms += SAMPLE_MS;
         }
         app.frame(&frame, t_ms)?;

@@ -257,7 +257,6 @@ pub fn height_from_floor_aims(
 mod tests {
     use super::*;
     use crate::camera::CameraIntrinsics;
-    use crate::pose::Reading;
 
     #[test]
     fn entered_and_body_heights_are_validated() {
@@ -277,15 +276,7 @@ mod tests {
     /// Portrait samples at `pitch_deg` below the horizontal (beta = 90 − pitch).
     fn aim_samples(pitch_deg: f64, n: usize) -> Vec<OrientationSample> {
         (0..n)
-            .map(|i| OrientationSample {
-                t_ms: i as f64 * 16.7,
-                screen_angle_deg: 0.0,
-                reading: Reading::Euler {
-                    alpha_deg: Some(0.0),
-                    beta_deg: Some(90.0 - pitch_deg),
-                    gamma_deg: Some(0.0),
-                },
-            })
+            .map(|i| OrientationSample::portrait_pitched(i as f64 * 16.7, pitch_deg))
             .collect()
     }
 

@@ -18,23 +18,14 @@ import { DetectorLink } from './detector-link.js';
 import { FramePacer } from './pace.js';
 import { ScreenLock } from './wake-lock.js';
 import { AudioWatch } from './audio-watch.js';
+import { PoseWatch } from './pose-watch.js';
+import { showPreview } from './preview.js';
 import { markWalking, markEnded } from './walk-flag.js';
 
-/** No orientation for this long is said (ms). */
-const NO_POSE_GRACE_MS = 2000;
 /** How often the watchdog, the camera and the sound are looked at (ms). */
 const CHECK_MS = 250;
 /** Notes said once per page, whatever the session: their keys. */
 const told = new Set();
-
-/** Shows the frame being processed (for sighted helpers; hidden from screen readers). */
-function showPreview(canvas, bitmap) {
-  if (canvas.width !== bitmap.width || canvas.height !== bitmap.height) {
-    canvas.width = bitmap.width;
-    canvas.height = bitmap.height;
-  }
-  canvas.getContext('2d')?.drawImage(bitmap, 0, 0);
-}
 
 /**
  * What a session needs of the page.
@@ -64,9 +55,7 @@ export class Session {
   /** What to undo when the session ends. @type {(() => void)[]} */
   stops = [];
   running = true;
-  /** Since when reports have had no pose (ms), and whether that was told. */
-  noPoseSince = null;
-  toldNoPose = false;
+  pose = new PoseWatch();
   /** @type {import('./camera-watch.js').LossReason|null} why the camera counts as stopped (told) */
   cameraLost = null;
   audio = new AudioWatch();
@@ -107,7 +96,8 @@ export class Session {
     this.source = camera;
     this.stops.push(() => camera.stop());
     if ((await motion) === 'denied') {
-      this.toldNoPose = true;
+      // Told now: the missing pose that follows is not told again.
+      this.pose.told = true;
       this.feedback.say(SAY.motionDenied, 'alert');
     }
     if (!this.running) return;
@@ -188,23 +178,10 @@ export class Session {
     window.dispatchEvent(new CustomEvent('sightline:report', { detail: { source: this.source.kind, report } }));
     if (this.source.kind === 'camera' && report.camera_calibrated === false) this.tellOnce('uncalibrated', SAY.uncalibrated, 'info');
     if (this.watchdog.slow) this.tellOnce('slow', SAY.slow);
-    this.checkPose(report, now);
+    const pose = this.pose.report(report.status, now);
+    if (pose === 'lost') this.feedback.say(SAY.noPose, 'alert');
+    else if (pose === 'back') this.feedback.say(SAY.poseBack, 'notice');
     this.feedback.report(report);
-  }
-
-  /** No orientation for a while is said once; its return too. */
-  checkPose(report, now) {
-    if (report.status === 'no_pose') {
-      this.noPoseSince ??= now;
-      if (!this.toldNoPose && now - this.noPoseSince > NO_POSE_GRACE_MS) {
-        this.toldNoPose = true;
-        this.feedback.say(SAY.noPose, 'alert');
-      }
-      return;
-    }
-    if (this.toldNoPose && this.noPoseSince !== null) this.feedback.say(SAY.poseBack, 'notice');
-    this.toldNoPose = false;
-    this.noPoseSince = null;
   }
 
   /** Says a note once per page. */

@@ -1,8 +1,9 @@
-/** The camera watch (stopped, frozen, black, muted; back after fresh frames) and the sound watch. */
+/** The camera watch (stopped, frozen, black, muted; back after fresh frames), the sound watch and the pose watch. */
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { CameraWatch, digestOf, isBlack, STILL_MS, FRESH_FRAMES } from '../js/camera-watch.js';
 import { AudioWatch, PAUSE_GRACE_MS } from '../js/audio-watch.js';
+import { PoseWatch, NO_POSE_GRACE_MS } from '../js/pose-watch.js';
 import { TonePlayer } from '../js/tones.js';
 
 /** An RGBA frame of `n` samples: a grey level plus per-sample noise from `seed` (0: none). */
@@ -124,4 +125,22 @@ test('tone player: its state follows the context, and resume() asks a paused one
   assert.deepEqual(states, ['interrupted', 'running']);
   player.resume();
   assert.equal(context.resumed, 1, 'a running context is left alone');
+});
+
+test('pose watch: no pose is told once after the grace, and its return once; a refusal told already is not told again, the pose coming after all is', () => {
+  const watch = new PoseWatch();
+  assert.equal(watch.report('ok', 0), null, 'a pose from the start: nothing to say');
+  assert.equal(watch.report('no_pose', 100), null);
+  assert.equal(watch.report('no_pose', 100 + NO_POSE_GRACE_MS), null, 'within the grace');
+  assert.equal(watch.report('no_pose', 101 + NO_POSE_GRACE_MS), 'lost');
+  assert.equal(watch.report('no_pose', 5000), null, 'told once');
+  assert.equal(watch.report('ok', 5100), 'back');
+  assert.equal(watch.report('ok', 5200), null, 'back told once');
+  assert.equal(watch.report('no_pose', 5300), null, 'a short gap…');
+  assert.equal(watch.report('ok', 5400), null, '…is not worth a word either way');
+  const refused = new PoseWatch({ told: true });
+  assert.equal(refused.report('no_pose', 0), null);
+  assert.equal(refused.report('no_pose', 10 * NO_POSE_GRACE_MS), null, 'the refusal was the word');
+  assert.equal(refused.report('ok', 30000), 'back', 'the pose coming after all is told');
+  assert.equal(new PoseWatch({ told: true }).report('ok', 0), null, 'a refusal with a pose at once: nothing owed');
 });

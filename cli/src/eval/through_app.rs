@@ -38,22 +38,10 @@ use crate::detect::{load_detector, model_path};
 
 /// The bands of the app's table (metres, to the nearest face).
 pub const APP_BANDS: [Band; 4] = [
-    Band {
-        lo_m: 0.0,
-        hi_m: 5.0,
-    },
-    Band {
-        lo_m: 5.0,
-        hi_m: 10.0,
-    },
-    Band {
-        lo_m: 10.0,
-        hi_m: 20.0,
-    },
-    Band {
-        lo_m: 20.0,
-        hi_m: 30.0,
-    },
+    Band::new(0.0, 5.0),
+    Band::new(5.0, 10.0),
+    Band::new(10.0, 20.0),
+    Band::new(20.0, 30.0),
 ];
 
 /// How long each frame is held still before the app's report is read (ms), by default.

@@ -17,6 +17,12 @@ pub struct Band {
 }
 
 impl Band {
+    /// The band `[lo_m, hi_m)` (metres).
+    #[must_use]
+    pub const fn new(lo_m: f64, hi_m: f64) -> Self {
+        Self { lo_m, hi_m }
+    }
+
     /// True when `distance_m` lies in the band.
     #[must_use]
     pub fn contains(&self, distance_m: f64) -> bool {
@@ -32,22 +38,10 @@ impl Band {
 
 /// The bands of issue 4's KITTI baselines (metres).
 pub const KITTI_BANDS: [Band; 4] = [
-    Band {
-        lo_m: 0.0,
-        hi_m: 10.0,
-    },
-    Band {
-        lo_m: 10.0,
-        hi_m: 20.0,
-    },
-    Band {
-        lo_m: 20.0,
-        hi_m: 30.0,
-    },
-    Band {
-        lo_m: 30.0,
-        hi_m: 50.0,
-    },
+    Band::new(0.0, 10.0),
+    Band::new(10.0, 20.0),
+    Band::new(20.0, 30.0),
+    Band::new(30.0, 50.0),
 ];
 
 /// One estimate against its truth (metres); `estimate_m` is `None` when the method gave none.
