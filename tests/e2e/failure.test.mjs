@@ -22,6 +22,7 @@ const SAY = {
   visible: 'Sightline running again.',
   noWakeLock: 'This phone may turn the screen off, and that pauses Sightline: set a longer screen timeout.',
   stopped: 'Sightline stopped.',
+  detectorOut: 'The object detector could not run on this phone: warnings still come, but will not name objects or find far ones.',
 };
 
 const env = setUp();
@@ -200,6 +201,23 @@ test('the page hidden: said, processing paused (no alarms), resumed when visible
     assert.ok(resumed && back, 'resumed');
     assert.ok(!(await spoken(page)).includes(SAY.stalled), 'no watchdog alarm while hidden');
   });
+});
+
+test('a learned detector that cannot load: said once, and the warnings go on without it', async () => {
+  const context = await spiedContext(env.browser, { serviceWorkers: 'block' });
+  try {
+    await context.route('**/sightline_web_ssd_bg.wasm', (route) => route.abort());
+    const { page } = await openPage(context, `${env.server.url}?source=sample`);
+    await page.click('#start');
+    const said = await heard(page, SAY.detectorOut, 20000);
+    const warned = await waitFor(async () => (await spoken(page)).some((t) => parseWarning(t)), 20000, 100);
+    await print('no detector', page);
+    assert.ok(said, 'the loss of the detector is spoken');
+    assert.ok(warned, 'warnings are still spoken');
+    assert.equal((await spoken(page)).filter((t) => t === SAY.detectorOut).length, 1, 'once');
+  } finally {
+    await context.close();
+  }
 });
 
 test('the screen wake lock refused: said once, and Sightline runs on', async () => {

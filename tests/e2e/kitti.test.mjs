@@ -40,12 +40,6 @@ const HEIGHT_M = 1.65;
 const AGREE = 0.05;
 /** How many SDs of the difference (√2 × the page's stated SD) the agreement may also span. */
 const AGREE_SIGMAS = 2;
-/**
- * Tiles of one detector frame: a 640 × 480 frame with the horizon in view gets two 480-px tiles
- * and a row of four 240-px tiles along the horizon (`TilePlan::new`, src/detect/ssd.rs). The
- * page times a whole frame; the CLI models a tile.
- */
-const TILES = 6;
 /** The page's reports judged: those of its last this many ms (the CLI holds a frame 3 s). */
 const WINDOW_MS = 2000;
 /**
@@ -161,7 +155,7 @@ async function watch(clip, query) {
       window.__detections = [];
       // The page announces every detector frame (issue 14): its time, cost and detections.
       window.addEventListener('sightline:detections', ({ detail }) => {
-        window.__detections.push({ t_ms: detail.t_ms, ms: detail.ms, count: detail.count, lag_ms: performance.now() - detail.t_ms });
+        window.__detections.push({ t_ms: detail.t_ms, ms: detail.ms, count: detail.count, tiles: detail.tiles, lag_ms: performance.now() - detail.t_ms });
         if (window.__detections.length > 50) window.__detections.shift();
       });
     });
@@ -182,7 +176,7 @@ async function watch(clip, query) {
     await release();
     await context.close();
     assert.deepEqual(errors, [], 'no page errors');
-    return { report: last, recent, detectMs: detected.map((d) => d.ms), lagMs: detected.map((d) => d.lag_ms) };
+    return { report: last, recent, detectMs: detected.map((d) => d.ms), lagMs: detected.map((d) => d.lag_ms), tiles: detected.map((d) => d.tiles) };
   } finally {
     await browser.close();
   }
@@ -241,15 +235,18 @@ test('three KITTI frames as the camera: the page reports what the CLI reports, w
     const frames = Array.from({ length: 11 }, (_, n) => withSensorNoise(rgba, n));
     writeFileSync(clip, encodeY4m(rect.w, rect.h, frames, 10));
     const hfov = (2 * Math.atan(rect.w / 2 / Number(fx)) * 180) / Math.PI;
-    const { report, recent, detectMs, lagMs } = await watch(clip, `?height=${HEIGHT_M}&hfov=${hfov.toFixed(3)}&warn=8`);
+    const { report, recent, detectMs, lagMs, tiles } = await watch(clip, `?height=${HEIGHT_M}&hfov=${hfov.toFixed(3)}&warn=8`);
     assert.ok(report, `a report for ${frame}`);
     const shown = report.obstacles.map((o) => `${o.label ?? 'Obstacle'} ${o.distance_m.toFixed(2)} m [${o.box.map((v) => v.toFixed(0)).join(',')}]`);
     console.log(`[kitti] ${frame} page, last report: ${shown.join('; ') || 'no obstacle'}`);
     // The same frame through the CLI with the detector as slow as it was in the page: its
     // answers reach the engine as late after their frame (the run, the grab and the messages),
     // so go stale (1.2 s) as they did.
-    const perTile = median(lagMs) / TILES;
-    console.log(`[kitti] ${frame}: the page's detector took ${median(detectMs).toFixed(0)} ms a frame, its answers came ${median(lagMs).toFixed(0)} ms after their frame (medians of ${detectMs.length}): ${perTile.toFixed(0)} ms a tile`);
+    // The page times a whole frame, as many tiles as its plan had (a level 640 × 480 frame: two
+    // 480-px squares and a row of four 240-px tiles on the horizon, `TilePlan::new` in
+    // src/detect/ssd.rs); the CLI models a tile.
+    const perTile = median(lagMs) / median(tiles);
+    console.log(`[kitti] ${frame}: the page's detector took ${median(detectMs).toFixed(0)} ms a frame of ${median(tiles)} tiles, its answers came ${median(lagMs).toFixed(0)} ms after their frame (medians of ${detectMs.length}): ${perTile.toFixed(0)} ms a tile`);
     const fromCli = throughApp([frame], perTile);
     const scale = 320 / rect.w;
     const boxOf = (o) => {

@@ -2,9 +2,11 @@
  * The page's side of the learned detector: started once the engine has produced its first
  * report (so the classical path warns before the big module loads), fed a frame whenever it is
  * idle (it runs slower than the camera), its detections forwarded to the engine worker, boxes
- * scaled to the engine's working frame. If it cannot load, the app goes on with the classical
- * detectors only, and says so once in the status text.
+ * scaled to the engine's working frame. If it cannot load, or fails, the app goes on with the
+ * classical detectors only (`unavailable: …`); when its answers keep coming too late to be of use
+ * it goes on too (`slow`). The session says both.
  */
+import { DETECTIONS_STALE_MS } from './pace.js';
 
 /** Long side of the frames given to the detector (pixels): twice the engine's working size. */
 export const DETECTOR_LONG_SIDE = 640;
@@ -12,6 +14,12 @@ export const DETECTOR_LONG_SIDE = 640;
 const MIN_SCORE = 0.4;
 /** How many of the last detector frames the median time is taken over. */
 const TIMES_KEPT = 15;
+/**
+ * Answers in a row that reach the engine too late to be used (`DETECTIONS_STALE_MS` after their
+ * frame) that mean the detector cannot keep up on this phone (told once, as `slow`). A few in a
+ * row happen anyway: the first, while the runtime warms up, and any after the page was hidden.
+ */
+export const LATE_IN_A_ROW = 5;
 
 /** The detector frame size for a working size, keeping its aspect. */
 export function detectorSize(width, height) {
@@ -23,7 +31,8 @@ export class DetectorLink {
   /**
    * @param {{width_px: number, height_px: number}} config the engine's configuration
    * @param {{detections: (t_ms: number, flat: Float64Array, scale: number) => void}} engine
-   * @param {(state: string) => void} onState told 'loading', 'ready' or 'unavailable: …'
+   * @param {(state: string) => void} onState told 'loading', 'ready', 'unavailable: …' or, once,
+   *   'slow' (its last `LATE_IN_A_ROW` answers all came too late to be used)
    * @param {(medianMs: number) => void} onTiming told the median time of the last frames (ms)
    */
   constructor(config, engine, onState = () => {}, onTiming = () => {}) {
@@ -40,6 +49,17 @@ export class DetectorLink {
     this.times = [];
     /** When the last frame it took was taken (ms). */
     this.lastTakenMs = -Infinity;
+    /** Answers in a row that arrived too late to be used, and whether `slow` was told. */
+    this.lateInARow = 0;
+    this.toldSlow = false;
+  }
+
+  /** Counts an answer for the frame of `t_ms` arriving at `nowMs`; tells `slow` once. */
+  arrived(t_ms, nowMs) {
+    this.lateInARow = nowMs - t_ms > DETECTIONS_STALE_MS ? this.lateInARow + 1 : 0;
+    if (this.lateInARow < LATE_IN_A_ROW || this.toldSlow) return;
+    this.toldSlow = true;
+    this.onState('slow');
   }
 
   /** Records one detector frame's reply and announces it. */
@@ -77,6 +97,7 @@ export class DetectorLink {
       } else if (message.type === 'detections') {
         this.busy = false;
         this.timed(message);
+        this.arrived(message.t_ms, performance.now());
         this.engine.detections(message.t_ms, message.flat, this.working.width / this.size.width);
       } else if (message.type === 'error') {
         this.fail(`${message.name}: ${message.message}`);

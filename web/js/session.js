@@ -142,7 +142,7 @@ export class Session {
     this.detector = new DetectorLink(
       config,
       this.engine,
-      (state) => this.page.onDetector(state),
+      (state) => this.detectorState(state),
       (medianMs) => this.page.onDetectorTiming(medianMs),
     );
     this.stops.push(() => this.detector.stop());
@@ -153,6 +153,13 @@ export class Session {
     this.screen = new ScreenLock(() => this.tellOnce('noWakeLock', SAY.noWakeLock));
     this.screen.acquire();
     this.stops.push(() => this.screen.release());
+  }
+
+  /** The learned detector's state: to the page; its loss, or its lagging, said once. */
+  detectorState(state) {
+    this.page.onDetector(state);
+    const key = state.startsWith('unavailable') ? 'detectorOut' : state === 'slow' ? 'detectorSlow' : null;
+    if (key) this.tellOnce(key, SAY[key]);
   }
 
   /** A fresh frame from the source: to the preview, the engine and the learned detector. */
@@ -248,10 +255,7 @@ export class Session {
     this.engine.rebuild();
   }
 
-  /**
-   * The page was hidden (nothing is processed: said, no alarms) or is visible again.
-   * @param {boolean} visible
-   */
+  /** The page was hidden (nothing is processed: said, no alarms) or, `visible`, is again. */
   visibility(visible) {
     if (!this.running) return;
     if (visible) {

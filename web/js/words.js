@@ -30,6 +30,8 @@ export const SAY = Object.freeze({
   unclean: 'Sightline stopped unexpectedly during the last walk, and gave no warnings after that. Tap Start to begin again.',
   offlineReady: 'Ready to work offline.',
   updated: 'Sightline was updated to a new version.',
+  detectorOut: 'The object detector could not run on this phone: warnings still come, but will not name objects or find far ones.',
+  detectorSlow: 'The object detector is too slow on this phone to keep up: warnings still come, but seldom name objects.',
   noRoomForDetector: 'There is not enough storage on this phone to keep the object detector for offline use: without a network, warnings will not name objects.',
 });
 

@@ -2,7 +2,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { describeAhead, AHEAD_FRESH_MS } from '../js/ahead.js';
-import { DetectorLink } from '../js/detector-link.js';
+import { DetectorLink, LATE_IN_A_ROW } from '../js/detector-link.js';
 import { FramePacer, FAST_FRAME_MS, SLOW_FRAME_MS, SLOW_DOWN_AFTER_MS, DETECTIONS_STALE_MS } from '../js/pace.js';
 import { actionOfKey } from '../js/controls.js';
 import { resolveSettings, engineConfig, withWording, DEFAULTS } from '../js/settings.js';
@@ -76,6 +76,25 @@ test('the detector link takes a frame only when idle and the budget allows', asy
   assert.equal(grabbed, 1, 'calm: too soon after the last');
   await link.offer(grab, period - 1, 0);
   assert.equal(grabbed, 2, 'something near: at once');
+});
+
+test('the detector link tells "slow" once, after answers in a row too late to be used; one in time resets the count', () => {
+  const states = [];
+  const link = new DetectorLink({ width_px: 320, height_px: 240 }, { detections() {} }, (s) => states.push(s));
+  let t = 0;
+  const answer = (lateMs) => {
+    t += 1000;
+    link.arrived(t, t + lateMs);
+  };
+  for (let i = 1; i < LATE_IN_A_ROW; i += 1) answer(DETECTIONS_STALE_MS + 1);
+  answer(DETECTIONS_STALE_MS);
+  assert.deepEqual(states, [], 'one in time (at the limit) breaks the run');
+  for (let i = 1; i < LATE_IN_A_ROW; i += 1) answer(2 * DETECTIONS_STALE_MS);
+  assert.deepEqual(states, [], 'one short of the run');
+  answer(2 * DETECTIONS_STALE_MS);
+  assert.deepEqual(states, ['slow']);
+  for (let i = 0; i < 3 * LATE_IN_A_ROW; i += 1) answer(2 * DETECTIONS_STALE_MS);
+  assert.deepEqual(states, ['slow'], 'told once');
 });
 
 test('shortcuts: single keys without modifiers, never while typing in a field', () => {
