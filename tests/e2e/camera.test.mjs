@@ -42,7 +42,8 @@ async function listen(name, scene, listenMs = 9000, query = QUERY, { until, unti
     const sounds = await tones(page);
     await release();
     await context.close();
-    return { truth, said, utterances, warnings: said.map(parseWarning).filter(Boolean), estimates, last, errors, sounds };
+    const inputs = [...new Set(all.map((r) => r.input))];
+    return { truth, said, utterances, warnings: said.map(parseWarning).filter(Boolean), estimates, last, errors, sounds, inputs };
   } finally {
     await browser.close();
   }
@@ -67,9 +68,13 @@ function assertHeard(name, { truth, said, warnings, estimates, last, errors }) {
   console.log(`[${name}] OK: "${good.distance_m} metres, ${good.direction}" vs truth ${truth.distance_m.toFixed(2)} m ${direction}`);
 }
 
-test('a box 2 m ahead is announced at 2 m (±10 %), "ahead"', async () => {
+test('a box 2 m ahead is announced at 2 m (±10 %), "ahead"; every camera frame goes into WASM memory in one copy', async () => {
   const scene = { camera: CAMERA, box: boxAt(2.0, 0), wall_y_m: 10 };
-  assertHeard('2 m ahead', await listen('box-2m-ahead', scene));
+  const heard = await listen('box-2m-ahead', scene);
+  assertHeard('2 m ahead', heard);
+  // The engine's worker says how each frame went in: `copied` is VideoFrame.copyTo straight
+  // into the engine's buffer (web/src/lib.rs `copyFrame`), the one copy per frame.
+  assert.deepEqual(heard.inputs, ['copied'], 'each frame copied once, by VideoFrame.copyTo');
 });
 
 test('a box 4 m away on the left is announced at 4 m (±10 %), "left", and its pulses pan left', async () => {

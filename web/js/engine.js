@@ -67,6 +67,18 @@ export class EngineHandle {
   }
 
   /**
+   * Copies a `VideoFrame` of the working size straight into the engine's input buffer (the
+   * frame's one copy): `VideoFrame.copyTo` as RGBA into WASM memory, called by the core's
+   * boundary. Nothing else may call into the engine until the promise settles.
+   * @param {VideoFrame} frame
+   * @returns {Promise<unknown>} settles when the pixels are in
+   * @throws {Error} named `FrameSizeMismatch` for a frame of another size
+   */
+  copyFrame(frame) {
+    return this.engine.copyFrame(frame);
+  }
+
+  /**
    * Pushes one orientation sample (the core's `OrientationSample` JSON shape).
    * @returns {string} `accepted`, `ignored_null`, `ignored_invalid` or `ignored_out_of_order`
    */

@@ -10,7 +10,9 @@
  *   optical cue made of the latest one rides on the next reports as `report.optical`
  * - `{type: 'frame', t_ms, bitmap}` (an `ImageBitmap` or `VideoFrame`, transferred) or
  *   `{type: 'frame', t_ms, pixels}` (an RGBA `ArrayBuffer` of the working size, transferred)
- *   → `{type: 'report', report}`
+ *   → `{type: 'report', report}`, `report.input` saying how the frame went in: `copied`
+ *   (`VideoFrame.copyTo` straight into WASM memory: one copy), `drawn` (drawn at the working
+ *   size, its pixels read and written: two) or `pixels` (sent as pixels by the page)
  *
  * Any error → `{type: 'error', name, message}`; after one the engine is dead and the page
  * makes a new worker.
@@ -45,6 +47,34 @@ function pixelsOfBitmap(bitmap) {
   return context.getImageData(0, 0, engine.width, engine.height).data;
 }
 
+/** Whether a frame is being copied into WASM memory: every other call waits (see `copyFrame`). */
+let copying = false;
+/** Samples, detections and focus readings that came during a copy, applied after it. */
+const held = [];
+
+/**
+ * Puts a transferred frame into the engine's input buffer. One of the working size goes in by
+ * `VideoFrame.copyTo`, straight into WASM memory (one copy); where there is no `VideoFrame`,
+ * or the frame has another size, it is drawn at the working size and its pixels written (two).
+ */
+async function input(bitmap) {
+  if (typeof VideoFrame === 'undefined' || bitmap.width !== engine.width || bitmap.height !== engine.height) {
+    engine.writeRgba(pixelsOfBitmap(bitmap));
+    return 'drawn';
+  }
+  const frame = new VideoFrame(bitmap, { timestamp: 0 });
+  bitmap.close();
+  copying = true;
+  try {
+    await engine.copyFrame(frame);
+  } finally {
+    frame.close();
+    copying = false;
+    for (const message of held.splice(0)) apply(message);
+  }
+  return 'copied';
+}
+
 /** Handles one message; returns the reply, if any. */
 async function handle(message) {
   switch (message.type) {
@@ -58,10 +88,12 @@ async function handle(message) {
     }
     case 'frame': {
       if (!engine) throw new Error('frame before init');
-      const rgba = message.bitmap ? pixelsOfBitmap(message.bitmap) : new Uint8Array(message.pixels);
-      engine.writeRgba(rgba);
+      let how = 'pixels';
+      if (message.bitmap) how = await input(message.bitmap);
+      else engine.writeRgba(new Uint8Array(message.pixels));
       const report = engine.processFrame(message.t_ms);
       if (optical) report.optical = optical;
+      report.input = how;
       return { type: 'report', report };
     }
     default:
@@ -72,20 +104,26 @@ async function handle(message) {
 /** `init` and frames are handled strictly in order, one at a time. */
 let queue = Promise.resolve();
 
+/** Applies a sample, detections or a focus reading at once; after any error the engine is dead. */
+function apply(message) {
+  try {
+    if (engine && message.type === 'sample') engine.pushSample(message.sample);
+    if (engine && message.type === 'detections') engine.pushDetections(message.t_ms, message.flat, message.scale);
+    if (engine && message.type === 'focus') optical = { t_ms: message.t_ms, ...engine.pushFocus(message.t_ms, message.reading) };
+  } catch (error) {
+    engine = null;
+    self.postMessage({ type: 'error', name: error?.name ?? 'Error', message: String(error?.message ?? error) });
+  }
+}
+
 self.onmessage = (event) => {
   const message = event.data;
   if (message.type === 'sample' || message.type === 'detections' || message.type === 'focus') {
     // Samples are cheap and frequent: handled at once, outside the queue (a sample newer than a
     // queued frame only helps its interpolation). Before `init` has finished they are dropped.
-    // Detections likewise: they carry their own frame's time.
-    try {
-      if (engine && message.type === 'sample') engine.pushSample(message.sample);
-      if (engine && message.type === 'detections') engine.pushDetections(message.t_ms, message.flat, message.scale);
-      if (engine && message.type === 'focus') optical = { t_ms: message.t_ms, ...engine.pushFocus(message.t_ms, message.reading) };
-    } catch (error) {
-      engine = null;
-      self.postMessage({ type: 'error', name: error?.name ?? 'Error', message: String(error?.message ?? error) });
-    }
+    // Detections likewise: they carry their own frame's time. During a frame's copy they wait.
+    if (copying) held.push(message);
+    else apply(message);
     return;
   }
   queue = queue

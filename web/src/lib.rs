@@ -124,6 +124,43 @@ impl Engine {
             .map_err(|err| js_error(&err))
     }
 
+    /// Starts copying `frame` (a `VideoFrame` the size of the working frame) into the input
+    /// buffer as RGBA, by `VideoFrame.copyTo` into a view of WASM memory: the frame's one copy
+    /// into the engine. Returns `copyTo`'s promise; once it resolves the frame is in and
+    /// [`Engine::process_frame`] may run. Until then nothing may allocate in WASM memory (a
+    /// grown memory detaches the view): the worker holds every other call back meanwhile.
+    ///
+    /// # Errors
+    /// A JS `Error` named `FrameSizeMismatch` when the frame, as RGBA, is not
+    /// `width_px × height_px × 4` bytes; `copyTo`'s or `allocationSize`'s own errors (a closed
+    /// frame: `InvalidStateError`).
+    #[wasm_bindgen(js_name = copyFrame)]
+    pub fn copy_frame(&mut self, frame: &web_sys::VideoFrame) -> Result<js_sys::Promise, JsValue> {
+        let options = web_sys::VideoFrameCopyToOptions::new();
+        options.set_format(web_sys::VideoPixelFormat::Rgba);
+        let got = frame.allocation_size_with_options(&options)? as usize;
+        let input = self.inner.input_rgba_mut();
+        if got != input.len() {
+            let err = SightlineError::FrameSizeMismatch {
+                expected: input.len(),
+                got,
+            };
+            return Err(js_error(&err));
+        }
+        // A view of WASM memory over the input buffer, which lives as long as the engine and is
+        // never reallocated; the worker makes no call into WASM (so memory cannot grow and
+        // detach the view) until the promise settles.
+        let memory: js_sys::WebAssembly::Memory = wasm_bindgen::memory().unchecked_into();
+        let view = js_sys::Uint8Array::new_with_byte_offset_and_length(
+            &memory.buffer(),
+            input.as_ptr() as u32,
+            input.len() as u32,
+        );
+        Ok(frame
+            .copy_to_with_u8_array_and_options(&view, &options)
+            .unchecked_into())
+    }
+
     /// Pushes a `deviceorientation` reading (degrees; `null` angles allowed) taken at `t_ms`
     /// with the screen turned by `screen_angle_deg`. Returns what became of it: `accepted`,
     /// `ignored_null`, `ignored_invalid` or `ignored_out_of_order`.
