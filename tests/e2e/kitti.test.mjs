@@ -155,7 +155,7 @@ async function watch(clip, query) {
       window.__detections = [];
       // The page announces every detector frame (issue 14): its time, cost and detections.
       window.addEventListener('sightline:detections', ({ detail }) => {
-        window.__detections.push({ t_ms: detail.t_ms, ms: detail.ms, count: detail.count, tiles: detail.tiles, lag_ms: performance.now() - detail.t_ms });
+        window.__detections.push({ t_ms: detail.t_ms, ms: detail.ms, count: detail.count, tiles: detail.tiles, input: detail.input, lag_ms: performance.now() - detail.t_ms });
         if (window.__detections.length > 50) window.__detections.shift();
       });
     });
@@ -176,7 +176,7 @@ async function watch(clip, query) {
     await release();
     await context.close();
     assert.deepEqual(errors, [], 'no page errors');
-    return { report: last, recent, detectMs: detected.map((d) => d.ms), lagMs: detected.map((d) => d.lag_ms), tiles: detected.map((d) => d.tiles) };
+    return { report: last, recent, detectMs: detected.map((d) => d.ms), lagMs: detected.map((d) => d.lag_ms), tiles: detected.map((d) => d.tiles), inputs: [...new Set(detected.map((d) => d.input))] };
   } finally {
     await browser.close();
   }
@@ -235,8 +235,10 @@ test('three KITTI frames as the camera: the page reports what the CLI reports, w
     const frames = Array.from({ length: 11 }, (_, n) => withSensorNoise(rgba, n));
     writeFileSync(clip, encodeY4m(rect.w, rect.h, frames, 10));
     const hfov = (2 * Math.atan(rect.w / 2 / Number(fx)) * 180) / Math.PI;
-    const { report, recent, detectMs, lagMs, tiles } = await watch(clip, `?height=${HEIGHT_M}&hfov=${hfov.toFixed(3)}&warn=8`);
+    const { report, recent, detectMs, lagMs, tiles, inputs } = await watch(clip, `?height=${HEIGHT_M}&hfov=${hfov.toFixed(3)}&warn=8`);
     assert.ok(report, `a report for ${frame}`);
+    // The detector's worker says how each of its frames went in: in one copy, by copyTo.
+    assert.deepEqual(inputs, ['copied'], `${frame}: every detector frame copied once, by VideoFrame.copyTo`);
     const shown = report.obstacles.map((o) => `${o.label ?? 'Obstacle'} ${o.distance_m.toFixed(2)} m [${o.box.map((v) => v.toFixed(0)).join(',')}]`);
     console.log(`[kitti] ${frame} page, last report: ${shown.join('; ') || 'no obstacle'}`);
     // The same frame through the CLI with the detector as slow as it was in the page: its

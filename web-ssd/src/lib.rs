@@ -25,6 +25,7 @@ use sightline::detect::ssd::{
     NMS_IOU, NUM_ANCHORS, NUM_CLASSES,
 };
 use sightline::SightlineError;
+use sightline_web_frame::copy_rgba;
 use wasm_bindgen::prelude::*;
 
 static PANIC_HOOK: Once = Once::new();
@@ -95,6 +96,19 @@ impl Detector {
     #[must_use]
     pub fn input_len(&self) -> usize {
         self.rgba.len()
+    }
+
+    /// Starts copying `frame` (a `VideoFrame` of the detector's size) into the frame buffer as
+    /// RGBA, straight into WASM memory: the frame's one copy (`sightline_web_frame::copy_rgba`).
+    /// Returns `copyTo`'s promise; plan the frame once it resolves, and call nothing else before.
+    ///
+    /// # Errors
+    /// A JS `Error` named `FrameSizeMismatch` for a frame of another size; the browser's own
+    /// error for a closed frame (`InvalidStateError`).
+    #[wasm_bindgen(js_name = copyFrame)]
+    pub fn copy_frame(&mut self, frame: &web_sys::VideoFrame) -> Result<js_sys::Promise, JsValue> {
+        let (width, height) = (self.width as u32, self.height as u32);
+        Ok(copy_rgba(frame, &mut self.rgba, width, height)?)
     }
 
     /// Starts a frame: square tiles over it, plus tiles of half the side along the horizon

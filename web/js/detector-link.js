@@ -15,8 +15,8 @@ const MIN_SCORE = 0.4;
 /** How many of the last detector frames the median time is taken over. */
 const TIMES_KEPT = 15;
 /**
- * Answers in a row that reach the engine too late to be used (`DETECTIONS_STALE_MS` after their
- * frame) that mean the detector cannot keep up on this phone (told once, as `slow`). A few in a
+ * Answers in a row that come too late to be used (`DETECTIONS_STALE_MS` after their frame was
+ * offered) that mean the detector cannot keep up on this phone (told once, as `slow`). A few in a
  * row happen anyway: the first, while the runtime warms up, and any after the page was hidden.
  */
 export const LATE_IN_A_ROW = 5;
@@ -49,26 +49,32 @@ export class DetectorLink {
     this.times = [];
     /** When the last frame it took was taken (ms). */
     this.lastTakenMs = -Infinity;
+    /** When (page clock, ms) the frame in flight was offered. */
+    this.offeredMs = 0;
     /** Answers in a row that arrived too late to be used, and whether `slow` was told. */
     this.lateInARow = 0;
     this.toldSlow = false;
   }
 
-  /** Counts an answer for the frame of `t_ms` arriving at `nowMs`; tells `slow` once. */
-  arrived(t_ms, nowMs) {
-    this.lateInARow = nowMs - t_ms > DETECTIONS_STALE_MS ? this.lateInARow + 1 : 0;
+  /**
+   * Counts an answer arriving at `nowMs` for the frame offered at `offeredMs` (both on the page's
+   * clock, `performance.now()`: a frame's own `t_ms` is the sample recording's time when it
+   * plays); tells `slow` once.
+   */
+  arrived(offeredMs, nowMs) {
+    this.lateInARow = nowMs - offeredMs > DETECTIONS_STALE_MS ? this.lateInARow + 1 : 0;
     if (this.lateInARow < LATE_IN_A_ROW || this.toldSlow) return;
     this.toldSlow = true;
     this.onState('slow');
   }
 
   /** Records one detector frame's reply and announces it. */
-  timed({ t_ms, ms, flat, tiles, networkMs }) {
+  timed({ t_ms, ms, flat, tiles, networkMs, input }) {
     this.times.push(ms);
     if (this.times.length > TIMES_KEPT) this.times.shift();
     const sorted = [...this.times].sort((a, b) => a - b);
     this.onTiming(sorted[Math.floor(sorted.length / 2)]);
-    const detail = { t_ms, ms, count: flat.length / 6, tiles, networkMs };
+    const detail = { t_ms, ms, count: flat.length / 6, tiles, networkMs, input };
     globalThis.dispatchEvent?.(new CustomEvent('sightline:detections', { detail }));
   }
 
@@ -97,7 +103,7 @@ export class DetectorLink {
       } else if (message.type === 'detections') {
         this.busy = false;
         this.timed(message);
-        this.arrived(message.t_ms, performance.now());
+        this.arrived(this.offeredMs, performance.now());
         this.engine.detections(message.t_ms, message.flat, this.working.width / this.size.width);
       } else if (message.type === 'error') {
         this.fail(`${message.name}: ${message.message}`);
@@ -141,6 +147,7 @@ export class DetectorLink {
     if (!this.idle || t_ms - this.lastTakenMs < periodMs) return;
     this.busy = true;
     this.lastTakenMs = t_ms;
+    this.offeredMs = performance.now();
     try {
       const bitmap = await grab(this.size.width, this.size.height);
       if (!this.worker) return bitmap.close();

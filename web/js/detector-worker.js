@@ -14,7 +14,8 @@
  * - `{type: 'frame', t_ms, bitmap, horizonRow}` (an `ImageBitmap` of `width × height`,
  *   transferred; `horizonRow` in its pixels or null) → `{type: 'detections', t_ms, flat, ms,
  *   networkMs, tiles}` with `flat` = `[class, score, x1, y1, x2, y2]` per detection, in its
- *   pixels; `ms` the whole frame's time, `networkMs` LiteRT's share of it, both in ms.
+ *   pixels; `ms` the whole frame's time, `networkMs` LiteRT's share of it, both in ms;
+ *   `input` how the frame went in (`copied` by `VideoFrame.copyTo`, or `drawn`).
  *
  * Any error → `{type: 'error', name, message}`; the page then goes on without it.
  */
@@ -104,22 +105,43 @@ async function runTile(index) {
   return ms;
 }
 
+/**
+ * Puts a transferred frame into the core's frame buffer. One of the detector's size goes in by
+ * `VideoFrame.copyTo`, straight into WASM memory (one copy: `copied`); where there is no
+ * `VideoFrame`, or it has another size, it is drawn at that size and its pixels written (`drawn`).
+ * Messages are handled one at a time, so nothing else calls into the module during the copy.
+ */
+async function input(bitmap) {
+  const { width, height } = settings;
+  if (typeof VideoFrame === 'undefined' || bitmap.width !== width || bitmap.height !== height) {
+    try {
+      context.drawImage(bitmap, 0, 0, width, height);
+    } finally {
+      bitmap.close();
+    }
+    const rgba = context.getImageData(0, 0, width, height).data;
+    new Uint8Array(wasm.memory.buffer, detector.input_ptr(), detector.input_len()).set(rgba);
+    return 'drawn';
+  }
+  const frame = new VideoFrame(bitmap, { timestamp: 0 });
+  bitmap.close();
+  try {
+    await detector.copyFrame(frame);
+  } finally {
+    frame.close();
+  }
+  return 'copied';
+}
+
 /** Runs the detector on one frame. */
 async function detect({ t_ms, bitmap, horizonRow }) {
-  const { width, height } = settings;
-  try {
-    context.drawImage(bitmap, 0, 0, width, height);
-  } finally {
-    bitmap.close();
-  }
-  const rgba = context.getImageData(0, 0, width, height).data;
-  new Uint8Array(wasm.memory.buffer, detector.input_ptr(), detector.input_len()).set(rgba);
+  const how = await input(bitmap);
   const started = performance.now();
   const tiles = detector.plan(horizonRow ?? undefined);
   let networkMs = 0;
   for (let i = 0; i < tiles; i++) networkMs += await runTile(i);
   const flat = detector.finish();
-  return { type: 'detections', t_ms, flat, ms: performance.now() - started, networkMs, tiles };
+  return { type: 'detections', t_ms, flat, ms: performance.now() - started, networkMs, tiles, input: how };
 }
 
 let queue = Promise.resolve();

@@ -158,8 +158,9 @@ export class Session {
   /** The learned detector's state: to the page; its loss, or its lagging, said once. */
   detectorState(state) {
     this.page.onDetector(state);
-    const key = state.startsWith('unavailable') ? 'detectorOut' : state === 'slow' ? 'detectorSlow' : null;
-    if (key) this.tellOnce(key, SAY[key]);
+    // A lagging detector only costs names (which tones never give): a note, below the rest.
+    if (state.startsWith('unavailable')) this.tellOnce('detectorOut', SAY.detectorOut);
+    else if (state === 'slow') this.tellOnce('detectorSlow', SAY.detectorSlow, 'info');
   }
 
   /** A fresh frame from the source: to the preview, the engine and the learned detector. */

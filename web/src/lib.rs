@@ -21,6 +21,7 @@ use sightline::methods::optical::{estimate_from_focus, FocusReading, Lens};
 use sightline::observe::MAX_DETECTIONS;
 use sightline::pose::{OrientationSample, Reading, SampleOutcome};
 use sightline::SightlineError;
+use sightline_web_frame::copy_rgba;
 use wasm_bindgen::prelude::*;
 
 mod calibrate;
@@ -136,29 +137,13 @@ impl Engine {
     /// frame: `InvalidStateError`).
     #[wasm_bindgen(js_name = copyFrame)]
     pub fn copy_frame(&mut self, frame: &web_sys::VideoFrame) -> Result<js_sys::Promise, JsValue> {
-        let options = web_sys::VideoFrameCopyToOptions::new();
-        options.set_format(web_sys::VideoPixelFormat::Rgba);
-        let got = frame.allocation_size_with_options(&options)? as usize;
-        let input = self.inner.input_rgba_mut();
-        if got != input.len() {
-            let err = SightlineError::FrameSizeMismatch {
-                expected: input.len(),
-                got,
-            };
-            return Err(js_error(&err));
-        }
-        // A view of WASM memory over the input buffer, which lives as long as the engine and is
-        // never reallocated; the worker makes no call into WASM (so memory cannot grow and
-        // detach the view) until the promise settles.
-        let memory: js_sys::WebAssembly::Memory = wasm_bindgen::memory().unchecked_into();
-        let view = js_sys::Uint8Array::new_with_byte_offset_and_length(
-            &memory.buffer(),
-            input.as_ptr() as u32,
-            input.len() as u32,
-        );
-        Ok(frame
-            .copy_to_with_u8_array_and_options(&view, &options)
-            .unchecked_into())
+        let (width, height) = (self.inner.camera().width_px, self.inner.camera().height_px);
+        Ok(copy_rgba(
+            frame,
+            self.inner.input_rgba_mut(),
+            width,
+            height,
+        )?)
     }
 
     /// Pushes a `deviceorientation` reading (degrees; `null` angles allowed) taken at `t_ms`
