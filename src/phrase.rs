@@ -111,6 +111,23 @@ pub fn spoken(distance_m: f64, units: Units, step_m: f64) -> Spoken {
     }
 }
 
+impl Spoken {
+    /// The distance the words say (metres) in `units` (`step_m`: the user's step, metres): 0 for
+    /// "under …", so that any "under" is nearer than any "about".
+    #[must_use]
+    pub fn said_m(self, units: Units, step_m: f64) -> f64 {
+        let unit_m = match units {
+            Units::Metres => 1.0,
+            Units::Feet => FOOT_M,
+            Units::Steps => step_m,
+        };
+        match self {
+            Self::Under(_) => 0.0,
+            Self::About { halves } => f64::from(halves) / 2.0 * unit_m,
+        }
+    }
+}
+
 /// The words of one language.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Locale {
@@ -390,6 +407,17 @@ mod tests {
             say(&METRES, None, 2.24, 0.0),
             "Obstacle, about 2 metres, ahead"
         );
+    }
+
+    #[test]
+    fn the_distance_said_in_each_unit() {
+        let said = |d: f64, units: Units| spoken(d, units, 0.7).said_m(units, 0.7);
+        assert_eq!(said(2.26, Units::Metres), 2.5);
+        assert_eq!(said(6.4, Units::Metres), 6.0);
+        assert_eq!(said(0.7, Units::Metres), 0.0);
+        assert!((said(2.0, Units::Feet) - 7.0 * FOOT_M).abs() < 1e-12);
+        assert_eq!(said(0.7, Units::Feet), 0.0);
+        assert!((said(2.1, Units::Steps) - 2.1).abs() < 1e-12);
     }
 
     #[test]

@@ -6,9 +6,9 @@
 //!    nearest.
 //! 2. The first one is said at once.
 //! 3. Per obstacle (track): within the repeat interval after its warning, it is said again only
-//!    when it is closer — a higher urgency, or a spoken distance at least one step (0.5 m)
-//!    shorter — and then it interrupts whatever is being said. After the repeat interval it is
-//!    said again.
+//!    when it is closer — a higher urgency, or a spoken distance (as the user's units say it,
+//!    [`crate::phrase::spoken`]) at least 0.5 m shorter — and then it interrupts whatever is
+//!    being said. After the repeat interval it is said again.
 //! 4. An obstacle not yet announced is said as soon as it is the most urgent one, interrupting
 //!    only when it is more urgent than the last warning — or when it is in the walker's path or
 //!    within the close-warning distance: then it cuts off whatever is being said.
@@ -22,11 +22,15 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{check_range, SightlineError};
 use crate::methods::Method;
-use crate::phrase::{Direction, DirectionStyle, Locale, Units, Wording};
+use crate::phrase::{spoken, Direction, DirectionStyle, Locale, Units, Wording};
 
 /// Shortest time between two warnings even when the second is closer (ms): long enough for the
 /// first phrase to be heard.
 pub const MIN_INTERRUPT_GAP_MS: f64 = 1500.0;
+
+/// How much shorter a spoken distance must be (metres, as said in the user's units) for an
+/// obstacle to be said again as closer within the repeat interval (rule 3).
+pub const CLOSER_BY_M: f64 = 0.5;
 
 /// What the user set about warnings.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -200,19 +204,6 @@ impl Default for Warning {
 /// Bytes reserved for a phrase, so that writing one never allocates.
 const PHRASE_CAPACITY: usize = 128;
 
-/// Distances as people say them: "under 1" below 0.75 m, half metres to 5 m, whole metres beyond.
-/// Returns the spoken value in metres (0 for "under 1").
-#[must_use]
-pub fn spoken_distance_m(distance_m: f64) -> f64 {
-    if distance_m < 0.75 {
-        0.0
-    } else if distance_m < 5.25 {
-        (distance_m * 2.0).round() / 2.0
-    } else {
-        distance_m.round()
-    }
-}
-
 /// What was last said about one tracked obstacle.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Said {
@@ -277,7 +268,7 @@ impl WarnPolicy {
         };
         let elapsed = t_ms - mine.t_ms;
         let escalated = urgency > mine.urgency;
-        let closer = escalated || spoken <= mine.spoken_m - 0.5;
+        let closer = escalated || spoken <= mine.spoken_m - CLOSER_BY_M;
         if escalated {
             Some(true)
         } else if elapsed >= self.settings.repeat_interval_ms && (gap_passed || close) {
@@ -313,7 +304,8 @@ impl WarnPolicy {
             return false;
         };
         let distance = obstacle.distance_m;
-        let spoken = spoken_distance_m(distance);
+        let spoken = spoken(distance, self.wording.units, self.wording.step_m)
+            .said_m(self.wording.units, self.wording.step_m);
         let urgency = if distance <= self.settings.close_distance_m {
             Urgency::Close
         } else {
@@ -375,11 +367,42 @@ mod tests {
     }
 
     #[test]
-    fn spoken_steps_for_the_policy() {
-        assert_eq!(spoken_distance_m(2.26), 2.5);
-        assert_eq!(spoken_distance_m(2.24), 2.0);
-        assert_eq!(spoken_distance_m(0.7), 0.0);
-        assert_eq!(spoken_distance_m(6.4), 6.0);
+    fn closer_is_judged_by_the_words_said_in_the_users_units() {
+        let s = WarnSettings {
+            units: Units::Steps,
+            step_length_m: 0.9,
+            warn_distance_m: 8.0,
+            ..WarnSettings::default()
+        };
+        let mut p = WarnPolicy::new(s, EN).unwrap();
+        let words = |w: Option<(String, bool)>| w.map(|(phrase, _)| phrase);
+        assert_eq!(
+            words(said(&mut p, 0.0, Some(obstacle(3.1, 0.0)))),
+            Some("Obstacle, about 3 steps, ahead".into())
+        );
+        // 0.6 m nearer, and in metres "about 2 and a half" after "about 3", but in the user's
+        // steps the same words: nothing closer to say within the repeat interval.
+        assert_eq!(said(&mut p, 1600.0, Some(obstacle(2.5, 0.0))), None);
+        assert_eq!(
+            said(&mut p, 3200.0, Some(obstacle(2.0, 0.0))),
+            Some(("Obstacle, about 2 steps, ahead".into(), true))
+        );
+    }
+
+    #[test]
+    fn closer_in_metres_is_half_a_metre_said() {
+        let s = WarnSettings {
+            warn_distance_m: 8.0,
+            ..WarnSettings::default()
+        };
+        let mut p = WarnPolicy::new(s, EN).unwrap();
+        assert!(said(&mut p, 0.0, Some(obstacle(3.0, 0.0))).is_some());
+        // "about 3 metres" again, then "about 2 and a half".
+        assert_eq!(said(&mut p, 1600.0, Some(obstacle(2.8, 0.0))), None);
+        assert_eq!(
+            said(&mut p, 3200.0, Some(obstacle(2.6, 0.0))),
+            Some(("Obstacle, about 2 and a half metres, ahead".into(), true))
+        );
     }
 
     #[test]

@@ -7,7 +7,7 @@
  * engine, which fuses them with what it sees itself.
  *
  * A classic worker, not a module one: LiteRT loads its emscripten build with `importScripts`.
- * Both ES modules are loaded with `import()`.
+ * Its ES modules (the core's and `frame-input.js`) are loaded with `import()`.
  *
  * Messages in:
  * - `{type: 'init', width, height, minScore}` → `{type: 'ready', loadMs, build}`
@@ -22,6 +22,7 @@
 /* global self */
 const base = self.location.href;
 const SSD_JS = new URL('../pkg-ssd/sightline_web_ssd.js', base).href;
+const FRAME_INPUT_JS = new URL('frame-input.js', base).href;
 const SSD_WASM = new URL('../pkg-ssd/sightline_web_ssd_bg.wasm', base).href;
 const LITERT_DIR = new URL('../vendor/litert/', base).href;
 const MODEL_URL = new URL('../models/ssd_mobilenetv2_oidv4_fp16.tflite', base).href;
@@ -40,6 +41,8 @@ let Tensor = null;
 let network = null;
 let context = null;
 let settings = null;
+/** The shared frame input (`frame-input.js`). */
+let frameInput = null;
 
 /** Fails unless LiteRT's model has the shapes the decoder expects. */
 function checkShapes(model) {
@@ -58,6 +61,7 @@ function checkShapes(model) {
 async function load({ width, height, minScore }) {
   const started = performance.now();
   const ssd = await import(SSD_JS);
+  frameInput = await import(FRAME_INPUT_JS);
   wasm = await ssd.default({ module_or_path: SSD_WASM });
   detector = new ssd.Detector(width, height);
   const litert = await import(new URL('litert.js', LITERT_DIR).href);
@@ -106,31 +110,18 @@ async function runTile(index) {
 }
 
 /**
- * Puts a transferred frame into the core's frame buffer. One of the detector's size goes in by
- * `VideoFrame.copyTo`, straight into WASM memory (one copy: `copied`); where there is no
- * `VideoFrame`, or it has another size, it is drawn at that size and its pixels written (`drawn`).
- * Messages are handled one at a time, so nothing else calls into the module during the copy.
+ * Puts a transferred frame into the core's frame buffer (see `inputFrame`). Messages are handled
+ * one at a time, so nothing else calls into the module during the copy.
  */
-async function input(bitmap) {
+function input(bitmap) {
   const { width, height } = settings;
-  if (typeof VideoFrame === 'undefined' || bitmap.width !== width || bitmap.height !== height) {
-    try {
-      context.drawImage(bitmap, 0, 0, width, height);
-    } finally {
-      bitmap.close();
-    }
-    const rgba = context.getImageData(0, 0, width, height).data;
-    new Uint8Array(wasm.memory.buffer, detector.input_ptr(), detector.input_len()).set(rgba);
-    return 'drawn';
-  }
-  const frame = new VideoFrame(bitmap, { timestamp: 0 });
-  bitmap.close();
-  try {
-    await detector.copyFrame(frame);
-  } finally {
-    frame.close();
-  }
-  return 'copied';
+  return frameInput.inputFrame(bitmap, {
+    width,
+    height,
+    context,
+    copy: (frame) => detector.copyFrame(frame),
+    write: (rgba) => new Uint8Array(wasm.memory.buffer, detector.input_ptr(), detector.input_len()).set(rgba),
+  });
 }
 
 /** Runs the detector on one frame. */

@@ -18,6 +18,7 @@
  * makes a new worker.
  */
 import { loadWasm, EngineHandle } from './engine.js';
+import { inputFrame } from './frame-input.js';
 
 /** The engine, once `init` has run. */
 let engine = null;
@@ -37,42 +38,32 @@ function makeContext(width, height) {
   }
 }
 
-/** Draws a transferred frame at the working size and returns its RGBA pixels. */
-function pixelsOfBitmap(bitmap) {
-  try {
-    context.drawImage(bitmap, 0, 0, engine.width, engine.height);
-  } finally {
-    bitmap.close();
-  }
-  return context.getImageData(0, 0, engine.width, engine.height).data;
-}
-
 /** Whether a frame is being copied into WASM memory: every other call waits (see `copyFrame`). */
 let copying = false;
 /** Samples, detections and focus readings that came during a copy, applied after it. */
 const held = [];
 
 /**
- * Puts a transferred frame into the engine's input buffer. One of the working size goes in by
- * `VideoFrame.copyTo`, straight into WASM memory (one copy); where there is no `VideoFrame`,
- * or the frame has another size, it is drawn at the working size and its pixels written (two).
+ * Puts a transferred frame into the engine's input buffer (see `inputFrame`). While it is being
+ * copied into WASM memory every other call waits, so nothing can grow memory under the copy.
  */
-async function input(bitmap) {
-  if (typeof VideoFrame === 'undefined' || bitmap.width !== engine.width || bitmap.height !== engine.height) {
-    engine.writeRgba(pixelsOfBitmap(bitmap));
-    return 'drawn';
-  }
-  const frame = new VideoFrame(bitmap, { timestamp: 0 });
-  bitmap.close();
-  copying = true;
-  try {
-    await engine.copyFrame(frame);
-  } finally {
-    frame.close();
-    copying = false;
-    for (const message of held.splice(0)) apply(message);
-  }
-  return 'copied';
+function input(bitmap) {
+  const { width, height } = engine;
+  return inputFrame(bitmap, {
+    width,
+    height,
+    context,
+    write: (rgba) => engine.writeRgba(rgba),
+    copy: async (frame) => {
+      copying = true;
+      try {
+        await engine.copyFrame(frame);
+      } finally {
+        copying = false;
+        for (const message of held.splice(0)) apply(message);
+      }
+    },
+  });
 }
 
 /** Handles one message; returns the reply, if any. */
