@@ -234,15 +234,21 @@ pub const WORN_CLASSES: [&str; 3] = ["Footwear", "Boot", "High heels"];
 
 /// Lowest detector score at which an obstacle is called by the detector's class ("Person, …"),
 /// when its size fits the class too; below it the box still counts (as a distance), but it is
-/// an "Obstacle": a wrong name costs more trust than a plain one.
+/// an "Obstacle". It is the page's own detection threshold (`detector-link.js` `MIN_SCORE`):
+/// what keeps a wrong name unsaid is the size check ([`crate::fuse::methods_disagree`],
+/// [`too_big_for_its_class`]) and the tracker's confirmation, not the score.
 ///
-/// Measured on two kinds of scene. On the 101 KITTI frames this model never scores a person
-/// 0.6 or more: of its "Person" boxes scoring 0.5–0.6, 31 are labelled people and 6 are not
-/// (0.4–0.5: 15 and 52), so a 0.6 threshold never named a pedestrian. On the tests' synthetic
-/// box, which it calls a "Laptop" at 0.40–0.53 from afar and up to 0.71 filling the view, the
-/// size check ([`crate::fuse::methods_disagree`], [`too_big_for_its_class`]) is what keeps
-/// the wrong name unsaid, whatever the score.
-pub const NAMING_MIN_SCORE: f32 = 0.5;
+/// Measured on two kinds of scene:
+/// - the 101 KITTI frames through the app (`eval kitti --through app`). This model scores
+///   pedestrians low: at 0.5, 17 of 27 found pedestrians were named Person and 151 of 169 cars
+///   Car; at 0.4, 26 of 27 and 169 of 169. Raw, its "Person" boxes of 0.4–0.5 were 15 people
+///   and 52 not, but after the size check and confirmation the named obstacles within 15 m that
+///   match no labelled object and no DontCare region went only from 8 to 14 (Bicycle 5 → 8, at
+///   the frames' left edge where bicycles stand parked; Car 3 → 4; Person 0 → 2);
+/// - the tests' synthetic box, which the model calls a "Laptop" at 0.40–0.53 from afar and up to
+///   0.71 filling the view: the size check keeps that name unsaid whatever the score (the e2e
+///   clips' phrases name nothing).
+pub const NAMING_MIN_SCORE: f32 = 0.4;
 
 /// Share of the narrower of two boxes' column ranges that they share (0–1).
 #[must_use]

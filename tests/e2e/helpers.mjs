@@ -77,7 +77,8 @@ export const SPY_MS_PER_CHAR = 55;
  * - `__audioContexts`: every `AudioContext` the page made; `__persistCalls`: how often it
  *   asked for persistent storage.
  * - `__live`: every text written to the `aria-live` regions;
- * - `__tones`: every sound played (`sightline:tone`); `__reports`: every report;
+ * - `__tones`: every sound played (`sightline:tone`); `__reports`: every report (the last 600),
+ *   `__firstReportMs` when the first came (`performance.now()`);
  * - `__streams`: the camera streams opened (to check they are released).
  * `motion: 'denied'` makes `DeviceOrientationEvent.requestPermission` refuse, as on iOS;
  * `wakeLock: 'refused'` makes the Screen Wake Lock request fail.
@@ -157,6 +158,7 @@ function pageSpy({ speech = 'spy', motion = null, wakeLock = null, msPerChar }) 
   };
   window.addEventListener('sightline:report', (event) => {
     window.__reports.push({ ...event.detail.report, arrived_ms: performance.now() });
+    window.__firstReportMs ??= performance.now();
     if (window.__reports.length > 600) window.__reports.shift();
   });
   window.addEventListener('sightline:tone', (event) => {

@@ -19,6 +19,8 @@ const FIRST_WARNING_MS = 1000;
 
 const env = setUp({ browser: false });
 const latencies = [];
+/** Start tap → first report (ms), per run. */
+const startUps = [];
 
 /** One run: returns the first warning's latency after the first report holding an obstacle (ms). */
 async function firstWarning(name, sceneAt, durationMs) {
@@ -28,14 +30,18 @@ async function firstWarning(name, sceneAt, durationMs) {
     const context = await spiedContext(browser, { serviceWorkers: 'block' }, { wakeLock: 'refused' });
     const { page } = await openPage(context, env.server.url + QUERY);
     const release = await holdOrientation(page, { beta: 90 - CAMERA.pitch_deg });
+    const startMs = await page.evaluate(() => performance.now());
     await page.click('#start');
     const heard = await waitFor(async () => (await spokenTimed(page)).find((s) => parseWarning(s.text)), 20000, 100);
     const said = await spokenTimed(page);
     // The first report holding the obstacle within the warning distance (5 m): a warning is due.
     const first = (await reports(page)).find((r) => r.obstacles.some((o) => o.distance_m <= 5));
+    const firstReportMs = await page.evaluate(() => window.__firstReportMs);
     await release();
     await context.close();
     assert.ok(heard && first, `[${name}] no warning: ${JSON.stringify(said)}`);
+    startUps.push(firstReportMs - startMs);
+    console.log(`[${name}] start-up: the first report ${Math.round(firstReportMs - startMs)} ms after Start (no service worker: the modules fetched and compiled)`);
     const zero = said[0].at_ms;
     for (const { text, at_ms, whole } of said) console.log(`[${name}] ${((at_ms - zero) / 1000).toFixed(2)} s: "${text}"${whole ? '' : ' (cut off)'}`);
     const latency = heard.at_ms - first.arrived_ms;
@@ -63,5 +69,7 @@ for (let run = 1; run <= RUNS; run++) {
 test('the distribution', () => {
   const ms = latencies.map((l) => Math.round(l.latency)).sort((a, b) => a - b);
   console.log(`first-warning latency over ${ms.length} runs (ms): ${ms.join(', ')}; median ${ms[Math.floor(ms.length / 2)]}, max ${ms.at(-1)}`);
-  assert.ok(ms.length > 0);
+  const up = startUps.map(Math.round).sort((a, b) => a - b);
+  console.log(`start-up, Start tap to first report, over ${up.length} runs (ms): ${up.join(', ')}; median ${up[Math.floor(up.length / 2)]}`);
+  assert.ok(ms.length > 0 && up.every(Number.isFinite));
 });

@@ -103,6 +103,7 @@ test('first visit: every file precached and checked, storage kept, "Ready to wor
   console.log(`[offline] caches ${cached.names.join(', ')}: ${cached.urls.length} files precached`);
   assert.equal(cached.urls.length, files.length, 'every file');
   assert.ok(cached.urls.includes('/web/pkg/sightline_web_bg.wasm'), 'the wasm is precached');
+  assert.ok(cached.urls.includes('/web/pkg-tools/sightline_web_tools_bg.wasm'), 'the tools module is precached');
   assert.ok(cached.urls.includes('/web/sample/walk/recording.json'), 'the sample is precached');
   assert.ok(cached.persisted >= 1, 'persistent storage asked for');
   await page.click('#start');

@@ -24,22 +24,10 @@ use sightline::detect::ssd::{
     input_from_rgba, non_max_suppression, Detection, InputLayout, SsdDecoder, TilePlan, INPUT_LEN,
     NMS_IOU, NUM_ANCHORS, NUM_CLASSES,
 };
-use sightline::SightlineError;
-use sightline_web_frame::copy_rgba;
+use sightline_web_edge::{copy_rgba, core_error, named_error};
 use wasm_bindgen::prelude::*;
 
 static PANIC_HOOK: Once = Once::new();
-
-/// A JS `Error` with `message`, named `name`.
-fn js_error(name: &str, message: &str) -> JsValue {
-    let error = js_sys::Error::new(message);
-    error.set_name(name);
-    error.into()
-}
-
-fn core_error(err: &SightlineError) -> JsValue {
-    js_error(err.name(), &err.to_string())
-}
 
 /// The learned detector's state for frames of one size: the frame, the tile plan, the
 /// network's input and outputs, and the boxes found so far in the frame.
@@ -68,7 +56,7 @@ impl Detector {
         let max = sightline::camera::MAX_SIDE_PX;
         if width == 0 || height == 0 || width > max || height > max {
             let message = format!("detector frame {width}×{height} is out of range");
-            return Err(js_error("InvalidConfig", &message));
+            return Err(named_error("InvalidConfig", &message));
         }
         let (width, height) = (width as usize, height as usize);
         Ok(Detector {
@@ -99,7 +87,7 @@ impl Detector {
     }
 
     /// Starts copying `frame` (a `VideoFrame` of the detector's size) into the frame buffer as
-    /// RGBA, straight into WASM memory: the frame's one copy (`sightline_web_frame::copy_rgba`).
+    /// RGBA, straight into WASM memory: the frame's one copy (`sightline_web_edge::copy_rgba`).
     /// Returns `copyTo`'s promise; plan the frame once it resolves, and call nothing else before.
     ///
     /// # Errors
@@ -201,7 +189,7 @@ impl Detector {
     fn tile(&self, index: u32) -> Result<sightline::detect::ssd::Tile, JsValue> {
         self.plan.tiles.get(index as usize).copied().ok_or_else(|| {
             let count = self.plan.tiles.len();
-            js_error(
+            named_error(
                 "InvalidConfig",
                 &format!("tile {index} of a plan of {count}"),
             )

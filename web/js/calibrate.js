@@ -18,7 +18,7 @@
  *
  * The flow's decisions (`guidanceText`, `Steadiness`) are pure and tested without a browser.
  */
-import { loadWasm, Calibrator } from './engine.js';
+import { loadTools } from './tools.js';
 import { openCamera, grabFrame } from './camera.js';
 import { saveSettings } from './settings-store.js';
 import { bindCameraHeight, numberOf, metres } from './camera-height.js';
@@ -169,7 +169,7 @@ export function bindCalibration({ storage, video, ui, say, unlock, beforeCamera,
     const current = { mode, timer: null, camera: null, calibrator: null };
     run = current;
     try {
-      await loadWasm();
+      const { Calibrator } = await loadTools();
       const camera = await openCamera(video);
       if (run !== current) return camera.stop();
       current.camera = camera;

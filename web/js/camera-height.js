@@ -4,7 +4,7 @@
  * marks at known distances for `AIM_MS` each, `h = d · tan α`), stored as `height` and the
  * `camera_height` record (with its SD).
  */
-import { loadWasm, camera_height_entered, camera_height_from_body, camera_height_from_floor_aims } from './engine.js';
+import { loadTools } from './tools.js';
 import { listenOrientation, requestOrientationPermission } from './orientation.js';
 
 /** How long one floor aim records the orientation (ms). */
@@ -33,8 +33,7 @@ export function bindCameraHeight({ ui, store, tell, unlock, settings }) {
   const saveHeight = async (compute, how) => {
     const status = ui.heightStatus;
     try {
-      await loadWasm();
-      const record = compute();
+      const record = compute(await loadTools());
       const saved = store({ height: record.height_m, camera_height: record });
       ui.heightForm.elements.height_m.value = record.height_m.toFixed(2);
       const sigmaCm = Math.max(1, Math.round(record.sigma_m * 100));
@@ -53,7 +52,7 @@ export function bindCameraHeight({ ui, store, tell, unlock, settings }) {
     const height_m = numberOf(ui.heightForm.elements.height_m);
     if (!(height_m >= 0.2 && height_m <= 2.5)) return unlock('Enter the camera height, 0.2 to 2.5 metres, then tap Save again.');
     unlock('Saving the camera height.');
-    saveHeight(() => camera_height_entered(height_m), '');
+    saveHeight((tools) => tools.cameraHeightEntered(height_m), '');
   });
 
   ui.heightBody.addEventListener('click', () => {
@@ -61,7 +60,7 @@ export function bindCameraHeight({ ui, store, tell, unlock, settings }) {
     const hold = ui.heightForm.elements.hold.value;
     if (!(body_m >= 0.5 && body_m <= 2.6)) return unlock('Enter your body height, 0.5 to 2.6 metres, then tap again.');
     unlock('Working out the camera height.');
-    saveHeight(() => camera_height_from_body(body_m, hold), `, from your body height at ${hold} height`);
+    saveHeight((tools) => tools.cameraHeightFromBody(body_m, hold), `, from your body height at ${hold} height`);
   });
 
   /** The floor aims recorded so far: `{distance_m, samples}` each. */
@@ -91,7 +90,7 @@ export function bindCameraHeight({ ui, store, tell, unlock, settings }) {
     unlock('Working out the camera height.');
     const recorded = aims;
     aims = [];
-    saveHeight(() => camera_height_from_floor_aims(recorded), `, from ${recorded.length} floor aim${recorded.length === 1 ? '' : 's'}`);
+    saveHeight((tools) => tools.cameraHeightFromFloorAims(recorded), `, from ${recorded.length} floor aim${recorded.length === 1 ? '' : 's'}`);
   });
 
   const height = settings().height;

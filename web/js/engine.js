@@ -4,10 +4,7 @@
  * over `memory.buffer` is made right before each write, because any allocation inside WASM
  * may grow the memory and detach an older view (STYLE.md #9).
  */
-import init, { Engine, anchor_distance, anchor_from_depth, stereo_colour_blob, two_shot_check } from '../pkg/sightline_web.js';
-
-/** The calibration bindings (known-width `Calibrator`, camera height), after `loadWasm()`. */
-export { Calibrator, camera_height_entered, camera_height_from_body, camera_height_from_floor_aims } from '../pkg/sightline_web.js';
+import init, { Engine } from '../pkg/sightline_web.js';
 
 /** The instantiated module's exports (memory), once loaded. */
 let wasm = null;
@@ -127,19 +124,4 @@ export class EngineHandle {
   free() {
     this.engine.free();
   }
-}
-
-/**
- * The single-shot methods' bindings, for the page's own thread (the AR anchor mode, the stereo
- * pair): loads the module here first. Each throws a named `Error` when it cannot answer.
- * @returns {Promise<{anchorDistance: Function, anchorFromDepth: Function, stereoColourBlob: Function, twoShotCheck: Function}>}
- */
-export async function loadMethods() {
-  await loadWasm();
-  return {
-    anchorDistance: anchor_distance,
-    anchorFromDepth: anchor_from_depth,
-    stereoColourBlob: stereo_colour_blob,
-    twoShotCheck: two_shot_check,
-  };
 }

@@ -26,7 +26,7 @@ import { bindCalibration } from './calibrate.js';
 import { bindXr } from './xr.js';
 import { bindStereo } from './stereo.js';
 import { bindTwoShot } from './stereo-two-shot.js';
-import { loadMethods } from './engine.js';
+import { loadTools } from './tools.js';
 
 const byId = (id) => document.getElementById(id);
 const ui = {
@@ -175,7 +175,7 @@ const calibration = bindCalibration({
 const methodPage = {
   say: (text, level) => feedback.say(text, level),
   unlock: (text) => feedback.unlock(text),
-  methods: loadMethods,
+  methods: loadTools,
   wording: () => ({ units: settings.units, step_m: settings.step }),
   // AR distance and the two-shot pictures take the camera: the obstacle warnings stop first.
   pauseWalking: () => {

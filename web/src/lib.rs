@@ -1,6 +1,9 @@
 //! # sightline-web: the browser edge of Sightline
 //!
-//! One opaque [`Engine`] handle over [`sightline::engine::Engine`], nothing more (STYLE.md #1, #3):
+//! The module a walk loads: one opaque [`Engine`] handle over [`sightline::engine::Engine`],
+//! nothing more (STYLE.md #1, #3); calibration, stereo and the AR anchor are in
+//! `sightline-web-tools`, which only their screens load.
+//!
 //! configuration crosses once through serde, frames are written by JS straight into the engine's
 //! own input buffer (see [`Engine::input_ptr`]), and each call returns a small report.
 //!
@@ -10,9 +13,6 @@
 //! to the console by `console_error_panic_hook`; the JS side then treats the instance as dead.
 #![deny(missing_docs)]
 
-pub mod anchor;
-pub mod stereo;
-
 use std::sync::Once;
 
 use sightline::detect::ssd::Detection;
@@ -20,29 +20,11 @@ use sightline::engine::{Engine as CoreEngine, EngineConfig};
 use sightline::methods::optical::{estimate_from_focus, FocusReading, Lens};
 use sightline::observe::MAX_DETECTIONS;
 use sightline::pose::{OrientationSample, Reading, SampleOutcome};
-use sightline::SightlineError;
-use sightline_web_frame::copy_rgba;
+use sightline_web_edge::{copy_rgba, core_error, named_error};
 use wasm_bindgen::prelude::*;
-
-mod calibrate;
-pub use calibrate::{
-    camera_height_entered, camera_height_from_body, camera_height_from_floor_aims, Calibrator,
-};
 
 /// Installs the panic hook the first time an engine is made.
 static PANIC_HOOK: Once = Once::new();
-
-/// Maps a core error to a JS `Error` with `name` = the error kind and `message` = its text.
-fn js_error(err: &SightlineError) -> JsValue {
-    named_error(err.name(), &err.to_string())
-}
-
-/// A JS `Error` with the given `name` and `message`.
-fn named_error(name: &str, message: &str) -> JsValue {
-    let error = js_sys::Error::new(message);
-    error.set_name(name);
-    error.into()
-}
 
 /// The stable snake_case name of a sample outcome (`accepted`, `ignored_null`, …).
 fn outcome_name(outcome: SampleOutcome) -> String {
@@ -92,7 +74,7 @@ impl Engine {
         PANIC_HOOK.call_once(console_error_panic_hook::set_once);
         let config: EngineConfig = serde_wasm_bindgen::from_value(config)
             .map_err(|err| named_error("InvalidConfig", &format!("configuration: {err}")))?;
-        let inner = CoreEngine::new(config).map_err(|err| js_error(&err))?;
+        let inner = CoreEngine::new(config).map_err(|err| core_error(&err))?;
         Ok(Engine {
             inner,
             serializer: serde_wasm_bindgen::Serializer::json_compatible()
@@ -122,7 +104,7 @@ impl Engine {
     pub fn set_input(&mut self, rgba: &[u8]) -> Result<(), JsValue> {
         self.inner
             .set_input_rgba(rgba)
-            .map_err(|err| js_error(&err))
+            .map_err(|err| core_error(&err))
     }
 
     /// Starts copying `frame` (a `VideoFrame` the size of the working frame) into the input
@@ -247,7 +229,7 @@ impl Engine {
         let report = self
             .inner
             .process_frame(t_ms)
-            .map_err(|err| js_error(&err))?;
+            .map_err(|err| core_error(&err))?;
         serde::Serialize::serialize(report, &self.serializer)
             .map_err(|err| named_error("SerializeError", &err.to_string()))
     }

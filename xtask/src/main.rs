@@ -1,8 +1,8 @@
 //! `cargo xtask build | serve | test | ci`: the project's one entry point (STYLE.md #15).
 //!
 //! - `build`: the WASM crates (release profile: fat LTO) → `wasm-bindgen --target web` into
-//!   `web/pkg/` and `web/pkg-ssd/` → LiteRT.js's files from `node_modules` into `web/vendor/litert/`
-//!   → the sample recording (`web/sample/walk/`, re-rendered when its generator changed) → the
+//!   `web/pkg/`, `web/pkg-tools/` and `web/pkg-ssd/` → LiteRT.js's files from `node_modules` into
+//!   `web/vendor/litert/` → the sample recording (`web/sample/walk/`, re-rendered when its generator changed) → the
 //!   service worker's precache list and content-hash version
 //!   (`web/pkg/precache.js`) → sizes.
 //! - `serve [--port 8080] [--host 127.0.0.1] [--https]`: build, then serve the repo root.
@@ -101,6 +101,8 @@ fn app_files() -> Result<Vec<String>, Failure> {
         "web/app.css".into(),
         "web/pkg/sightline_web.js".into(),
         "web/pkg/sightline_web_bg.wasm".into(),
+        "web/pkg-tools/sightline_web_tools.js".into(),
+        "web/pkg-tools/sightline_web_tools_bg.wasm".into(),
         "web/sample/walk/recording.json".into(),
         "models/disnet.json".into(),
     ];
@@ -270,8 +272,16 @@ impl Profile {
 }
 
 /// The wasm-bindgen crates of the page, their `.wasm` artifact and where their ES module goes.
-const WASM_MODULES: [(&str, &str, &str); 2] = [
+const WASM_MODULES: [(&str, &str, &str); 3] = [
+    // What a walk loads: the engine.
     ("sightline-web", "sightline_web", "web/pkg"),
+    // The calibration, stereo and AR screens' bindings, loaded only by those screens (precached:
+    // they work offline too).
+    (
+        "sightline-web-tools",
+        "sightline_web_tools",
+        "web/pkg-tools",
+    ),
     // The learned detector's tiles, input and decoding (its network runs in LiteRT.js), loaded
     // lazily by the page with the model.
     ("sightline-web-ssd", "sightline_web_ssd", "web/pkg-ssd"),
@@ -351,12 +361,14 @@ fn build(profile: Profile) -> Outcome {
     sizes.args([
         "web/tools/sizes.mjs",
         "web/pkg/sightline_web_bg.wasm",
+        "web/pkg-tools/sightline_web_tools_bg.wasm",
         "web/pkg-ssd/sightline_web_ssd_bg.wasm",
         &litert_wasm(0),
         &litert_wasm(1),
         model::TFLITE_OUT,
         "--",
         "web/pkg/sightline_web.js",
+        "web/pkg-tools/sightline_web_tools.js",
         "web/pkg-ssd/sightline_web_ssd.js",
         &litert_js(litert::SHARED[0]),
         &litert_js(litert::SHARED[1]),

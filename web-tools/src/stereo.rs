@@ -28,7 +28,7 @@ use sightline::vision::Plane;
 use wasm_bindgen::prelude::*;
 
 use crate::anchor::not_applicable_error;
-use crate::{js_error, named_error};
+use sightline_web_edge::{core_error, named_error};
 
 /// SD of a baseline measured with a ruler or tape (metres).
 pub const BASELINE_SIGMA_M: f64 = 0.002;
@@ -105,8 +105,8 @@ pub fn stereo_colour_blob(
         serde_wasm_bindgen::from_value(camera)
             .map_err(|err| named_error("InvalidConfig", &format!("camera: {err}")))?
     };
-    let model = CameraModel::new(&intrinsics, width_px, height_px).map_err(|e| js_error(&e))?;
-    let rig = StereoRig::new(model.focal_px, baseline_m, 0.0).map_err(|e| js_error(&e))?;
+    let model = CameraModel::new(&intrinsics, width_px, height_px).map_err(|e| core_error(&e))?;
+    let rig = StereoRig::new(model.focal_px, baseline_m, 0.0).map_err(|e| core_error(&e))?;
     let range = colour_range(colour).ok_or_else(|| {
         named_error(
             "InvalidInput",
@@ -116,7 +116,7 @@ pub fn stereo_colour_blob(
     let (w, h) = (width_px as usize, height_px as usize);
     let mut scratch = BlobScratch::new(w, h);
     let centroid = estimate_colour_blob(&rig, left_rgba, right_rgba, &range, &mut scratch)
-        .map_err(|e| js_error(&e))?
+        .map_err(|e| core_error(&e))?
         .map_err(|reason| not_applicable_error(reason, "stereo colour blob"))?;
     let centroid_disparity_px = rig.baseline_m * rig.focal_px / centroid.distance_m;
     let points = points_inside(
@@ -127,7 +127,7 @@ pub fn stereo_colour_blob(
         &range,
         centroid_disparity_px,
     )
-    .map_err(|e| js_error(&e))?;
+    .map_err(|e| core_error(&e))?;
     let (estimate, disparity_px, way, points_used): (Estimate, f64, _, _) = match points {
         Some(p) if p.points_used > 1 => (p.estimate, p.disparity_px, "points", p.points_used),
         Some(p) => (p.estimate, p.disparity_px, "region", 0),

@@ -1,13 +1,13 @@
 //! The AR anchor binding, tested in headless Chromium: WebXR-shaped poses in, the camera →
 //! anchor distance and its SD out; wrong shapes and values arrive as named JS `Error`s.
 //!
-//! Run: `WASM_BINDGEN_USE_BROWSER=1 cargo test --target wasm32-unknown-unknown -p sightline-web`.
+//! Run: `WASM_BINDGEN_USE_BROWSER=1 cargo test --target wasm32-unknown-unknown -p sightline-web-tools`.
 #![cfg(target_arch = "wasm32")]
 #![allow(clippy::expect_used, reason = "tests fail loudly")]
 
 use js_sys::Reflect;
 use sightline::methods::MAX_RANGE_M;
-use sightline_web::anchor::{anchor_distance, anchor_from_depth};
+use sightline_web_tools::anchor::{anchor_distance, anchor_from_depth};
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::{wasm_bindgen_test, wasm_bindgen_test_configure};
 

@@ -29,7 +29,7 @@ use sightline::vision::gray::gray_from_rgba;
 use sightline::vision::Plane;
 use wasm_bindgen::prelude::*;
 
-use crate::{js_error, named_error};
+use sightline_web_edge::{core_error, named_error};
 
 /// Smallest and largest side of a calibration frame (pixels).
 const MIN_SIDE_PX: u32 = 16;
@@ -137,7 +137,7 @@ impl Calibrator {
     /// # Errors
     /// A JS `Error` named `FrameSizeMismatch` for a buffer of the wrong length.
     pub fn analyse(&mut self, rgba: &[u8]) -> Result<JsValue, JsValue> {
-        gray_from_rgba(rgba, &mut self.grey).map_err(|err| js_error(&err))?;
+        gray_from_rgba(rgba, &mut self.grey).map_err(|err| core_error(&err))?;
         let quad = quad_from_plane(&self.grey);
         let guidance =
             guidance_from_quad(quad.as_ref(), &self.object, self.width_px, self.height_px);

@@ -7,6 +7,8 @@
 use std::fmt;
 
 use wasm_bindgen::{JsCast, JsValue};
+
+use crate::named_error;
 use web_sys::{VideoFrame, VideoFrameCopyToOptions, VideoPixelFormat};
 
 /// Why a copy could not start.
@@ -40,11 +42,7 @@ impl fmt::Display for CopyError {
 impl From<CopyError> for JsValue {
     fn from(err: CopyError) -> Self {
         match err {
-            CopyError::Size { .. } => {
-                let error = js_sys::Error::new(&err.to_string());
-                error.set_name("FrameSizeMismatch");
-                error.into()
-            }
+            CopyError::Size { .. } => named_error("FrameSizeMismatch", &err.to_string()),
             CopyError::Js(err) => err,
         }
     }

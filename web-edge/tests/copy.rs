@@ -5,7 +5,7 @@
 #![allow(clippy::expect_used, reason = "tests fail loudly")]
 
 use js_sys::Uint8Array;
-use sightline_web_frame::{copy_rgba, CopyError};
+use sightline_web_edge::{copy_rgba, CopyError};
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_futures::JsFuture;
 use wasm_bindgen_test::{wasm_bindgen_test, wasm_bindgen_test_configure};

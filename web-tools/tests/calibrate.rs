@@ -2,12 +2,12 @@
 //! shots combine into the focal length it was drawn with, a check measures the distance back,
 //! and every bad input arrives as a named JS `Error` (never a panic).
 //!
-//! Run: `WASM_BINDGEN_USE_BROWSER=1 cargo test --target wasm32-unknown-unknown -p sightline-web`.
+//! Run: `WASM_BINDGEN_USE_BROWSER=1 cargo test --target wasm32-unknown-unknown -p sightline-web-tools`.
 #![cfg(target_arch = "wasm32")]
 #![allow(clippy::expect_used, reason = "tests fail loudly")]
 
 use js_sys::{Reflect, JSON};
-use sightline_web::{
+use sightline_web_tools::{
     camera_height_entered, camera_height_from_body, camera_height_from_floor_aims, Calibrator,
 };
 use wasm_bindgen::{JsCast, JsValue};

@@ -13,7 +13,7 @@ use sightline::methods::anchor::{
 use sightline::methods::NotApplicable;
 use wasm_bindgen::prelude::*;
 
-use crate::named_error;
+use sightline_web_edge::named_error;
 
 /// A JS `Error` named after why a method does not apply (`InvalidInput`, `BeyondRange`,
 /// `NoMatch`, …), its message saying what was being computed.
