@@ -247,7 +247,7 @@ pub const WORN_CLASSES: [&str; 3] = ["Footwear", "Boot", "High heels"];
 ///   the frames' left edge where bicycles stand parked; Car 3 → 4; Person 0 → 2);
 /// - the tests' synthetic box, which the model calls a "Laptop" at 0.40–0.53 from afar and up to
 ///   0.71 filling the view: the size check keeps that name unsaid whatever the score (the e2e
-///   clips' phrases name nothing).
+///   clips' phrases call it an "Obstacle" or, as it is, a "Box").
 pub const NAMING_MIN_SCORE: f32 = 0.4;
 
 /// Share of the narrower of two boxes' column ranges that they share (0–1).

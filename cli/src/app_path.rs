@@ -26,10 +26,9 @@ use sightline::detect::ssd::{Detection, TilePlan};
 use sightline::engine::{Engine, EngineConfig, FrameReport};
 use sightline::observe::DETECTIONS_STALE_MS;
 use sightline::pose::OrientationSample;
+use sightline::settings::WORKING_LONG_SIDE_PX;
 use sightline_ssd::SsdDetector;
 
-/// Long side of the engine's working frame (pixels), as `settings.js` `workingSize`.
-pub const WORKING_LONG_SIDE: u32 = 320;
 /// Long side of the learned detector's frame (pixels), as `detector-link.js`.
 pub const DETECTOR_LONG_SIDE: u32 = 640;
 /// Lowest score of a detection the page forwards, as `detector-link.js` `MIN_SCORE`.
@@ -50,7 +49,7 @@ pub const PAGE_INFERENCE_MS: f64 = 62.0;
 /// The working size of a `width × height` camera frame, as `settings.js` `workingSize`.
 #[must_use]
 pub fn working_size(width: u32, height: u32) -> (u32, u32) {
-    let scale = (f64::from(WORKING_LONG_SIDE) / f64::from(width.max(height))).min(1.0);
+    let scale = (f64::from(WORKING_LONG_SIDE_PX) / f64::from(width.max(height))).min(1.0);
     let even = |v: u32| (2.0 * (f64::from(v) * scale / 2.0).round()).max(2.0) as u32;
     (even(width), even(height))
 }

@@ -8,10 +8,12 @@ use super::{check, CalibrationError};
 use crate::camera::CameraModel;
 use crate::pose::{angle_below_horizontal, OrientationSample, Pose};
 
-/// Lowest accepted camera height (metres): a phone on a wheelchair's armrest is higher.
-pub const MIN_HEIGHT_M: f64 = 0.2;
-/// Highest accepted camera height (metres).
-pub const MAX_HEIGHT_M: f64 = 2.5;
+/// Accepted camera heights (metres): a phone on a wheelchair's armrest is higher than 0.2 m.
+pub const CAMERA_HEIGHT_M: [f64; 2] = [0.2, 2.5];
+/// Accepted body heights (metres), for the camera height from the body.
+pub const BODY_HEIGHT_M: [f64; 2] = [0.5, 2.6];
+/// Accepted distances of a floor mark aimed at (metres), for the camera height from aims.
+pub const FLOOR_MARK_M: [f64; 2] = [0.3, 10.0];
 /// SD assumed for a height the user typed (metres): a tape measure to the lens, held by hand.
 pub const ENTERED_SIGMA_M: f64 = 0.02;
 
@@ -42,8 +44,8 @@ fn check_height(height_m: f64) -> Result<f64, CalibrationError> {
     check(
         "height_m",
         height_m,
-        MIN_HEIGHT_M,
-        MAX_HEIGHT_M,
+        CAMERA_HEIGHT_M[0],
+        CAMERA_HEIGHT_M[1],
         "a camera height of 0.2–2.5 m",
     )
 }
@@ -113,8 +115,8 @@ pub fn height_from_body(
     let body = check(
         "body_height_m",
         body_height_m,
-        0.5,
-        2.6,
+        BODY_HEIGHT_M[0],
+        BODY_HEIGHT_M[1],
         "a body height of 0.5–2.6 m",
     )?;
     Ok(CameraHeight {
@@ -220,8 +222,8 @@ pub fn height_from_floor_aims(
         let d = check(
             "distance_m",
             aim.distance_m,
-            0.3,
-            10.0,
+            FLOOR_MARK_M[0],
+            FLOOR_MARK_M[1],
             "a floor mark 0.3–10 m away",
         )?;
         let (alpha, sd, n) = aim_angle(camera, aim)?;

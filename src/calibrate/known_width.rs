@@ -164,6 +164,9 @@ pub enum Guidance {
     NotFound,
 }
 
+/// Accepted distances of the reference object from the camera (metres), for a shot or a check.
+pub const OBJECT_DISTANCE_M: [f64; 2] = [0.05, 50.0];
+
 /// Smallest usable width as a fraction of the image's long side: 1 px of edge error is then
 /// at most 1 % of the width on a 1000 px image.
 const MIN_WIDTH_PER_LONG_SIDE: f64 = 0.10;
@@ -307,7 +310,13 @@ pub fn calibrate_known_width(
     let focal_px_per_shot = shots
         .iter()
         .map(|s| {
-            check("distance_m", s.distance_m, 0.05, 50.0, "0.05–50 m")?;
+            check(
+                "distance_m",
+                s.distance_m,
+                OBJECT_DISTANCE_M[0],
+                OBJECT_DISTANCE_M[1],
+                "0.05–50 m",
+            )?;
             focal_px_from_shot(s.width_px, s.distance_m, object.long_side_m())
                 .map_err(|_| CalibrationError::input("width_px", s.width_px, "a width > 0 px"))
         })
@@ -369,7 +378,13 @@ pub fn validate_known_width(
     tolerance_rel: f64,
 ) -> Result<Validation, CalibrationError> {
     object.validate()?;
-    let expected_m = check("distance_m", shot.distance_m, 0.05, 50.0, "0.05–50 m")?;
+    let expected_m = check(
+        "distance_m",
+        shot.distance_m,
+        OBJECT_DISTANCE_M[0],
+        OBJECT_DISTANCE_M[1],
+        "0.05–50 m",
+    )?;
     let tolerance = check("tolerance_rel", tolerance_rel, 0.0, 1.0, "0–1")?;
     let estimate = estimate_known_size(
         camera,

@@ -6,15 +6,17 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
-  setUp, launch, spiedContext, openPage, spoken, reports, holdOrientation, waitFor, writeClip, boxAt, parseWarning,
+  setUp, launch, spiedContext, openPage, spoken, reports, live, holdOrientation, waitFor, writeClip, boxAt, parseWarning,
 } from './helpers.mjs';
+import { MESSAGES } from '../../web/js/messages.js';
 
 const CAMERA = { height_m: 1.4, pitch_deg: 35, hfov_deg: 65 };
 
 const env = setUp({ browser: false });
 
-/** Plays a still `scene` with the camera held still; returns what was said and the reports. */
-async function listen(name, scene, query) {
+/** Plays a still `scene` with the camera held still; returns what was said, the reports and
+ * the live regions' lines (after `until(said)` holds: by default, a warning was said). */
+async function listen(name, scene, query, until = (said) => said.some((t) => parseWarning(t))) {
   const { path } = writeClip(name, () => scene);
   const browser = await launch({ clip: path });
   try {
@@ -22,12 +24,14 @@ async function listen(name, scene, query) {
     const { page } = await openPage(context, `${env.server.url}?height=${CAMERA.height_m}&hfov=${CAMERA.hfov_deg}&warn=5&${query}`);
     const release = await holdOrientation(page, { beta: 90 - CAMERA.pitch_deg });
     await page.click('#start');
-    await waitFor(async () => (await spoken(page)).some((t) => parseWarning(t)), 10000);
+    await waitFor(async () => until(await spoken(page), await live(page)), 10000);
     const said = await spoken(page);
     const all = await reports(page);
+    const lines = (await live(page)).map((l) => l.text);
     await release();
     for (const text of said) console.log(`[${name}] spoken: "${text}"`);
-    return { said, all };
+    for (const text of lines) console.log(`[${name}] live region: "${text}"`);
+    return { said, all, lines };
   } finally {
     await browser.close();
   }
@@ -48,4 +52,19 @@ test('spoken rounding and a phrase per obstacle: 2.5 m is "about 2 and a half me
   assert.ok(said.includes('Obstacle, about 2 and a half metres, ahead'), JSON.stringify(said));
   const described = all.find((r) => r.obstacles.length);
   assert.equal(typeof described?.obstacles[0].phrase, 'string', "each obstacle carries its phrase, for \"what's ahead?\"");
+});
+
+/** A German warning: "Hindernis, etwa 3 Meter, geradeaus" (or a class's German name). */
+const GERMAN_WARNING = /^[A-ZÄÖÜ][\wäöüß]*, (etwa|unter) [\d,]+ (Meter|Fuß|Schritte?), (links|geradeaus|rechts|auf \d+ Uhr)$/;
+
+/** Whether `text` is one of the page's German messages or a German warning. */
+const german = (text) => Object.values(MESSAGES.de).includes(text) || GERMAN_WARNING.test(text);
+
+test('?language=de: everything heard, and everything the live regions get, is German', async () => {
+  const scene = { camera: CAMERA, box: boxAt(3, 0), wall_y_m: 10 };
+  const { said } = await listen('language-de-voice', scene, 'language=de');
+  const { lines } = await listen('language-de-reader', scene, 'language=de&output=reader', (_, lines) => lines.some((l) => GERMAN_WARNING.test(l.text)));
+  assert.ok(said.some((t) => GERMAN_WARNING.test(t)) && said.includes(MESSAGES.de.starting), JSON.stringify(said));
+  assert.ok(lines.some((t) => GERMAN_WARNING.test(t)) && lines.includes(MESSAGES.de.running), JSON.stringify(lines));
+  for (const text of [...said, ...lines]) assert.ok(german(text), `not German: "${text}"`);
 });

@@ -13,6 +13,7 @@
 //! panics on any input.
 
 use serde::{Deserialize, Serialize};
+use sightline::calibrate::exif::intrinsics_from_35mm_equivalent;
 use sightline::calibrate::height::{
     height_entered, height_from_body, height_from_floor_aims, CameraHeight, FloorAim, HeightSource,
     HoldPosition,
@@ -250,6 +251,24 @@ impl Calibrator {
             distance_m,
         })
     }
+}
+
+/// The camera of a photo `width_px × height_px` (pixels, any scale) whose EXIF gives the
+/// 35 mm-equivalent focal length `focal_35mm_mm` (millimetres): the core's `CameraIntrinsics`
+/// (`focal_per_long_side`, `principal_point_rel`, `calibrated`, `focal_rel_sigma`).
+///
+/// # Errors
+/// A JS `Error` named `CalibrationInvalidInput` for a focal length outside 8–1000 mm (0 means
+/// "unknown" in EXIF) or an empty size.
+#[wasm_bindgen]
+pub fn camera_from_35mm_equivalent(
+    focal_35mm_mm: f64,
+    width_px: u32,
+    height_px: u32,
+) -> Result<JsValue, JsValue> {
+    let camera = intrinsics_from_35mm_equivalent(focal_35mm_mm, width_px, height_px)
+        .map_err(|err| calibration_error(&err))?;
+    to_js(&camera)
 }
 
 /// The camera height typed in by the user (metres, 0.2–2.5): `{ height_m, sigma_m, source }`.

@@ -6,7 +6,8 @@
 //! `deviceorientation` and WebXR shapes) and returns plain JS objects; every failure is a JS
 //! `Error` with a stable `name` ([`sightline_web_edge::named_error`]), never a panic.
 //!
-//! - [`calibrate`]: the known-width focal length ([`Calibrator`]) and the camera height;
+//! - [`calibrate`]: the known-width focal length ([`Calibrator`]), a photo's EXIF focal length
+//!   and the camera height;
 //! - [`stereo`]: the stereo pair's colour blob and the two-shot check;
 //! - [`anchor`]: the AR anchor's distance.
 #![deny(missing_docs)]
@@ -16,5 +17,6 @@ pub mod calibrate;
 pub mod stereo;
 
 pub use calibrate::{
-    camera_height_entered, camera_height_from_body, camera_height_from_floor_aims, Calibrator,
+    camera_from_35mm_equivalent, camera_height_entered, camera_height_from_body,
+    camera_height_from_floor_aims, Calibrator,
 };

@@ -8,7 +8,8 @@
 
 use js_sys::{Reflect, JSON};
 use sightline_web_tools::{
-    camera_height_entered, camera_height_from_body, camera_height_from_floor_aims, Calibrator,
+    camera_from_35mm_equivalent, camera_height_entered, camera_height_from_body,
+    camera_height_from_floor_aims, Calibrator,
 };
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::{wasm_bindgen_test, wasm_bindgen_test_configure};
@@ -226,5 +227,21 @@ fn camera_height_from_floor_aims_is_the_tilt_method_inverted() {
     ] {
         let err = camera_height_from_floor_aims(json(&bad)).expect_err("bad aims");
         assert_eq!(error_name(&err), name, "{bad}");
+    }
+}
+
+#[wasm_bindgen_test]
+fn a_photos_35mm_equivalent_becomes_its_camera_or_a_named_error() {
+    // 26 mm on a 4:3 photo: diagonal / long side = 1.25, so 26 / 43.27 × 1.25 (the core's
+    // diagonal convention), calibrated, with at least the rounding's SD (0.29 mm / 26 mm).
+    let camera = camera_from_35mm_equivalent(26.0, 4032, 3024).expect("valid");
+    let focal = number(&camera, "focal_per_long_side");
+    assert!((focal - 26.0 / 43.27 * 1.25).abs() < 1e-9, "{focal}");
+    assert_eq!(get(&camera, "calibrated").as_bool(), Some(true));
+    assert!(number(&camera, "focal_rel_sigma") >= 0.29 / 26.0);
+    // 0 is EXIF's "unknown"; 2000 mm is no phone's.
+    for bad in [0.0, 2000.0, f64::NAN] {
+        let err = camera_from_35mm_equivalent(bad, 4032, 3024).expect_err("out of range");
+        assert_eq!(error_name(&err), "CalibrationInvalidInput", "{bad}");
     }
 }

@@ -2,8 +2,9 @@
  * "What's ahead?": the current obstacles, most urgent first (the core's order), each in the
  * core's words for it (`phrase`: "Obstacle, about 2 metres, ahead", in the user's units and
  * directions) — or, when there is no fresh report to speak of, why not. It never says "clear":
- * "nothing detected" is all a camera can honestly claim. Pure.
+ * "nothing detected" is all a camera can honestly claim. Pure (in the words' language).
  */
+import { AHEAD_SAY, say } from './words.js';
 
 /** Obstacles named at most. */
 export const AHEAD_MAX = 3;
@@ -17,13 +18,13 @@ export const AHEAD_FRESH_MS = 1000;
  * @returns {string}
  */
 export function describeAhead({ running, report, ageMs }) {
-  if (!running) return 'Sightline is not running. Tap Start to begin.';
-  if (!report || ageMs > AHEAD_FRESH_MS) return 'No recent view: obstacle detection is not running right now.';
-  if (report.status !== 'ok') return 'Distances unavailable: no orientation from the motion sensors.';
+  if (!running) return AHEAD_SAY.notRunning;
+  if (!report || ageMs > AHEAD_FRESH_MS) return AHEAD_SAY.noView;
+  if (report.status !== 'ok') return AHEAD_SAY.noPose;
   const obstacles = report.obstacles ?? [];
-  if (!obstacles.length) return 'Nothing detected in view.';
+  if (!obstacles.length) return AHEAD_SAY.nothing;
   const named = obstacles.slice(0, AHEAD_MAX).map((o) => `${o.phrase}.`);
   const more = obstacles.length - named.length;
-  if (more > 0) named.push(`And ${more} more.`);
+  if (more > 0) named.push(say('aheadMore', more));
   return named.join(' ');
 }

@@ -21,6 +21,7 @@
 import { loadTools } from './tools.js';
 import { openCamera, grabFrame } from './camera.js';
 import { saveSettings } from './settings-store.js';
+import { inRange, rangeOf } from './settings.js';
 import { bindCameraHeight, numberOf, metres } from './camera-height.js';
 
 /** Shots per calibration. */
@@ -41,13 +42,16 @@ const MAX_LONG_SIDE = 640;
 /** The presets' words, for what is said. */
 const OBJECT_WORDS = { id1_card: 'card', a4: 'sheet', us_letter: 'sheet', custom: 'rectangle' };
 
+/** The reference object's accepted distances, as said: "0.05 to 50". */
+const OBJECT_DISTANCES = rangeOf('object_distance_m').join(' to ');
+
 /** What the calibration screen says (guidance is in `guidanceText`). */
 export const CALIBRATION_SAY = Object.freeze({
   begin: 'Calibrating: hold the phone still, facing the object.',
   stopped: 'Calibration stopped.',
   cameraFailed: 'The camera could not start, so there is nothing to calibrate with.',
-  badDistance: 'Enter the distance from the camera to the object, 0.05 to 50 metres, then tap Begin again.',
-  badCheckDistance: "Enter the object's new distance, 0.05 to 50 metres, then tap Check again.",
+  badDistance: `Enter the distance from the camera to the object, ${OBJECT_DISTANCES} metres, then tap Begin again.`,
+  badCheckDistance: `Enter the object's new distance, ${OBJECT_DISTANCES} metres, then tap Check again.`,
   badCustom: 'Enter the longer side of your rectangle in millimetres, 10 to 10000, then tap Begin again.',
   noCalibration: 'There is no calibration to check yet: calibrate first.',
   checking: 'Checking the calibration. Hold the phone still, facing the object.',
@@ -228,7 +232,7 @@ export function bindCalibration({ storage, video, ui, say, unlock, beforeCamera,
     const object = objectOfForm();
     const distance_m = numberOf(ui.form.elements.distance_m);
     if (!object) return unlock(CALIBRATION_SAY.badCustom);
-    if (!(distance_m >= 0.05 && distance_m <= 50)) return unlock(CALIBRATION_SAY.badDistance);
+    if (!inRange('object_distance_m', distance_m)) return unlock(CALIBRATION_SAY.badDistance);
     beforeCamera();
     unlock(CALIBRATION_SAY.begin);
     ui.status.textContent = CALIBRATION_SAY.begin;
@@ -271,7 +275,7 @@ export function bindCalibration({ storage, video, ui, say, unlock, beforeCamera,
     const distance_m = numberOf(ui.checkDistance);
     if (!calibration) return unlock(CALIBRATION_SAY.noCalibration);
     if (!object) return unlock(CALIBRATION_SAY.badCustom);
-    if (!(distance_m >= 0.05 && distance_m <= 50)) return unlock(CALIBRATION_SAY.badCheckDistance);
+    if (!inRange('object_distance_m', distance_m)) return unlock(CALIBRATION_SAY.badCheckDistance);
     beforeCamera();
     unlock(CALIBRATION_SAY.checking);
     ui.status.textContent = CALIBRATION_SAY.checking;

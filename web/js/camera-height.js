@@ -5,7 +5,11 @@
  * `camera_height` record (with its SD).
  */
 import { loadTools } from './tools.js';
+import { inRange, rangeOf } from './settings.js';
 import { listenOrientation, requestOrientationPermission } from './orientation.js';
+
+/** A range as said: "0.2 to 2.5". */
+const said = (key) => rangeOf(key).join(' to ');
 
 /** How long one floor aim records the orientation (ms). */
 export const AIM_MS = 2000;
@@ -50,7 +54,7 @@ export function bindCameraHeight({ ui, store, tell, unlock, settings }) {
 
   ui.heightSave.addEventListener('click', () => {
     const height_m = numberOf(ui.heightForm.elements.height_m);
-    if (!(height_m >= 0.2 && height_m <= 2.5)) return unlock('Enter the camera height, 0.2 to 2.5 metres, then tap Save again.');
+    if (!inRange('height', height_m)) return unlock(`Enter the camera height, ${said('height')} metres, then tap Save again.`);
     unlock('Saving the camera height.');
     saveHeight((tools) => tools.cameraHeightEntered(height_m), '');
   });
@@ -58,7 +62,7 @@ export function bindCameraHeight({ ui, store, tell, unlock, settings }) {
   ui.heightBody.addEventListener('click', () => {
     const body_m = numberOf(ui.heightForm.elements.body_height_m);
     const hold = ui.heightForm.elements.hold.value;
-    if (!(body_m >= 0.5 && body_m <= 2.6)) return unlock('Enter your body height, 0.5 to 2.6 metres, then tap again.');
+    if (!inRange('body_height_m', body_m)) return unlock(`Enter your body height, ${said('body_height_m')} metres, then tap again.`);
     unlock('Working out the camera height.');
     saveHeight((tools) => tools.cameraHeightFromBody(body_m, hold), `, from your body height at ${hold} height`);
   });
@@ -68,7 +72,7 @@ export function bindCameraHeight({ ui, store, tell, unlock, settings }) {
 
   ui.heightAim.addEventListener('click', () => {
     const distance_m = numberOf(ui.heightForm.elements.mark_m);
-    if (!(distance_m >= 0.3 && distance_m <= 10)) return unlock("Enter the floor mark's distance, 0.3 to 10 metres, then tap again.");
+    if (!inRange('floor_mark_m', distance_m)) return unlock(`Enter the floor mark's distance, ${said('floor_mark_m')} metres, then tap again.`);
     const permission = requestOrientationPermission(); // inside the tap (iOS)
     unlock('Hold the centre of the view on the mark, and keep still.');
     (async () => {

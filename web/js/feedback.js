@@ -26,14 +26,10 @@ import { ClearWatch } from './clear.js';
 import { EarconScheduler, CUES } from './earcons.js';
 import { describeAhead } from './ahead.js';
 import { warningText, speechLang } from './verbosity.js';
+import { FEEDBACK_SAY, setLanguage } from './words.js';
 
-/** Words of the feedback itself (the page's other messages are in main.js). */
-export const FEEDBACK_SAY = Object.freeze({
-  clear: 'Path clear.',
-  pointAhead: 'Point the camera ahead.',
-  speechFailed: "The app's voice is not working. Warnings now come as tones and vibration, and as text for a screen reader.",
-  nothingYet: 'Nothing has been said yet.',
-});
+/** Words of the feedback itself (in `words.js`, in the user's language). */
+export { FEEDBACK_SAY };
 
 /** How often the earcon scheduler and the voice are looked at (ms). */
 const TICK_MS = 20;
@@ -83,6 +79,7 @@ export class Feedback {
     this.tonesWithSpeech = tones === 'on';
     this.verbosity = verbosity;
     this.language = language;
+    setLanguage(language);
     this.voice.repeatMs = repeat * 1000;
     this.voice.rate = rate;
     this.voice.voiceName = voice;
@@ -138,7 +135,7 @@ export class Feedback {
     if (level === 'alert') this.player.play(CUES.failure);
     const kind = level === 'asked' ? 'asked' : 'message';
     const priority = PRIORITY[level];
-    this.deliver({ text, priority, kind, force: kind === 'asked', notice: level !== 'info' });
+    this.deliver({ text, priority, kind, force: kind === 'asked', notice: level !== 'info', lang: speechLang(this.language) });
   }
 
   /**
@@ -191,9 +188,9 @@ export class Feedback {
     const due = this.clear.observe(report, nowMs);
     if (due === 'clear') {
       if (this.tonesOn) this.player.play(CUES.clear);
-      if (this.verbosity !== 'tones') this.deliver({ text: FEEDBACK_SAY.clear, priority: PRIORITY.info, kind: 'warning' });
+      if (this.verbosity !== 'tones') this.deliver({ text: FEEDBACK_SAY.clear, priority: PRIORITY.info, kind: 'warning', lang: speechLang(this.language) });
     } else if (due === 'point') {
-      this.deliver({ text: FEEDBACK_SAY.pointAhead, priority: PRIORITY.info, kind: 'message' });
+      this.deliver({ text: FEEDBACK_SAY.pointAhead, priority: PRIORITY.info, kind: 'message', lang: speechLang(this.language) });
     }
   }
 

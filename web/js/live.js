@@ -60,6 +60,8 @@ export class LiveRegionChannel {
     const region = item.priority >= PRIORITY.close ? this.assertive : this.polite;
     const line = region.ownerDocument.createElement('p');
     line.textContent = item.text;
+    // The screen reader reads it in its language (a German warning in a German voice).
+    if (item.lang) line.lang = item.lang;
     region.append(line);
     while (region.childElementCount > LIVE_KEEP) region.firstElementChild.remove();
   }

@@ -9,7 +9,7 @@
  * Every report is dispatched as a `sightline:report` event on `window` (by the session), and
  * every sound played as `sightline:tone` (the tests listen to both).
  */
-import { resolveSettings, engineConfig } from './settings.js';
+import { applyRanges, resolveSettings, engineConfig } from './settings.js';
 import { readStore } from './settings-store.js';
 import { linkChanges, bindLinkSettings } from './link-settings.js';
 import { SAY, CHANNEL_SAY } from './words.js';
@@ -37,6 +37,9 @@ const ui = {
   preview: byId('preview'),
   video: byId('camera'),
 };
+
+// Every number input's range (and the ranges its label says) from the core's schema.
+applyRanges(document);
 
 const storage = globalThis.localStorage;
 /** The store, validated: damaged values were reset to their defaults (`storeProblems` says which). */

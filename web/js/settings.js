@@ -3,95 +3,103 @@
  * URL's query string (a caregiver can prepare a link; a test can set up a scene) over settings
  * stored on the device (the Settings panel and the calibration screen write them).
  *
- * | parameter | meaning | unit | range |
- * |---|---|---|---|
- * | `height` | camera height above the floor | m | 0.2–2.5 |
- * | `hfov` | field of view across the image's longer side | degrees | 20–150 |
- * | `focal` | focal length / longer image side (`focal_per_long_side`) | — | 0.2–5 |
- * | `warn` | warn of obstacles nearer than this | m | 0.5–8 |
- * | `close` | "close" urgency below this | m | 0.5–8 (≤ warn) |
- * | `repeat` | repeat an unchanged warning after | s | 2–30 |
- * | `output` | how warnings reach the user: `voice` (the app's), `reader` (the screen reader, through `aria-live`), `tones` (tones and vibration only) | | |
- * | `tones` | tones and vibration alongside speech: `on`, `off` | | |
- * | `verbosity` | what a warning says: `numbers` (the core's distance), `bands` ("near", "very close"), `tones` (nothing: the pulses only) | | |
- * | `rate` | speech rate of the app's voice | × normal | 0.5–2 |
- * | `voice` | name of the app's voice (`speechSynthesis.getVoices()`); empty: the browser's default | | |
- * | `haptics` | vibration with the tones: `on`, `off` | | |
- * | `language` | language of the warnings (the core's locale tables): `en`, `de` | | |
- * | `directions` | `sides` (left, ahead, right) or `clock` (10 to 2 o'clock) | | |
- * | `units` | `metres`, `feet` or `steps` | | |
- * | `step` | the user's step, for distances in steps | m | 0.3–1.5 |
- * | `source` | `camera` (default: the camera, the sample if there is none) or `sample` | | |
+ * | parameter | meaning | unit |
+ * |---|---|---|
+ * | `height` | camera height above the floor | m |
+ * | `hfov` | field of view across the image's longer side | degrees |
+ * | `focal` | focal length / longer image side (`focal_per_long_side`) | — |
+ * | `warn` | warn of obstacles nearer than this | m |
+ * | `close` | "close" urgency below this | m |
+ * | `repeat` | repeat an unchanged warning after | s |
+ * | `output` | how warnings reach the user: `voice` (the app's), `reader` (the screen reader, through `aria-live`), `tones` (tones and vibration only) |
+ * | `tones` | tones and vibration alongside speech: `on`, `off` |
+ * | `verbosity` | what a warning says: `numbers` (the core's distance), `bands` ("near", "very close"), `tones` (nothing: the pulses only) |
+ * | `rate` | speech rate of the app's voice | × normal |
+ * | `voice` | name of the app's voice (`speechSynthesis.getVoices()`); empty: the browser's default |
+ * | `haptics` | vibration with the tones: `on`, `off` |
+ * | `language` | language of the warnings (the core's locale tables): `en`, `de` |
+ * | `directions` | `sides` (left, ahead, right) or `clock` (10 to 2 o'clock) |
+ * | `units` | `metres`, `feet` or `steps` |
+ * | `step` | the user's step, for distances in steps | m |
+ * | `source` | `camera` (default: the camera, the sample if there is none) or `sample` |
+ * (Their ranges, defaults and choices are the schema's: `settings-schema.js`.)
  *
  * Besides these, two records are kept on the device only (never in a link): `calibration`, the
  * known-width calibration's focal length (`focal_per_long_side`, with `focal_rel_sigma`), and
  * `camera_height`, how the camera height was found (`height_m`, `sigma_m`, `source`).
  *
- * The numeric ranges lie within the core's (`EngineConfig::validate`), so a value accepted here
- * is accepted there. The core words the phrases from `directions`, `units`, `step` and
+ * The numeric ranges lie within the core's (`EngineConfig::validate`; `tests/page_tables.rs`
+ * tries both ends), so a value accepted here is accepted there. The core words the phrases from `directions`, `units`, `step` and
  * `language`.
  *
  * Settings from a link apply to that visit only (`fromQuery` says which); the page stores them
  * only when the user asks (`link-settings.js`). The store itself is `settings-store.js`.
  *
+ * Every range, default, choice and name comes from the core's schema (`src/settings.rs`): the page
+ * reads it from `settings-schema.js`, generated from it and checked against it by
+ * `tests/page_tables.rs`.
+ *
  * Pure functions only.
  */
+import { SCHEMA } from './settings-schema.js';
 
-/** Defaults: they match the core's `EngineConfig` defaults (and `VoiceChannel`'s rate). */
-export const DEFAULTS = Object.freeze({
-  height: 1.4,
-  hfov: null,
-  focal: null,
-  warn: 2.5,
-  close: 1.0,
-  repeat: 4,
-  output: 'voice',
-  tones: 'on',
-  verbosity: 'numbers',
-  rate: 1.1,
-  voice: '',
-  haptics: 'on',
-  language: 'en',
-  directions: 'sides',
-  units: 'metres',
-  step: 0.7,
-  source: 'camera',
-});
+/** The core's settings schema (`src/settings.rs`, generated into `settings-schema.js`). */
+const SETTINGS = SCHEMA.settings;
+const ofType = (type) => SETTINGS.filter((s) => s.type === type);
+
+/** Defaults: the core's `EngineConfig` defaults (and `VoiceChannel`'s rate), from the schema. */
+export const DEFAULTS = Object.freeze(Object.fromEntries(SETTINGS.map((s) => [s.key, s.default])));
 
 /** Numeric parameters: [min, max, what it is (for messages)]. */
-const RANGES = {
-  height: [0.2, 2.5, 'camera height in metres'],
-  hfov: [20, 150, 'field of view in degrees'],
-  focal: [0.2, 5, 'focal length over the long side'],
-  warn: [0.5, 8, 'warning distance in metres'],
-  close: [0.5, 8, 'close distance in metres'],
-  repeat: [2, 30, 'repeat interval in seconds'],
-  rate: [0.5, 2, 'speech rate'],
-  step: [0.3, 1.5, 'step length in metres'],
-};
+const RANGES = Object.fromEntries(ofType('number').map((s) => [s.key, [...s.range, s.what]]));
 
 /** Parameters with a fixed set of values. */
-export const CHOICES = Object.freeze({
-  output: ['voice', 'reader', 'tones'],
-  tones: ['on', 'off'],
-  verbosity: ['numbers', 'bands', 'tones'],
-  haptics: ['on', 'off'],
-  language: ['en', 'de'],
-  directions: ['sides', 'clock'],
-  units: ['metres', 'feet', 'steps'],
-  source: ['camera', 'sample'],
-});
+export const CHOICES = Object.freeze(Object.fromEntries(ofType('choice').map((s) => [s.key, s.choices])));
 
 /** Longest voice name accepted (characters). */
-const MAX_VOICE_NAME = 200;
+const MAX_VOICE_NAME = SETTINGS.find((s) => s.key === 'voice').max_chars;
 
-/** Ranges of the calibration record's numbers: [min, max]. */
-const CALIBRATION_RANGES = {
-  focal_per_long_side: [0.2, 5],
-  focal_rel_sigma: [0, 0.5],
-  distance_m: [0.05, 50],
-  shots: [1, 100],
-};
+/** Each device record's number fields: `{field: [min, max]}`. */
+const recordRanges = (key) => Object.fromEntries(SCHEMA.records.find((r) => r.key === key).ranges);
+const CALIBRATION_RANGES = recordRanges('calibration');
+const HEIGHT_RECORD_RANGES = recordRanges('camera_height');
+
+/** The calibration screen's inputs: `{object_distance_m, body_height_m, floor_mark_m}` → [min, max]. */
+const INPUT_RANGES = Object.fromEntries(SCHEMA.inputs);
+
+/**
+ * The range `[min, max]` of a numeric setting (`warn`, …) or of a calibration input
+ * (`object_distance_m`, `body_height_m`, `floor_mark_m`), in its unit.
+ */
+export function rangeOf(key) {
+  const range = RANGES[key]?.slice(0, 2) ?? INPUT_RANGES[key];
+  if (!range) throw new Error(`no range for ${key}`);
+  return range;
+}
+
+/** `value` within the range of `key` (see `rangeOf`). */
+export function inRange(key, value) {
+  const [min, max] = rangeOf(key);
+  return typeof value === 'number' && value >= min && value <= max;
+}
+
+/**
+ * Gives the page's number inputs their ranges from the schema: each element with
+ * `data-range="key"` gets `min` and `max`, each with `data-range-text="key"` the text
+ * "min to max".
+ * @param {ParentNode} root
+ */
+export function applyRanges(root) {
+  for (const input of root.querySelectorAll('[data-range]')) {
+    const [min, max] = rangeOf(input.dataset.range);
+    input.min = String(min);
+    input.max = String(max);
+  }
+  for (const text of root.querySelectorAll('[data-range-text]')) {
+    const [min, max] = rangeOf(text.dataset.rangeText);
+    text.textContent = `${min} to ${max}`;
+  }
+}
 
 /**
  * Merges stored settings and the query string (the query wins), validating each value.
@@ -185,39 +193,22 @@ export const RECORDS = {
     isRecord(c) &&
     Object.entries(CALIBRATION_RANGES).every(([key, range]) => within(c[key], range)) &&
     typeof c.object === 'string' &&
-    (c.checked === undefined || (isRecord(c.checked) && within(c.checked.measured_m, [0, 1000]) && within(c.checked.expected_m, [0.05, 50]))),
+    (c.checked === undefined || (isRecord(c.checked) && within(c.checked.measured_m, [0, 1000]) && within(c.checked.expected_m, CALIBRATION_RANGES.distance_m))),
   camera_height: (h) =>
-    isRecord(h) && within(h.height_m, [0.2, 2.5]) && within(h.sigma_m, [0, 1]) && ['entered', 'body_height', 'floor_aims'].includes(h.source),
+    isRecord(h) &&
+    Object.entries(HEIGHT_RECORD_RANGES).every(([key, range]) => within(h[key], range)) &&
+    ['entered', 'body_height', 'floor_aims'].includes(h.source),
 };
 
-/** How each setting is named when the user is told it was reset. */
-export const SETTING_NAMES = Object.freeze({
-  height: 'camera height',
-  hfov: 'field of view',
-  focal: 'focal length',
-  warn: 'warning distance',
-  close: 'close-warning distance',
-  repeat: 'repeat interval',
-  output: 'way warnings reach you',
-  tones: 'tones with speech',
-  verbosity: 'verbosity',
-  rate: 'speech rate',
-  voice: 'voice',
-  haptics: 'vibration',
-  language: 'language',
-  directions: 'direction style',
-  units: 'units',
-  step: 'step length',
-  calibration: 'camera calibration',
-  camera_height: 'camera height record',
-});
+/** How each setting and record is named when the user is told it was reset. */
+export const SETTING_NAMES = Object.freeze(Object.fromEntries([...SETTINGS, ...SCHEMA.records].map((s) => [s.key, s.name])));
 
 /**
- * The working size for a video of `width × height`: the long side 320 px, the aspect kept,
+ * The working size for a video of `width × height`: the long side the core's (320 px), the aspect kept,
  * never upscaled, both sides even.
  * @returns {{width: number, height: number}}
  */
-export function workingSize(width, height, longSide = 320) {
+export function workingSize(width, height, longSide = SCHEMA.working_long_side_px) {
   const scale = Math.min(1, longSide / Math.max(width, height));
   const even = (v) => Math.max(2, 2 * Math.round((v * scale) / 2));
   return { width: even(width), height: even(height) };

@@ -1,26 +1,11 @@
 /**
  * The focal length a JPEG's EXIF gives: `FocalLengthIn35mmFilm` (tag 0xA405 in the Exif IFD),
- * the 35 mm-equivalent focal length, which the camera model turns into pixels through the
- * full frame's diagonal (43.27 mm): `f_px = f35 / 43.27 × diagonal_px`.
+ * the 35 mm-equivalent focal length. Only the tag is read here; the core turns it into a camera
+ * (`camera_from_35mm_equivalent`: the full frame's diagonal, its range and its SD).
  */
 
-/** Diagonal of a 36 × 24 mm frame (millimetres). */
-const FULL_FRAME_DIAGONAL_MM = 43.27;
 const EXIF_IFD_POINTER = 0x8769;
 const FOCAL_35MM = 0xa405;
-
-/**
- * The focal length over the picture's longer side (the core's `focal_per_long_side`) from a
- * JPEG's EXIF, or null when the file has none (PNG, stripped EXIF, implausible values).
- * @param {Uint8Array} bytes the whole file
- * @param {number} width picture width (pixels, any scale)
- * @param {number} height picture height (pixels, same scale)
- */
-export function exifFocalPerLongSide(bytes, width, height) {
-  const f35 = focal35mm(bytes);
-  if (f35 === null || !(f35 >= 8 && f35 <= 800)) return null;
-  return (f35 / FULL_FRAME_DIAGONAL_MM) * (Math.hypot(width, height) / Math.max(width, height));
-}
 
 /** `FocalLengthIn35mmFilm` (millimetres), or null. */
 export function focal35mm(bytes) {

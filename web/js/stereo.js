@@ -7,7 +7,7 @@
  * the focal length of the pictures' EXIF (or the calibration's, or the phone default).
  */
 import { distanceWords } from './stereo-words.js';
-import { exifFocalPerLongSide } from './stereo-exif.js';
+import { focal35mm } from './stereo-exif.js';
 
 /** Longest side the pictures are decoded at (pixels): enough disparity, bounded memory. */
 export const MAX_SIDE_PX = 1600;
@@ -76,18 +76,20 @@ async function decode(file) {
   return pixelsOf(await createImageBitmap(file, { resizeWidth: width, resizeHeight: height, resizeQuality: 'high' }));
 }
 
-/** Relative SD of a focal length from EXIF: the 35 mm equivalent is rounded to whole millimetres. */
-const EXIF_FOCAL_REL_SIGMA = 0.03;
-
 /**
- * The camera to use: a focal length from the left picture's EXIF (`FocalLengthIn35mmFilm`),
- * which describes that very photo, else the calibration's (made on the video stream, whose
- * crop may differ from a photo's), else undefined (the core's phone default).
+ * The camera to use: the left picture's own, from its EXIF `FocalLengthIn35mmFilm` through the
+ * core's conversion (`cameraFrom35mm`: the diagonal convention, its range and its SD), which
+ * describes that very photo; else the calibration's (made on the video stream, whose crop may
+ * differ from a photo's); else undefined (the core's phone default).
  */
-async function cameraFor(calibrated, file, width, height) {
-  const focal = exifFocalPerLongSide(new Uint8Array(await file.arrayBuffer()), width, height);
-  if (focal === null) return calibrated;
-  return { focal_per_long_side: focal, principal_point_rel: [0.5, 0.5], calibrated: true, focal_rel_sigma: EXIF_FOCAL_REL_SIGMA };
+async function cameraFor(calibrated, file, width, height, cameraFrom35mm) {
+  const f35 = focal35mm(new Uint8Array(await file.arrayBuffer()));
+  if (f35 === null) return calibrated;
+  try {
+    return cameraFrom35mm(f35, width, height);
+  } catch {
+    return calibrated; // an implausible tag (0 is "unknown"): the photo says nothing
+  }
 }
 
 /**
@@ -98,7 +100,7 @@ async function cameraFor(calibrated, file, width, height) {
  * @param {() => object|undefined} options.camera the calibration's `CameraIntrinsics`, if any
  * @param {(text: string, level?: string) => void} options.say the page's feedback
  * @param {(text: string) => void} options.unlock speaks inside the tap (unlocks speech)
- * @param {() => Promise<{stereoColourBlob: Function}>} options.methods
+ * @param {() => Promise<{stereoColourBlob: Function, cameraFrom35mm: Function}>} options.methods
  * @param {() => {units: string, step_m: number}} [options.wording] the user's units and step (metres)
  */
 export function bindStereo({ ui, camera, say, unlock, methods, wording = () => ({}) }) {
@@ -121,8 +123,8 @@ export function bindStereo({ ui, camera, say, unlock, methods, wording = () => (
     }
     const [l, r] = pair;
     if (l.width !== r.width || l.height !== r.height) return tell(STEREO_SAY.sizes);
-    const { stereoColourBlob } = await methods();
-    const cam = await cameraFor(camera(), left, l.width, l.height).catch(() => camera());
+    const { stereoColourBlob, cameraFrom35mm } = await methods();
+    const cam = await cameraFor(camera(), left, l.width, l.height, cameraFrom35mm).catch(() => camera());
     const answer = stereoAnswer(() => stereoColourBlob(l.rgba, r.rgba, l.width, l.height, baseline_m, cam, colour), colour, wording());
     showResult(ui.result, answer.result);
     tell(answer.text, answer.level);

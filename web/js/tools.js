@@ -7,6 +7,7 @@ import init, {
   Calibrator,
   anchor_distance,
   anchor_from_depth,
+  camera_from_35mm_equivalent,
   camera_height_entered,
   camera_height_from_body,
   camera_height_from_floor_aims,
@@ -19,7 +20,7 @@ let loading = null;
 
 /**
  * Loads the tools' module (once) and returns its bindings.
- * @returns {Promise<{Calibrator: Function, cameraHeightEntered: Function, cameraHeightFromBody: Function, cameraHeightFromFloorAims: Function, anchorDistance: Function, anchorFromDepth: Function, stereoColourBlob: Function, twoShotCheck: Function}>}
+ * @returns {Promise<{Calibrator: Function, cameraHeightEntered: Function, cameraHeightFromBody: Function, cameraHeightFromFloorAims: Function, anchorDistance: Function, anchorFromDepth: Function, cameraFrom35mm: Function, stereoColourBlob: Function, twoShotCheck: Function}>}
  */
 export async function loadTools() {
   loading ??= init({ module_or_path: new URL('../pkg-tools/sightline_web_tools_bg.wasm', import.meta.url) });
@@ -31,6 +32,7 @@ export async function loadTools() {
     cameraHeightFromFloorAims: camera_height_from_floor_aims,
     anchorDistance: anchor_distance,
     anchorFromDepth: anchor_from_depth,
+    cameraFrom35mm: camera_from_35mm_equivalent,
     stereoColourBlob: stereo_colour_blob,
     twoShotCheck: two_shot_check,
   };

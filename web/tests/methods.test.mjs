@@ -5,7 +5,7 @@ import { focusReader } from '../js/focus.js';
 import { arSupported, bearingText, SpeakPacer, SPEAK_EVERY_MS, SPEAK_UNCHANGED_MS } from '../js/xr.js';
 import { distanceWords } from '../js/stereo-words.js';
 import { stereoWords } from '../js/stereo.js';
-import { exifFocalPerLongSide, focal35mm } from '../js/stereo-exif.js';
+import { focal35mm } from '../js/stereo-exif.js';
 
 test('focus: a reported distance with its range, or null where the track reports none', () => {
   const track = (settings, capabilities) => ({ getSettings: () => settings, getCapabilities: () => capabilities });
@@ -93,15 +93,9 @@ function jpegWithFocal(f35, little) {
   return new Uint8Array([0xff, 0xd8, ...segment, 0xff, 0xda, 0, 2]);
 }
 
-test('EXIF: the 35 mm-equivalent focal length becomes the focal length over the long side', () => {
-  for (const little of [true, false]) {
-    const bytes = jpegWithFocal(26, little);
-    assert.equal(focal35mm(bytes), 26);
-    // 4:3: diagonal / long side = 1.25, so 26 / 43.27 × 1.25.
-    const f = exifFocalPerLongSide(bytes, 4032, 3024);
-    assert.ok(Math.abs(f - (26 / 43.27) * 1.25) < 1e-12, String(f));
-  }
+test("EXIF: the 35 mm-equivalent focal length tag is read in either byte order (the core converts it)", () => {
+  for (const little of [true, false]) assert.equal(focal35mm(jpegWithFocal(26, little)), 26);
   assert.equal(focal35mm(new Uint8Array([0x89, 0x50, 0x4e, 0x47])), null, 'a PNG');
-  assert.equal(exifFocalPerLongSide(jpegWithFocal(0, true), 4, 3), null, 'zero: not given');
+  assert.equal(focal35mm(jpegWithFocal(0, true)), 0, 'zero, "unknown": read as it is, refused by the core');
   assert.equal(focal35mm(jpegWithFocal(26, true).slice(0, 20)), null, 'truncated');
 });

@@ -4,14 +4,31 @@
  */
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { resolveSettings, echo, DEFAULTS, CHOICES, ECHO_MAX } from '../js/settings.js';
+import { resolveSettings, echo, rangeOf, applyRanges, DEFAULTS, CHOICES, ECHO_MAX } from '../js/settings.js';
+import { SCHEMA } from '../js/settings-schema.js';
 import { readStore, STORAGE_KEY } from '../js/settings-store.js';
 import { linkChanges, describeChanges } from '../js/link-settings.js';
 import { markWalking, markEnded, endedUncleanly } from '../js/walk-flag.js';
 import { random, memoryStorage } from './support.mjs';
 
-/** The numeric settings' ranges, as the README states them. */
-const RANGES = { height: [0.2, 2.5], hfov: [20, 150], focal: [0.2, 5], warn: [0.5, 8], close: [0.5, 8], repeat: [2, 30], rate: [0.5, 2], step: [0.3, 1.5] };
+/** The numeric settings' ranges, from the core's schema. */
+const RANGES = Object.fromEntries(SCHEMA.settings.filter((s) => s.type === 'number').map((s) => [s.key, s.range]));
+
+test("the schema's ranges reach the checks and the form", () => {
+  assert.deepEqual(Object.keys(RANGES), ['height', 'hfov', 'focal', 'warn', 'close', 'repeat', 'rate', 'step']);
+  for (const [key, [min, max]] of Object.entries(RANGES)) {
+    const bad = resolveSettings(`?${key}=${max + 0.01}`);
+    assert.equal(bad.settings[key], DEFAULTS[key], key);
+    assert.match(bad.errors[0], new RegExp(`${key}: .* in ${min}–${max}$`));
+    assert.equal(resolveSettings(`?${key}=${min}`).settings[key], min, key);
+  }
+  // A form's input and its label's text, as the page marks them.
+  const input = { dataset: { range: 'floor_mark_m' }, min: '', max: '' };
+  const label = { dataset: { rangeText: 'repeat' }, textContent: '' };
+  applyRanges({ querySelectorAll: (selector) => (selector === '[data-range]' ? [input] : [label]) });
+  assert.deepEqual([input.min, input.max, label.textContent], [String(rangeOf('floor_mark_m')[0]), String(rangeOf('floor_mark_m')[1]), '2 to 30']);
+  assert.throws(() => rangeOf('nothing'), /no range for nothing/);
+});
 
 test('settings parsing on seeded random links: never throws; every value in range or a choice; errors short', () => {
   const keys = [...Object.keys(DEFAULTS), 'calibration', 'camera_height', 'x'];
