@@ -147,6 +147,9 @@ pub struct Locale {
     pub sides: [&'static str; 3],
     /// The clock-hour phrase: `{}` is the hour ("{} o'clock").
     pub clock: (&'static str, &'static str),
+    /// The distance bands said in place of a number (the `bands` verbosity): within the warning
+    /// distance, within the close-warning distance ("near", "very close").
+    pub bands: [&'static str; 2],
     /// The detector's class labels and their words.
     pub labels: &'static [(&'static str, &'static str)],
 }
@@ -161,6 +164,7 @@ pub const EN: Locale = Locale {
     units: [("metre", "metres"), ("foot", "feet"), ("step", "steps")],
     sides: ["left", "ahead", "right"],
     clock: ("", " o'clock"),
+    bands: ["near", "very close"],
     labels: &[],
 };
 
@@ -174,6 +178,7 @@ pub const DE: Locale = Locale {
     units: [("Meter", "Meter"), ("Fuß", "Fuß"), ("Schritt", "Schritte")],
     sides: ["links", "geradeaus", "rechts"],
     clock: ("auf ", " Uhr"),
+    bands: ["nah", "sehr nah"],
     labels: &[
         ("Person", "Person"),
         ("Car", "Auto"),
@@ -283,12 +288,39 @@ impl Wording {
         distance_m: f64,
         bearing_deg: f64,
     ) {
+        let spoken = spoken(distance_m, self.units, self.step_m);
+        self.write_with(out, label, bearing_deg, |l, out| {
+            l.write_distance(out, spoken, self.units)
+        });
+    }
+
+    /// Writes the phrase with its distance band in place of the number: "Obstacle, near,
+    /// ahead", or "…, very close, …" when `close` (within the close-warning distance).
+    pub fn write_band_phrase(
+        &self,
+        out: &mut impl PhraseBuffer,
+        label: Option<&str>,
+        close: bool,
+        bearing_deg: f64,
+    ) {
+        self.write_with(out, label, bearing_deg, |l, out| {
+            out.write_str(l.bands[usize::from(close)])
+        });
+    }
+
+    /// "Label, ‹distance›, direction" into `out`, cleared first, `distance` writing the middle.
+    fn write_with<B: PhraseBuffer>(
+        &self,
+        out: &mut B,
+        label: Option<&str>,
+        bearing_deg: f64,
+        distance: impl FnOnce(&Locale, &mut B) -> fmt::Result,
+    ) {
         out.clear();
         let l = &self.locale;
-        let spoken = spoken(distance_m, self.units, self.step_m);
         // Buffers never refuse a write (a full `Phrase` truncates).
         let _ = write!(out, "{}, ", l.object_name(label))
-            .and_then(|()| l.write_distance(out, spoken, self.units))
+            .and_then(|()| distance(l, out))
             .and_then(|()| out.write_str(", "))
             .and_then(|()| l.write_direction(out, bearing_deg, self.directions));
     }

@@ -173,6 +173,9 @@ pub enum Urgency {
 pub struct Warning {
     /// The words to say, from the locale table.
     pub phrase: String,
+    /// The same with the distance band in place of the number ("Obstacle, near, ahead"), for
+    /// the `bands` verbosity.
+    pub band_phrase: String,
     /// The obstacle's estimated distance (metres).
     pub distance_m: f64,
     /// The obstacle's bearing (degrees, positive right).
@@ -191,6 +194,7 @@ impl Default for Warning {
     fn default() -> Self {
         Self {
             phrase: String::with_capacity(PHRASE_CAPACITY),
+            band_phrase: String::with_capacity(PHRASE_CAPACITY),
             distance_m: 0.0,
             bearing_deg: 0.0,
             direction: Direction::Ahead,
@@ -321,6 +325,12 @@ impl WarnPolicy {
             distance,
             obstacle.bearing_deg,
         );
+        self.wording.write_band_phrase(
+            &mut out.band_phrase,
+            obstacle.label,
+            urgency == Urgency::Close,
+            obstacle.bearing_deg,
+        );
         out.distance_m = distance;
         out.bearing_deg = obstacle.bearing_deg;
         out.direction = direction;
@@ -416,6 +426,22 @@ mod tests {
         assert_eq!(
             said(&mut p, 0.0, Some(obstacle(2.0, -20.0))),
             Some(("Obstacle, about 7 feet, 11 o'clock".into(), false))
+        );
+    }
+
+    #[test]
+    fn the_band_phrase_says_near_or_very_close_in_the_locale() {
+        let band = |locale, d: f64| {
+            let mut p = WarnPolicy::new(WarnSettings::default(), locale).unwrap();
+            let mut w = Warning::default();
+            assert!(p.decide(0.0, Some(&obstacle(d, 0.0)), &mut w));
+            w.band_phrase
+        };
+        assert_eq!(band(EN, 2.0), "Obstacle, near, ahead");
+        assert_eq!(band(EN, 0.8), "Obstacle, very close, ahead");
+        assert_eq!(
+            band(crate::phrase::DE, 0.8),
+            "Hindernis, sehr nah, geradeaus"
         );
     }
 

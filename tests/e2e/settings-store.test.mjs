@@ -77,14 +77,11 @@ test('engineConfig: the stored calibration is the camera (calibrated, its sigma)
   assert.equal(engineConfig(resolveSettings('').settings, 320, 240).camera, undefined, 'uncalibrated: the core prior');
 });
 
-test('verbosity: numbers as the core says them, bands from the urgency (EN, DE), nothing for tones only', () => {
-  const warning = (phrase, urgency) => ({ phrase, urgency });
-  assert.equal(warningText(warning('Obstacle, about 2 metres, ahead', 'warning'), 'numbers'), 'Obstacle, about 2 metres, ahead');
-  assert.equal(warningText(warning('Obstacle, about 2 metres, ahead', 'warning'), 'bands'), 'Obstacle, near, ahead');
-  assert.equal(warningText(warning('Person, under 1 metre, 11 o\'clock', 'close'), 'bands'), "Person, very close, 11 o'clock");
-  assert.equal(warningText(warning('Hindernis, etwa 2,5 Meter, links', 'warning'), 'bands', 'de'), 'Hindernis, nah, links');
-  assert.equal(warningText(warning('Hindernis, unter 1 Meter, auf 12 Uhr', 'close'), 'bands', 'de'), 'Hindernis, sehr nah, auf 12 Uhr');
-  assert.equal(warningText(warning('Obstacle, about 2 metres, ahead', 'warning'), 'tones'), null);
+test("verbosity: numbers as the core says them, the core's band phrase for bands, nothing for tones only", () => {
+  const warning = { phrase: 'Hindernis, etwa 2,5 Meter, links', band_phrase: 'Hindernis, nah, links' };
+  assert.equal(warningText(warning, 'numbers'), 'Hindernis, etwa 2,5 Meter, links');
+  assert.equal(warningText(warning, 'bands'), 'Hindernis, nah, links');
+  assert.equal(warningText(warning, 'tones'), null);
 });
 
 test('feedback: the voice gets the rate, the chosen voice and the warning language; tones-only verbosity says no warning; haptics off', () => {
@@ -107,7 +104,7 @@ test('feedback: the voice gets the rate, the chosen voice and the warning langua
     now: () => 0,
   });
   feedback.start({ warn_distance_m: 2.5, close_distance_m: 1 });
-  const report = { status: 'ok', obstacles: [{ distance_m: 2, bearing_deg: 0 }], warning: { phrase: 'Hindernis, etwa 2 Meter, geradeaus', urgency: 'warning', interrupt: false } };
+  const report = { status: 'ok', obstacles: [{ distance_m: 2, bearing_deg: 0 }], warning: { phrase: 'Hindernis, etwa 2 Meter, geradeaus', band_phrase: 'Hindernis, nah, geradeaus', urgency: 'warning', interrupt: false } };
   feedback.report(report);
   const [said] = utterances;
   assert.deepEqual({ text: said.text, rate: said.rate, voice: said.voice?.name, lang: said.lang }, { text: 'Hindernis, nah, geradeaus', rate: 1.6, voice: 'Anna', lang: 'de-DE' });

@@ -180,7 +180,7 @@ export class Feedback {
     if (!this.running) return;
     this.scheduler.observe(report, nowMs);
     const warning = report.warning;
-    const text = warning?.phrase ? warningText(warning, this.verbosity, this.language) : null;
+    const text = warning?.phrase ? warningText(warning, this.verbosity) : null;
     if (text) {
       const priority = warning.urgency === 'close' ? PRIORITY.close : PRIORITY.warning;
       this.deliver({ text, priority, kind: 'warning', interrupt: Boolean(warning.interrupt), lang: speechLang(this.language) });

@@ -15,7 +15,7 @@
  * @property {'ok'|'no_pose'} status `no_pose`: no orientation, nothing could be measured
  * @property {TrackedObstacle[]} obstacles confirmed obstacles, the most urgent first (in the
  *   walker's path, then the soonest contact, then the nearest), the rest by distance
- * @property {{phrase: string, distance_m: number, bearing_deg: number, urgency: 'warning'|'close',
+ * @property {{phrase: string, band_phrase: string, distance_m: number, bearing_deg: number, urgency: 'warning'|'close',
  *   interrupt: boolean}|null} warning what to say now, if anything
  */
 

@@ -1,7 +1,7 @@
 /**
  * How much a warning says (the `verbosity` setting). The core words every warning as
- * "Label, distance, direction" in the user's language (`phrase.rs`); the core has no distance
- * bands, so they are chosen here, from the warning's urgency:
+ * "Label, distance, direction" in the user's language (`phrase.rs`), and once more with the
+ * distance band in place of the number (`band_phrase`, from the warning's urgency):
  *
  * | verbosity | says |
  * |---|---|
@@ -10,30 +10,18 @@
  * | `tones` | nothing: the distance pulses carry it |
  */
 
-/** The band words per language (the core's locale tags) and urgency. */
-const BANDS = Object.freeze({
-  en: { warning: 'near', close: 'very close' },
-  de: { warning: 'nah', close: 'sehr nah' },
-});
-
 /**
  * The words to say for a warning, or null when nothing is said.
- * @param {{phrase: string, urgency: 'warning'|'close'}} warning the core's warning
+ * @param {{phrase: string, band_phrase?: string}} warning the core's warning
  * @param {'numbers'|'bands'|'tones'} verbosity
- * @param {string} [language] the core's locale tag
  * @returns {string|null}
  */
-export function warningText(warning, verbosity, language = 'en') {
+export function warningText(warning, verbosity) {
   if (verbosity === 'tones') return null;
-  if (verbosity !== 'bands') return warning.phrase;
-  const parts = warning.phrase.split(', ');
-  if (parts.length !== 3) return warning.phrase; // not the core's shape: say it as it is
-  const words = BANDS[language] ?? BANDS.en;
-  parts[1] = warning.urgency === 'close' ? words.close : words.warning;
-  return parts.join(', ');
+  return verbosity === 'bands' ? (warning.band_phrase ?? warning.phrase) : warning.phrase;
 }
 
-/** The speech language of warnings in a core locale (the page's own messages are English). */
+/** The speech language of the page's words and warnings in a core locale. */
 export function speechLang(language) {
   return language === 'de' ? 'de-DE' : 'en-GB';
 }

@@ -302,6 +302,7 @@ fn a_valid_frame_returns_a_report_of_the_documented_shape() {
         assert_eq!(
             keys(&warning),
             [
+                "band_phrase",
                 "bearing_deg",
                 "direction",
                 "distance_m",
