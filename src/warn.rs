@@ -378,41 +378,44 @@ mod tests {
 
     #[test]
     fn closer_is_judged_by_the_words_said_in_the_users_units() {
-        let s = WarnSettings {
-            units: Units::Steps,
-            step_length_m: 0.9,
-            warn_distance_m: 8.0,
-            ..WarnSettings::default()
-        };
-        let mut p = WarnPolicy::new(s, EN).unwrap();
-        let words = |w: Option<(String, bool)>| w.map(|(phrase, _)| phrase);
-        assert_eq!(
-            words(said(&mut p, 0.0, Some(obstacle(3.1, 0.0)))),
-            Some("Obstacle, about 3 steps, ahead".into())
-        );
-        // 0.6 m nearer, and in metres "about 2 and a half" after "about 3", but in the user's
-        // steps the same words: nothing closer to say within the repeat interval.
-        assert_eq!(said(&mut p, 1600.0, Some(obstacle(2.5, 0.0))), None);
-        assert_eq!(
-            said(&mut p, 3200.0, Some(obstacle(2.0, 0.0))),
-            Some(("Obstacle, about 2 steps, ahead".into(), true))
-        );
-    }
-
-    #[test]
-    fn closer_in_metres_is_half_a_metre_said() {
-        let s = WarnSettings {
-            warn_distance_m: 8.0,
-            ..WarnSettings::default()
-        };
-        let mut p = WarnPolicy::new(s, EN).unwrap();
-        assert!(said(&mut p, 0.0, Some(obstacle(3.0, 0.0))).is_some());
-        // "about 3 metres" again, then "about 2 and a half".
-        assert_eq!(said(&mut p, 1600.0, Some(obstacle(2.8, 0.0))), None);
-        assert_eq!(
-            said(&mut p, 3200.0, Some(obstacle(2.6, 0.0))),
-            Some(("Obstacle, about 2 and a half metres, ahead".into(), true))
-        );
+        // Within the repeat interval, a nearer obstacle is said again only when the words say
+        // it at least 0.5 m nearer. Each case: units and step length; a distance said first and
+        // its words; a nearer one said in the same words; one said nearer, and its words.
+        let cases = [
+            // 0.6 m nearer, in metres "about 2 and a half" after "about 3", but in steps of
+            // 0.9 m both "about 3 steps".
+            (
+                (Units::Steps, 0.9),
+                (3.1, "Obstacle, about 3 steps, ahead"),
+                2.5,
+                (2.0, "Obstacle, about 2 steps, ahead"),
+            ),
+            (
+                (Units::Metres, 0.7),
+                (3.0, "Obstacle, about 3 metres, ahead"),
+                2.8,
+                (2.6, "Obstacle, about 2 and a half metres, ahead"),
+            ),
+        ];
+        for ((units, step_length_m), first, same, nearer) in cases {
+            let s = WarnSettings {
+                units,
+                step_length_m,
+                warn_distance_m: 8.0,
+                ..WarnSettings::default()
+            };
+            let mut p = WarnPolicy::new(s, EN).unwrap();
+            assert_eq!(
+                said(&mut p, 0.0, Some(obstacle(first.0, 0.0))),
+                Some((first.1.into(), false))
+            );
+            let again = said(&mut p, 1600.0, Some(obstacle(same, 0.0)));
+            assert_eq!(again, None, "{units:?}");
+            assert_eq!(
+                said(&mut p, 3200.0, Some(obstacle(nearer.0, 0.0))),
+                Some((nearer.1.into(), true))
+            );
+        }
     }
 
     #[test]

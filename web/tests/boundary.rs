@@ -1,6 +1,7 @@
 //! The JS boundary, tested in headless Chromium: errors arrive as named JS `Error`s (never
 //! panics), invalid samples are ignored without poisoning the next report, and the report has
-//! the JSON shape the page reads.
+//! the JSON shape the page reads; the optical cue's focus readings give an estimate in metres,
+//! or say why not.
 //!
 //! Run: `WASM_BINDGEN_USE_BROWSER=1 cargo test --target wasm32-unknown-unknown -p sightline-web`
 //! (chromedriver on PATH). A plain `#[test]` does not run under the wasm runner: every test here
@@ -40,6 +41,13 @@ fn error_name(value: &JsValue) -> String {
 /// A property of a JS object.
 fn get(object: &JsValue, key: &str) -> JsValue {
     Reflect::get(object, &JsValue::from_str(key)).expect("readable property")
+}
+
+/// A number property of a JS object.
+fn number(object: &JsValue, key: &str) -> f64 {
+    get(object, key)
+        .as_f64()
+        .unwrap_or_else(|| panic!("{key} is a number"))
 }
 
 /// Every key of a plain object, sorted.
@@ -361,4 +369,39 @@ async fn a_video_frame_goes_into_the_engine_then_is_processed() {
         .copy_frame(&blank_frame(W / 2, H))
         .expect_err("half the width");
     assert_eq!(error_name(&err), "FrameSizeMismatch");
+}
+
+#[wasm_bindgen_test]
+fn a_reported_focus_distance_becomes_an_optical_estimate() {
+    let mut engine = engine();
+    let at_1m = engine.push_focus(0.0, Some(1.0), Some(0.1), Some(10.0), Some(0.01));
+    let d = number(&at_1m, "distance_m");
+    let sigma = number(&at_1m, "sigma_m");
+    assert!((d - 1.0).abs() < 1e-12, "{d}");
+    // The phone lens's depth of field: σ = d²/(H·√3) with H ≈ 2.97 m, about 0.19 m at 1 m.
+    assert!((0.15..0.25).contains(&sigma), "{sigma}");
+    // At 2 m the σ is four times larger (it grows as d²).
+    let at_2m = engine.push_focus(10.0, Some(2.0), None, None, None);
+    let ratio = number(&at_2m, "sigma_m") / sigma;
+    assert!((ratio - 4.0).abs() < 0.05, "{ratio}");
+    // No focus distance reported: the cue does not apply, and says so.
+    let none = engine.push_focus(20.0, None, None, None, None);
+    assert_eq!(
+        get(&none, "not_applicable").as_string().as_deref(),
+        Some("unsupported")
+    );
+    // Outside the reported range, or not a distance: invalid input, never a panic.
+    for bad in [Some(0.05), Some(f64::NAN), Some(-1.0), Some(0.0)] {
+        let r = engine.push_focus(30.0, bad, Some(0.1), Some(10.0), None);
+        assert_eq!(
+            get(&r, "not_applicable").as_string().as_deref(),
+            Some("invalid_input"),
+            "{bad:?}"
+        );
+    }
+    // A non-finite time is simply not used; the engine goes on.
+    engine.push_focus(f64::NAN, Some(1.0), None, None, None);
+    engine
+        .process_frame(40.0)
+        .expect("frame after focus readings");
 }
