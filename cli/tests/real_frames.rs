@@ -65,7 +65,7 @@ fn through_app(frames: &[&str]) -> impl Fn(&str, u64) -> Reported {
 
 #[test]
 fn real_frames_through_the_app() {
-    let at = through_app(&["000000", "000008", "000015", "000048", "000079"]);
+    let at = through_app(&["000000", "000008", "000015", "000048", "000076", "000079"]);
 
     // A car standing in the band the floor is learnt from, its foot below the frame (6.0 m to
     // its nearest point, out of view): its colours were learnt as floor and a "foot" found on
@@ -89,6 +89,14 @@ fn real_frames_through_the_app() {
     let far = at("000015", 3);
     assert!(far.error("the pedestrian at 24 m").abs() < 0.15);
     assert_eq!(far.label.as_deref(), Some("Person"));
+    // Pedestrians the detector scores 0.45-0.50, whose size fits a person: reported but not
+    // named while a name took a score of 0.5; named from the detector's own threshold, 0.4.
+    for (frame, index, what) in [("000048", 2, "at 16.0 m"), ("000076", 5, "at 17.3 m")] {
+        let walker = at(frame, index);
+        let e = walker.error(&format!("the pedestrian {what}"));
+        assert!(e.abs() < 0.25, "{frame}/{index}: {e:+.2}");
+        assert_eq!(walker.label.as_deref(), Some("Person"), "{frame}/{index}");
+    }
 
     // A pedestrian whose two legs the ground detector sees apart, and whose shoes the detector
     // scores higher (0.65, "Footwear") than the person (0.53): the legs were called
