@@ -17,7 +17,7 @@
  * | `rate` | speech rate of the app's voice | × normal |
  * | `voice` | name of the app's voice (`speechSynthesis.getVoices()`); empty: the browser's default |
  * | `haptics` | vibration with the tones: `on`, `off` |
- * | `language` | language of the warnings (the core's locale tables): `en`, `de` |
+ * | `language` | language of the warnings and the walk's messages (the core's locale and message tables): `en`, `de` |
  * | `directions` | `sides` (left, ahead, right) or `clock` (10 to 2 o'clock) |
  * | `units` | `metres`, `feet` or `steps` |
  * | `step` | the user's step, for distances in steps | m |
@@ -29,8 +29,8 @@
  * `camera_height`, how the camera height was found (`height_m`, `sigma_m`, `source`).
  *
  * The numeric ranges lie within the core's (`EngineConfig::validate`; `tests/page_tables.rs`
- * tries both ends), so a value accepted here is accepted there. The core words the phrases from `directions`, `units`, `step` and
- * `language`.
+ * tries both ends), so a value accepted here is accepted there. The core words the phrases
+ * from `directions`, `units`, `step` and `language`.
  *
  * Settings from a link apply to that visit only (`fromQuery` says which); the page stores them
  * only when the user asks (`link-settings.js`). The store itself is `settings-store.js`.
