@@ -82,10 +82,15 @@ test('an ignored link setting is told once, its value cut short', async () => {
     const told = await waitFor(async () => (await spoken(page)).find((t) => t.startsWith('Setting ignored')), 5000);
     console.log(`[long value] said: "${told}"`);
     assert.ok(told && told.length <= 120, `${told?.length} characters`);
+    // Told once means not told again at the next Start. (Within the first walk, a warning
+    // cutting in on the note makes it be said again after the warning: speech-queue rule 4.)
     await page.click('#start');
+    const before = (await spoken(page)).length;
     await page.click('#start');
     await page.waitForTimeout(1500);
-    assert.equal((await spoken(page)).filter((t) => t.startsWith('Setting ignored')).length, 1, 'once');
+    const after = (await spoken(page)).slice(before);
+    assert.ok(after.length > 0, 'the second walk is heard');
+    assert.deepEqual(after.filter((t) => t.startsWith('Setting ignored')), [], 'not told again at the next Start');
   } finally {
     await context.close();
   }
