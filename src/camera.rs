@@ -40,6 +40,36 @@ pub const PRIOR_FOCAL_REL_SIGMA: f64 = 0.10;
 /// Relative SD assumed for a focal length that was given as a number or field of view.
 pub const GIVEN_FOCAL_REL_SIGMA: f64 = 0.02;
 
+/// A focal length the user stated (a setting or a link), as a number or as a field of view. It
+/// counts as calibrated, with [`GIVEN_FOCAL_REL_SIGMA`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum StatedFocal {
+    /// Focal length over the image's longer side (dimensionless).
+    FocalPerLongSide(f64),
+    /// Field of view across the image's longer side (degrees, 1–170).
+    HfovDeg(f64),
+}
+
+impl StatedFocal {
+    /// The intrinsics it states, principal point at the centre.
+    ///
+    /// # Errors
+    /// [`SightlineError::InvalidConfig`] for a field of view out of range (a bad focal length is
+    /// caught by [`CameraModel::new`]).
+    pub fn intrinsics(self) -> Result<CameraIntrinsics, SightlineError> {
+        match self {
+            Self::HfovDeg(deg) => CameraIntrinsics::from_long_side_fov_deg(deg, true),
+            Self::FocalPerLongSide(focal_per_long_side) => Ok(CameraIntrinsics {
+                focal_per_long_side,
+                principal_point_rel: [0.5, 0.5],
+                calibrated: true,
+                focal_rel_sigma: GIVEN_FOCAL_REL_SIGMA,
+            }),
+        }
+    }
+}
+
 impl Default for CameraIntrinsics {
     fn default() -> Self {
         Self::phone_default()
@@ -263,6 +293,23 @@ fn check_size(width_px: u32, height_px: u32) -> Result<(u32, u32), SightlineErro
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_stated_focal_is_calibrated_with_the_given_sd_in_either_form() {
+        let parse = |json: &str| serde_json::from_str::<StatedFocal>(json);
+        let fov = parse(r#"{"hfov_deg": 90}"#).unwrap().intrinsics().unwrap();
+        assert!((fov.focal_per_long_side - 0.5).abs() < 1e-12);
+        assert!(fov.calibrated && fov.focal_rel_sigma == GIVEN_FOCAL_REL_SIGMA);
+        let focal = parse(r#"{"focal_per_long_side": 1.2}"#).unwrap();
+        assert_eq!(focal.intrinsics().unwrap().focal_per_long_side, 1.2);
+        assert!(parse(r#"{"hfov_deg": 0}"#).unwrap().intrinsics().is_err());
+        let zero = parse(r#"{"focal_per_long_side": 0}"#)
+            .unwrap()
+            .intrinsics()
+            .unwrap();
+        assert!(CameraModel::new(&zero, 320, 240).is_err());
+        assert!(parse(r#"{"zoom": 2}"#).is_err());
+    }
 
     #[test]
     fn default_is_26mm_equivalent_and_uncalibrated() {

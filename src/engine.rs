@@ -5,7 +5,7 @@
 
 use serde::{Deserialize, Serialize, Serializer};
 
-use crate::camera::{CameraIntrinsics, CameraModel};
+use crate::camera::{CameraIntrinsics, CameraModel, StatedFocal};
 use crate::detect::ground::{GroundParams, GroundPlaneDetector, Scene};
 use crate::detect::ssd::Detection;
 use crate::detect::{Obstacle, Sources, MAX_OBSTACLES};
@@ -32,6 +32,9 @@ pub struct EngineConfig {
     /// The camera's intrinsics (default: the uncalibrated 26 mm-equivalent prior).
     #[serde(default)]
     pub camera: CameraIntrinsics,
+    /// A focal length the user stated, in place of `camera` (none: `camera` applies).
+    #[serde(default)]
+    pub stated_focal: Option<StatedFocal>,
     /// Height of the camera above the floor (metres, 0.2–2.5).
     #[serde(default = "default_camera_height_m")]
     pub camera_height_m: f64,
@@ -82,6 +85,7 @@ impl EngineConfig {
             width_px,
             height_px,
             camera: CameraIntrinsics::default(),
+            stated_focal: None,
             camera_height_m: default_camera_height_m(),
             camera_height_sigma_m: default_camera_height_sigma_m(),
             pitch_sigma_deg: default_pitch_sigma_deg(),
@@ -133,7 +137,16 @@ impl EngineConfig {
         if let Some(model) = &self.disnet {
             model.validate()?;
         }
-        CameraModel::new(&self.camera, self.width_px, self.height_px)
+        CameraModel::new(&self.intrinsics()?, self.width_px, self.height_px)
+    }
+
+    /// The intrinsics in force: the stated focal length's, else `camera`.
+    ///
+    /// # Errors
+    /// [`SightlineError::InvalidConfig`] for a stated field of view out of range.
+    pub fn intrinsics(&self) -> Result<CameraIntrinsics, SightlineError> {
+        self.stated_focal
+            .map_or(Ok(self.camera), StatedFocal::intrinsics)
     }
 }
 
@@ -267,12 +280,7 @@ impl Engine {
             focus: None,
             tracker: Tracker::new(TrackParams::default(), MAX_OBSTACLES),
             policy: WarnPolicy::new(config.warn, config.locale()?)?,
-            wording: Wording {
-                locale: config.locale()?,
-                units: config.warn.units,
-                directions: config.warn.directions,
-                step_m: config.warn.step_length_m,
-            },
+            wording: config.warn.wording(config.locale()?),
             report: FrameReport {
                 t_ms: 0.0,
                 status: FrameStatus::NoPose,

@@ -143,6 +143,12 @@ pub struct Locale {
     pub half: &'static str,
     /// Singular and plural of metre, foot, step.
     pub units: [(&'static str, &'static str); 3],
+    /// Singular and plural of the small units a measured length is said in: centimetre, inch.
+    pub small_units: [(&'static str, &'static str); 2],
+    /// The decimal separator of a measured length ("2.4", "2,4").
+    pub decimal: char,
+    /// Between a measured length and its uncertainty: ", give or take ".
+    pub give_or_take: &'static str,
     /// "left", "ahead", "right".
     pub sides: [&'static str; 3],
     /// The clock-hour phrase: `{}` is the hour ("{} o'clock").
@@ -162,6 +168,9 @@ pub const EN: Locale = Locale {
     under: "under",
     half: " and a half",
     units: [("metre", "metres"), ("foot", "feet"), ("step", "steps")],
+    small_units: [("centimetre", "centimetres"), ("inch", "inches")],
+    decimal: '.',
+    give_or_take: ", give or take ",
     sides: ["left", "ahead", "right"],
     clock: ("", " o'clock"),
     bands: ["near", "very close"],
@@ -176,6 +185,9 @@ pub const DE: Locale = Locale {
     under: "unter",
     half: ",5",
     units: [("Meter", "Meter"), ("Fuß", "Fuß"), ("Schritt", "Schritte")],
+    small_units: [("Zentimeter", "Zentimeter"), ("Zoll", "Zoll")],
+    decimal: ',',
+    give_or_take: ", plus minus ",
     sides: ["links", "geradeaus", "rechts"],
     clock: ("auf ", " Uhr"),
     bands: ["nah", "sehr nah"],
@@ -323,6 +335,98 @@ impl Wording {
             .and_then(|()| distance(l, out))
             .and_then(|()| out.write_str(", "))
             .and_then(|()| l.write_direction(out, bearing_deg, self.directions));
+    }
+}
+
+/// A measured length as said: a count of a unit (in tenths, so that 2.4 is 24).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Measured {
+    /// Ten times the number said.
+    tenths: u64,
+    /// The unit: `(singular, plural)`.
+    unit: (&'static str, &'static str),
+}
+
+impl Wording {
+    /// A measured length (the single-shot methods' answers), to a tenth of the user's unit: under
+    /// a metre in whole centimetres; in feet, under a foot in whole inches when `small` (an
+    /// uncertainty); in steps, at least a tenth. None for a length that is not finite or is
+    /// negative.
+    fn measured(&self, metres: f64, small: bool) -> Option<Measured> {
+        if !metres.is_finite() || metres < 0.0 {
+            return None;
+        }
+        let [centimetre, inch] = self.locale.small_units;
+        let [metre, foot, step] = self.locale.units;
+        let whole = |n: f64, unit| Measured {
+            tenths: n.round().max(1.0) as u64 * 10,
+            unit,
+        };
+        let tenths = |n: f64, unit| Measured {
+            tenths: (n * 10.0).round() as u64,
+            unit,
+        };
+        Some(match self.units {
+            Units::Feet if small && metres < FOOT_M => whole(metres / FOOT_M * 12.0, inch),
+            Units::Feet => tenths(metres / FOOT_M, foot),
+            Units::Steps => Measured {
+                tenths: ((metres / self.step_m * 10.0).round() as u64).max(1),
+                unit: step,
+            },
+            Units::Metres if metres < 1.0 => whole(metres * 100.0, centimetre),
+            Units::Metres => tenths(metres, metre),
+        })
+    }
+
+    fn write_measured(&self, out: &mut impl fmt::Write, m: Measured) -> fmt::Result {
+        let (whole, tenth) = (m.tenths / 10, m.tenths % 10);
+        write!(out, "{whole}")?;
+        if tenth != 0 {
+            write!(out, "{}{tenth}", self.locale.decimal)?;
+        }
+        let (one, many) = m.unit;
+        write!(out, " {}", if m.tenths == 10 { one } else { many })
+    }
+
+    /// Writes a measured length in the user's units and language, small ones in small units:
+    /// "2.4 metres", "46 centimetres", "7.9 feet", "3 inches", "3.4 steps" (`metres`: the
+    /// length in metres).
+    ///
+    /// # Errors
+    /// [`fmt::Error`] for a length that is not finite or is negative (nothing is written), or
+    /// from `out`.
+    pub fn write_length(&self, out: &mut impl fmt::Write, metres: f64) -> fmt::Result {
+        let m = self.measured(metres, true).ok_or(fmt::Error)?;
+        self.write_measured(out, m)
+    }
+
+    /// Writes a single-shot distance with its uncertainty: "2.4 metres, give or take 10
+    /// centimetres"; "7.9 feet, give or take 4 inches" (`distance_m`, `sigma_m`: metres; an
+    /// uncertainty is said as at least a centimetre).
+    ///
+    /// # Errors
+    /// [`fmt::Error`] for a distance or uncertainty that is not finite or is negative (nothing
+    /// is written), or from `out`.
+    pub fn write_measurement(
+        &self,
+        out: &mut impl fmt::Write,
+        distance_m: f64,
+        sigma_m: f64,
+    ) -> fmt::Result {
+        let distance = self.measured(distance_m, false).ok_or(fmt::Error)?;
+        let sigma = self
+            .measured(
+                if sigma_m >= 0.0 {
+                    sigma_m.max(0.01)
+                } else {
+                    sigma_m
+                },
+                true,
+            )
+            .ok_or(fmt::Error)?;
+        self.write_measured(out, distance)?;
+        out.write_str(self.locale.give_or_take)?;
+        self.write_measured(out, sigma)
     }
 }
 
@@ -524,6 +628,57 @@ mod tests {
             serde_json::to_string(&p).unwrap(),
             "\"Obstacle, about 2 metres, ahead\""
         );
+    }
+
+    #[test]
+    fn measured_lengths_to_a_tenth_in_the_users_units_and_language() {
+        let measure = |w: &Wording, d: f64, sigma: f64| {
+            let mut s = String::new();
+            w.write_measurement(&mut s, d, sigma).map(|()| s)
+        };
+        let (m, ft, st) = (Units::Metres, Units::Feet, Units::Steps);
+        let cases = [
+            (m, EN, 2.43, 0.1, "2.4 metres, give or take 10 centimetres"),
+            (
+                m,
+                EN,
+                0.46,
+                0.004,
+                "46 centimetres, give or take 1 centimetre",
+            ),
+            (m, EN, 1.02, 1.3, "1 metre, give or take 1.3 metres"),
+            (m, EN, 3.0, 0.0, "3 metres, give or take 1 centimetre"),
+            (ft, EN, 2.4, 0.1, "7.9 feet, give or take 4 inches"),
+            (ft, EN, 2.4, 0.5, "7.9 feet, give or take 1.6 feet"),
+            (st, EN, 2.38, 0.07, "3.4 steps, give or take 0.1 steps"),
+            (st, EN, 0.7, 0.0, "1 step, give or take 0.1 steps"),
+            (m, DE, 2.43, 0.1, "2,4 Meter, plus minus 10 Zentimeter"),
+            (ft, DE, 2.4, 0.1, "7,9 Fuß, plus minus 4 Zoll"),
+            (st, DE, 2.38, 0.7, "3,4 Schritte, plus minus 1 Schritt"),
+        ];
+        for (units, locale, d, sigma, want) in cases {
+            let w = Wording {
+                units,
+                locale,
+                ..METRES
+            };
+            assert_eq!(measure(&w, d, sigma).as_deref(), Ok(want), "{d} ± {sigma}");
+        }
+        for (d, sigma) in [
+            (f64::NAN, 0.1),
+            (2.0, f64::INFINITY),
+            (-1.0, 0.1),
+            (2.0, -0.1),
+        ] {
+            assert!(measure(&METRES, d, sigma).is_err(), "{d} ± {sigma}");
+        }
+        let mut baseline = String::new();
+        let feet = Wording {
+            units: ft,
+            ..METRES
+        };
+        feet.write_length(&mut baseline, 0.07).unwrap();
+        assert_eq!(baseline, "3 inches");
     }
 
     #[test]

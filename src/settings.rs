@@ -15,7 +15,7 @@ use crate::calibrate::height::{BODY_HEIGHT_M, CAMERA_HEIGHT_M, FLOOR_MARK_M};
 use crate::calibrate::known_width::OBJECT_DISTANCE_M;
 use crate::engine::EngineConfig;
 use crate::phrase::LOCALES;
-use crate::warn::WarnSettings;
+use crate::warn::{WarnSettings, STEP_LENGTH_M};
 
 /// Long side of the frame the engine analyses (pixels): a camera frame is scaled to it, its
 /// aspect kept, never upscaled.
@@ -224,7 +224,7 @@ pub fn schema() -> Schema {
             number(
                 "step",
                 "step length",
-                [0.3, 1.5],
+                STEP_LENGTH_M,
                 Some(warn.step_length_m),
                 ("m", "step length in metres"),
             ),

@@ -15,6 +15,11 @@
 //! 5. Two warnings are at least [`MIN_INTERRUPT_GAP_MS`] apart, so that each can be heard —
 //!    except that a Close warning (an obstacle coming within the close-warning distance, or
 //!    repeated there after the interval) and a new obstacle in the path are never held back.
+//! 6. The same words are not said again within the repeat interval, whichever obstacle they are
+//!    about (a track lost and found again, two obstacles alike), unless more urgent now; and a
+//!    warning in the words of the one just before it is marked a [`Warning::repeat`]: no news,
+//!    so the page lets it wait for a message being said. This is the only repeat rule: the
+//!    page's speech queue only queues, cuts in and resumes.
 //!
 //! The engine never says "clear": with no pose, or nothing detected, it stays silent.
 
@@ -31,6 +36,9 @@ pub const MIN_INTERRUPT_GAP_MS: f64 = 1500.0;
 /// How much shorter a spoken distance must be (metres, as said in the user's units) for an
 /// obstacle to be said again as closer within the repeat interval (rule 3).
 pub const CLOSER_BY_M: f64 = 0.5;
+
+/// The user's step length for distances in steps (metres): its range.
+pub const STEP_LENGTH_M: [f64; 2] = [0.3, 1.5];
 
 /// What the user set about warnings.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -67,6 +75,17 @@ impl Default for WarnSettings {
 }
 
 impl WarnSettings {
+    /// The wording of phrases these settings ask for, in `locale`.
+    #[must_use]
+    pub fn wording(&self, locale: Locale) -> Wording {
+        Wording {
+            locale,
+            units: self.units,
+            directions: self.directions,
+            step_m: self.step_length_m,
+        }
+    }
+
     /// Checks the ranges.
     ///
     /// # Errors
@@ -99,6 +118,13 @@ impl WarnSettings {
             1000.0,
             60_000.0,
             "1000–60000 ms",
+        )?;
+        check_range(
+            "warn.step_length_m",
+            self.step_length_m,
+            STEP_LENGTH_M[0],
+            STEP_LENGTH_M[1],
+            "0.3–1.5 metres",
         )?;
         Ok(())
     }
@@ -188,6 +214,8 @@ pub struct Warning {
     pub method: Method,
     /// True when it is closer than the last warning and should cut it off.
     pub interrupt: bool,
+    /// True when its words are those of the warning just before it (rule 6): no news.
+    pub repeat: bool,
 }
 
 impl Default for Warning {
@@ -201,6 +229,7 @@ impl Default for Warning {
             urgency: Urgency::Warning,
             method: Method::Tilt,
             interrupt: false,
+            repeat: false,
         }
     }
 }
@@ -215,6 +244,16 @@ struct Said {
     t_ms: f64,
     spoken_m: f64,
     urgency: Urgency,
+    /// A hash of the words said (rule 6).
+    words: u64,
+}
+
+/// A hash of a phrase, to compare the words of two warnings without keeping their text.
+fn words_hash(phrase: &str) -> u64 {
+    use std::hash::{DefaultHasher, Hash, Hasher};
+    let mut hasher = DefaultHasher::new();
+    phrase.hash(&mut hasher);
+    hasher.finish()
 }
 
 /// Obstacles whose last warning is remembered; the oldest is forgotten first.
@@ -238,15 +277,9 @@ impl WarnPolicy {
     /// [`SightlineError::InvalidConfig`] for settings out of range.
     pub fn new(settings: WarnSettings, locale: Locale) -> Result<Self, SightlineError> {
         settings.validate()?;
-        let wording = Wording {
-            locale,
-            units: settings.units,
-            directions: settings.directions,
-            step_m: settings.step_length_m,
-        };
         Ok(Self {
             settings,
-            wording,
+            wording: settings.wording(locale),
             last: None,
             said: Vec::with_capacity(REMEMBERED),
         })
@@ -300,8 +333,19 @@ impl WarnPolicy {
         }
     }
 
+    /// Rule 6: whether `words` were said within the repeat interval before `t_ms`, about any
+    /// obstacle, at `urgency` or higher.
+    fn said_lately(&self, t_ms: f64, words: u64, urgency: Urgency) -> bool {
+        self.said.iter().any(|s| {
+            s.words == words
+                && s.urgency >= urgency
+                && t_ms - s.t_ms < self.settings.repeat_interval_ms
+        })
+    }
+
     /// Decides whether to warn at `t_ms` about `hazard` (the most urgent one, from
-    /// [`most_urgent`]); when it does, fills `out` and returns true.
+    /// [`most_urgent`]); when it does, fills `out` and returns true. When it does not, `out`
+    /// may hold words not to be said.
     pub fn decide(&mut self, t_ms: f64, hazard: Option<&Hazard>, out: &mut Warning) -> bool {
         let Some(obstacle) = hazard.filter(|h| h.distance_m <= self.settings.warn_distance_m)
         else {
@@ -318,13 +362,16 @@ impl WarnPolicy {
         let Some(interrupt) = self.may_say(t_ms, obstacle, spoken, urgency) else {
             return false;
         };
-        let direction = Direction::from_bearing_deg(obstacle.bearing_deg);
         self.wording.write_phrase(
             &mut out.phrase,
             obstacle.label,
             distance,
             obstacle.bearing_deg,
         );
+        let words = words_hash(&out.phrase);
+        if self.said_lately(t_ms, words, urgency) {
+            return false;
+        }
         self.wording.write_band_phrase(
             &mut out.band_phrase,
             obstacle.label,
@@ -333,15 +380,17 @@ impl WarnPolicy {
         );
         out.distance_m = distance;
         out.bearing_deg = obstacle.bearing_deg;
-        out.direction = direction;
+        out.direction = Direction::from_bearing_deg(obstacle.bearing_deg);
         out.urgency = urgency;
         out.method = obstacle.method;
         out.interrupt = interrupt;
+        out.repeat = self.last.is_some_and(|last| last.words == words);
         self.remember(Said {
             track: obstacle.track,
             t_ms,
             spoken_m: spoken,
             urgency,
+            words,
         });
         true
     }
@@ -483,6 +532,55 @@ mod tests {
     }
 
     #[test]
+    fn the_same_words_wait_for_the_interval_whichever_obstacle_they_are_about() {
+        let mut p = policy();
+        let mut w = Warning::default();
+        let track = |id, d, bearing| Hazard {
+            track: id,
+            ..obstacle(d, bearing)
+        };
+        assert!(p.decide(0.0, Some(&track(1, 2.0, 0.0)), &mut w));
+        assert!(!w.repeat, "the first warning is news");
+        // The track lost and found again, under a new number, in the same words: not again.
+        assert!(!p.decide(2000.0, Some(&track(2, 2.05, 0.0)), &mut w));
+        assert!(!p.decide(3999.0, Some(&track(2, 2.05, 0.0)), &mut w));
+        // In other words (another side) it is news.
+        assert!(p.decide(2000.0, Some(&track(3, 2.0, 30.0)), &mut w));
+        assert_eq!(
+            (w.phrase.as_str(), w.repeat),
+            ("Obstacle, about 2 metres, right", false)
+        );
+        // After the interval since the words, they are said, and not a repeat of the last warning.
+        assert!(p.decide(4000.0, Some(&track(2, 2.05, 0.0)), &mut w));
+        assert_eq!(
+            (w.phrase.as_str(), w.repeat),
+            ("Obstacle, about 2 metres, ahead", false)
+        );
+        // The same again after the interval: a repeat of the warning just before it (no news).
+        assert!(p.decide(8000.0, Some(&track(2, 2.0, 0.0)), &mut w));
+        assert!(w.repeat);
+        // The same words, but now within the close distance: more urgent, so said at once.
+        let s = WarnSettings {
+            close_distance_m: 2.2,
+            ..WarnSettings::default()
+        };
+        let mut p = WarnPolicy::new(s, EN).unwrap();
+        assert!(p.decide(0.0, Some(&track(1, 2.3, 0.0)), &mut w));
+        assert_eq!(
+            (w.phrase.as_str(), w.urgency),
+            (
+                "Obstacle, about 2 and a half metres, ahead",
+                Urgency::Warning
+            )
+        );
+        assert!(p.decide(100.0, Some(&track(2, 2.2, 0.0)), &mut w));
+        assert_eq!(
+            (w.phrase.as_str(), w.urgency),
+            ("Obstacle, about 2 metres, ahead", Urgency::Close)
+        );
+    }
+
+    #[test]
     fn closer_interrupts_after_the_gap_and_close_at_once() {
         let mut p = policy();
         assert!(said(&mut p, 0.0, Some(obstacle(2.5, 0.0))).is_some());
@@ -608,6 +706,10 @@ mod tests {
             path_width_m: 0.0,
             ..d
         }));
+        // A step of 0 would divide every distance by zero.
+        for step_length_m in [0.0, 0.29, 1.6, f64::NAN] {
+            assert!(bad(WarnSettings { step_length_m, ..d }), "{step_length_m}");
+        }
         assert!(!bad(d));
     }
 
@@ -662,11 +764,40 @@ mod tests {
             )
         }
 
-        /// What was said: `(t_ms, track, urgency, interrupt)` per warning, and per frame the
-        /// most urgent hazard.
+        /// What was said: `(t_ms, track, urgency, interrupt, words)` per warning, and per frame
+        /// the most urgent hazard.
         struct Run {
-            said: Vec<(f64, u32, Urgency, bool)>,
+            said: Vec<(f64, u32, Urgency, bool, String)>,
             urgent: Vec<(f64, Option<Hazard>)>,
+            wording: Wording,
+        }
+
+        impl Run {
+            /// The words a warning of `h` would say.
+            fn words_of(&self, h: &Hazard) -> String {
+                let mut words = String::new();
+                self.wording
+                    .write_phrase(&mut words, h.label, h.distance_m, h.bearing_deg);
+                words
+            }
+
+            /// Rule 6: whether `h`'s words were said at `urgency` or higher within the repeat
+            /// interval before `t_ms`.
+            fn said_lately(
+                &self,
+                s: &WarnSettings,
+                t_ms: f64,
+                h: &Hazard,
+                urgency: Urgency,
+            ) -> bool {
+                let words = self.words_of(h);
+                self.said.iter().any(|w| {
+                    w.4 == words
+                        && w.2 >= urgency
+                        && w.0 < t_ms
+                        && t_ms - w.0 < s.repeat_interval_ms
+                })
+            }
         }
 
         fn run(settings: &WarnSettings, frames: &[Frame]) -> Run {
@@ -676,13 +807,15 @@ mod tests {
             let mut run = Run {
                 said: Vec::new(),
                 urgent: Vec::new(),
+                wording: policy.wording,
             };
             for (dt, hazards) in frames {
                 t_ms += dt;
                 let urgent = most_urgent(hazards.iter().copied(), settings);
                 if policy.decide(t_ms, urgent.as_ref(), &mut out) {
                     let track = urgent.map_or(0, |h| h.track);
-                    run.said.push((t_ms, track, out.urgency, out.interrupt));
+                    run.said
+                        .push((t_ms, track, out.urgency, out.interrupt, out.phrase.clone()));
                     assert!(out.distance_m.is_finite() && !out.phrase.is_empty());
                 }
                 run.urgent.push((t_ms, urgent));
@@ -694,17 +827,18 @@ mod tests {
             #![proptest_config(ProptestConfig { cases: 512, rng_seed: RngSeed::Fixed(13), failure_persistence: None, ..ProptestConfig::default() })]
 
             /// No obstacle inside the close distance goes unwarned for more than 1 s: while
-            /// it is the most urgent one there, its last Close warning is never older than the
-            /// repeat interval plus 1 s, and on the frame it becomes the most urgent one inside
-            /// the close distance it is warned of at once unless a Close warning of it is
-            /// still within the repeat interval.
+            /// it is the most urgent one there, its last Close warning (or the last Close
+            /// warning in its words, rule 6) is never older than the repeat interval plus 1 s,
+            /// and on the frame it becomes the most urgent one inside the close distance it is
+            /// warned of at once unless such a warning is still within the repeat interval.
             #[test]
             fn no_close_obstacle_goes_unwarned(s in settings(), f in frames()) {
                 let run = run(&s, &f);
-                let last_close = |track: u32, t_ms: f64| {
+                let last_close = |h: &Hazard, t_ms: f64| {
+                    let words = run.words_of(h);
                     run.said
                         .iter()
-                        .filter(|w| w.1 == track && w.2 == Urgency::Close && w.0 <= t_ms)
+                        .filter(|w| (w.1 == h.track || w.4 == words) && w.2 == Urgency::Close && w.0 <= t_ms)
                         .map(|w| w.0)
                         .fold(f64::NEG_INFINITY, f64::max)
                 };
@@ -718,19 +852,20 @@ mod tests {
                     let fresh = stretch.is_none_or(|(track, _)| track != h.track);
                     if fresh {
                         stretch = Some((h.track, t_ms));
-                        let before = last_close(h.track, t_ms - 1e-9);
+                        let before = last_close(&h, t_ms - 1e-9);
                         prop_assert!(
-                            last_close(h.track, t_ms) == t_ms || t_ms - before < s.repeat_interval_ms,
+                            last_close(&h, t_ms) == t_ms || t_ms - before < s.repeat_interval_ms,
                             "track {} close at {t_ms} ms, not warned", h.track
                         );
                     }
-                    let age = t_ms - last_close(h.track, t_ms);
+                    let age = t_ms - last_close(&h, t_ms);
                     prop_assert!(age <= s.repeat_interval_ms + 1000.0, "track {} unwarned for {age} ms", h.track);
                 }
             }
 
             /// A new obstacle in the path inside the warning distance is warned of on the
-            /// first frame it is the most urgent one, and cuts off what is being said.
+            /// first frame it is the most urgent one, and cuts off what is being said — unless
+            /// its words were just said (rule 6).
             #[test]
             fn a_new_obstacle_in_the_path_is_said_at_once(s in settings(), f in frames()) {
                 let run = run(&s, &f);
@@ -738,7 +873,8 @@ mod tests {
                 for &(t_ms, urgent) in &run.urgent {
                     let Some(h) = urgent else { continue };
                     let now = run.said.iter().find(|w| w.0 == t_ms);
-                    if !warned.contains(&h.track) && h.in_path(s.path_width_m) {
+                    let urgency = if h.distance_m <= s.close_distance_m { Urgency::Close } else { Urgency::Warning };
+                    if !warned.contains(&h.track) && h.in_path(s.path_width_m) && !run.said_lately(&s, t_ms, &h, urgency) {
                         prop_assert!(now.is_some_and(|w| w.1 == h.track), "new track {} in path at {t_ms} ms not said", h.track);
                         prop_assert!(run.said.len() == 1 || now.is_some_and(|w| w.3 || w.0 == run.said[0].0));
                     }
@@ -755,7 +891,7 @@ mod tests {
                 let run = run(&s, &f);
                 let mut warned = std::collections::HashSet::new();
                 let mut previous: Option<f64> = None;
-                for &(t_ms, track, urgency, _) in &run.said {
+                for &(t_ms, track, urgency, _, _) in &run.said {
                     let h = run.urgent.iter().find(|u| u.0 == t_ms).and_then(|u| u.1).unwrap();
                     if let Some(p) = previous {
                         let new_in_path = !warned.contains(&track) && h.in_path(s.path_width_m);

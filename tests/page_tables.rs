@@ -7,6 +7,7 @@
 
 use std::path::Path;
 
+use sightline::camera::StatedFocal;
 use sightline::engine::EngineConfig;
 use sightline::messages::{self, MESSAGES};
 use sightline::phrase::{DirectionStyle, Units, LOCALES};
@@ -72,12 +73,8 @@ fn config_with(key: &str, value: f64) -> EngineConfig {
     let mut config = EngineConfig::new(320, 240);
     match key {
         "height" => config.camera_height_m = value,
-        "hfov" => {
-            config.camera =
-                sightline::camera::CameraIntrinsics::from_long_side_fov_deg(value, true)
-                    .expect("a field of view the camera model takes");
-        }
-        "focal" => config.camera.focal_per_long_side = value,
+        "hfov" => config.stated_focal = Some(StatedFocal::HfovDeg(value)),
+        "focal" => config.stated_focal = Some(StatedFocal::FocalPerLongSide(value)),
         // As the page does, the close distance is cut to a shorter warning distance.
         "warn" => {
             config.warn.warn_distance_m = value;

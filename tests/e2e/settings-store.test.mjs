@@ -72,7 +72,8 @@ test('engineConfig: the stored calibration is the camera (calibrated, its sigma)
   assert.equal(config.camera_height_m, 1.26);
   assert.equal(config.camera_height_sigma_m, 0.0525);
   const linked = engineConfig(resolveSettings('?focal=0.9&height=1.5', stored).settings, 320, 240);
-  assert.equal(linked.camera.focal_per_long_side, 0.9, 'a focal length in the link wins for this visit');
+  assert.deepEqual(linked.stated_focal, { focal_per_long_side: 0.9 }, 'a focal length in the link wins for this visit');
+  assert.equal(linked.camera, undefined);
   assert.equal(linked.camera_height_sigma_m, undefined, 'the record is about another height');
   assert.equal(engineConfig(resolveSettings('').settings, 320, 240).camera, undefined, 'uncalibrated: the core prior');
 });

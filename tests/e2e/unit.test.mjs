@@ -49,13 +49,13 @@ test('working size keeps the aspect with the long side at 320 px', () => {
   assert.deepEqual(workingSize(200, 150), { width: 200, height: 150 }, 'never upscaled');
 });
 
-test('engine configuration: a field of view becomes focal_per_long_side, calibrated', () => {
+test('engine configuration: a field of view or focal length goes to the core as stated_focal', () => {
   const { settings } = resolveSettings('?height=1.3&hfov=90&warn=5&repeat=3');
   const config = engineConfig(settings, 320, 240);
   assert.equal(config.width_px, 320);
   assert.equal(config.camera_height_m, 1.3);
-  assert.ok(Math.abs(config.camera.focal_per_long_side - 0.5) < 1e-12, 'tan(45°) = 1 → f = W/2');
-  assert.equal(config.camera.calibrated, true);
+  assert.deepEqual(config.stated_focal, { hfov_deg: 90 }, 'the core turns it into a focal length');
+  assert.equal(config.camera, undefined);
   assert.deepEqual(config.warn, {
     warn_distance_m: 5,
     close_distance_m: 1,
@@ -66,7 +66,8 @@ test('engine configuration: a field of view becomes focal_per_long_side, calibra
   });
   const plain = engineConfig(resolveSettings('').settings, 320, 240);
   assert.equal(plain.camera, undefined, 'no camera given: the core default (uncalibrated) applies');
-  assert.equal(engineConfig(resolveSettings('?focal=0.9').settings, 320, 240).camera.focal_per_long_side, 0.9);
+  assert.equal(plain.stated_focal, undefined);
+  assert.deepEqual(engineConfig(resolveSettings('?focal=0.9').settings, 320, 240).stated_focal, { focal_per_long_side: 0.9 });
 });
 
 test('orientation events: all-null dropped, others become euler samples', () => {

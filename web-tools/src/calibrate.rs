@@ -24,7 +24,7 @@ use sightline::calibrate::known_width::{
 };
 use sightline::calibrate::quad::quad_from_plane;
 use sightline::calibrate::CalibrationError;
-use sightline::camera::{CameraIntrinsics, CameraModel};
+use sightline::camera::{CameraIntrinsics, CameraModel, StatedFocal};
 use sightline::pose::OrientationSample;
 use sightline::vision::gray::gray_from_rgba;
 use sightline::vision::Plane;
@@ -269,6 +269,30 @@ pub fn camera_from_35mm_equivalent(
     let camera = intrinsics_from_35mm_equivalent(focal_35mm_mm, width_px, height_px)
         .map_err(|err| calibration_error(&err))?;
     to_js(&camera)
+}
+
+/// The camera in force for the page's settings, as the engine takes it: the focal length the user
+/// stated (`stated_focal`, the `EngineConfig` field: `{ hfov_deg }` in degrees or
+/// `{ focal_per_long_side }`), else `camera` (a stored calibration's `CameraIntrinsics`), else the
+/// phone default. Returns the core's `CameraIntrinsics`.
+///
+/// # Errors
+/// A JS `Error` named `InvalidConfig` for an object that is neither, or a field of view out of
+/// range.
+#[wasm_bindgen]
+pub fn camera_in_force(camera: JsValue, stated_focal: JsValue) -> Result<JsValue, JsValue> {
+    let given = |value: &JsValue| !(value.is_undefined() || value.is_null());
+    let intrinsics = if given(&stated_focal) {
+        let stated: StatedFocal = serde_wasm_bindgen::from_value(stated_focal)
+            .map_err(|err| named_error("InvalidConfig", &format!("stated_focal: {err}")))?;
+        stated.intrinsics().map_err(|e| core_error(&e))?
+    } else if given(&camera) {
+        serde_wasm_bindgen::from_value(camera)
+            .map_err(|err| named_error("InvalidConfig", &format!("camera: {err}")))?
+    } else {
+        CameraIntrinsics::phone_default()
+    };
+    to_js(&intrinsics)
 }
 
 /// The camera height typed in by the user (metres, 0.2–2.5): `{ height_m, sigma_m, source }`.

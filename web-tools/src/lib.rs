@@ -9,14 +9,16 @@
 //! - [`calibrate`]: the known-width focal length ([`Calibrator`]), a photo's EXIF focal length
 //!   and the camera height;
 //! - [`stereo`]: the stereo pair's colour blob and the two-shot check;
-//! - [`anchor`]: the AR anchor's distance.
+//! - [`anchor`]: the AR anchor's distance;
+//! - [`words`]: those answers' lengths in the user's units and language.
 #![deny(missing_docs)]
 
 pub mod anchor;
 pub mod calibrate;
 pub mod stereo;
+pub mod words;
 
 pub use calibrate::{
     camera_from_35mm_equivalent, camera_height_entered, camera_height_from_body,
-    camera_height_from_floor_aims, Calibrator,
+    camera_height_from_floor_aims, camera_in_force, Calibrator,
 };

@@ -9,7 +9,7 @@
 use js_sys::{Reflect, JSON};
 use sightline_web_tools::{
     camera_from_35mm_equivalent, camera_height_entered, camera_height_from_body,
-    camera_height_from_floor_aims, Calibrator,
+    camera_height_from_floor_aims, camera_in_force, Calibrator,
 };
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::{wasm_bindgen_test, wasm_bindgen_test_configure};
@@ -243,5 +243,33 @@ fn a_photos_35mm_equivalent_becomes_its_camera_or_a_named_error() {
     for bad in [0.0, 2000.0, f64::NAN] {
         let err = camera_from_35mm_equivalent(bad, 4032, 3024).expect_err("out of range");
         assert_eq!(error_name(&err), "CalibrationInvalidInput", "{bad}");
+    }
+}
+
+#[wasm_bindgen_test]
+fn the_camera_in_force_is_the_stated_focal_then_the_calibration_then_the_default() {
+    let calibration = json(
+        r#"{"focal_per_long_side": 0.9, "principal_point_rel": [0.5, 0.5], "calibrated": true, "focal_rel_sigma": 0.04}"#,
+    );
+    // A field of view of 90° across the long side: f = 0.5 / tan 45° = 0.5, stated, σ 2 %.
+    let stated = camera_in_force(calibration.clone(), json(r#"{"hfov_deg": 90}"#)).expect("valid");
+    assert!((number(&stated, "focal_per_long_side") - 0.5).abs() < 1e-12);
+    assert_eq!(get(&stated, "calibrated").as_bool(), Some(true));
+    assert!((number(&stated, "focal_rel_sigma") - 0.02).abs() < 1e-12);
+    let focal = camera_in_force(JsValue::UNDEFINED, json(r#"{"focal_per_long_side": 1.2}"#))
+        .expect("valid");
+    assert!((number(&focal, "focal_per_long_side") - 1.2).abs() < 1e-12);
+    // No stated focal: the calibration as it is; nothing: the uncalibrated phone default.
+    let calibrated = camera_in_force(calibration, JsValue::NULL).expect("valid");
+    assert!((number(&calibrated, "focal_rel_sigma") - 0.04).abs() < 1e-12);
+    let default = camera_in_force(JsValue::UNDEFINED, JsValue::UNDEFINED).expect("valid");
+    assert_eq!(get(&default, "calibrated").as_bool(), Some(false));
+    for bad in [
+        r#"{"hfov_deg": 0}"#,
+        r#"{"hfov_deg": 60, "extra": 1}"#,
+        r#"{"zoom": 2}"#,
+    ] {
+        let err = camera_in_force(JsValue::UNDEFINED, json(bad)).expect_err("invalid");
+        assert_eq!(error_name(&err), "InvalidConfig", "{bad}");
     }
 }

@@ -37,8 +37,8 @@ const TICK_MS = 20;
 export class Feedback {
   /**
    * @param {object} options
-   * @param {{output: string, tones: string, repeat: number}} options.settings channel, tones
-   *   with speech (`on`/`off`), repeat interval (s)
+   * @param {{output: string, tones: string}} options.settings channel, tones with speech
+   *   (`on`/`off`), verbosity, voice and language (see `configure`)
    * @param {{polite: HTMLElement, assertive: HTMLElement}} options.regions the `aria-live` regions
    * @param {import('./tones.js').TonePlayer} options.player
    * @param {(text: string) => void} options.show shows a phrase on screen
@@ -50,9 +50,8 @@ export class Feedback {
     this.now = now;
     this.show = show;
     this.player = player;
-    const repeatMs = settings.repeat * 1000;
-    this.voice = new VoiceChannel({ ...speech, repeatMs, now, onFailure: (reason, unsaid) => this.voiceFailed(reason, unsaid) });
-    this.live = new LiveRegionChannel({ ...regions, repeatMs, now });
+    this.voice = new VoiceChannel({ ...speech, now, onFailure: (reason, unsaid) => this.voiceFailed(reason, unsaid) });
+    this.live = new LiveRegionChannel({ ...regions, now });
     this.configure(settings);
     /** The app's voice failed (or there is none): the `reader` channel and tones take over. */
     this.speechFailed = false;
@@ -71,19 +70,17 @@ export class Feedback {
   }
 
   /**
-   * Applies the channel, tones, repeat, verbosity, voice (rate, name) and language settings
-   * (they take effect at once).
+   * Applies the channel, tones, verbosity, voice (rate, name) and language settings (they take
+   * effect at once; the repeat interval is the engine's).
    */
-  configure({ output, tones, repeat, verbosity = 'numbers', rate = 1.1, voice = '', language = 'en' }) {
+  configure({ output, tones, verbosity = 'numbers', rate = 1.1, voice = '', language = 'en' }) {
     this.output = output;
     this.tonesWithSpeech = tones === 'on';
     this.verbosity = verbosity;
     this.language = language;
     setLanguage(language);
-    this.voice.repeatMs = repeat * 1000;
     this.voice.rate = rate;
     this.voice.voiceName = voice;
-    this.live.repeatMs = repeat * 1000;
   }
 
   /** Whether tones and vibration play now. */
@@ -135,7 +132,7 @@ export class Feedback {
     if (level === 'alert') this.player.play(CUES.failure);
     const kind = level === 'asked' ? 'asked' : 'message';
     const priority = PRIORITY[level];
-    this.deliver({ text, priority, kind, force: kind === 'asked', notice: level !== 'info', lang: speechLang(this.language) });
+    this.deliver({ text, priority, kind, notice: level !== 'info', lang: speechLang(this.language) });
   }
 
   /**
@@ -183,7 +180,7 @@ export class Feedback {
     const text = warning?.phrase ? warningText(warning, this.verbosity) : null;
     if (text) {
       const priority = warning.urgency === 'close' ? PRIORITY.close : PRIORITY.warning;
-      this.deliver({ text, priority, kind: 'warning', interrupt: Boolean(warning.interrupt), lang: speechLang(this.language) });
+      this.deliver({ text, priority, kind: 'warning', interrupt: Boolean(warning.interrupt), repeat: Boolean(warning.repeat), lang: speechLang(this.language) });
     }
     const due = this.clear.observe(report, nowMs);
     if (due === 'clear') {
@@ -196,13 +193,12 @@ export class Feedback {
 
   /**
    * Reports stopped, the camera stopped, the page was hidden or the engine is being rebuilt: no
-   * pulses, no "clear" yet, and the next warning is news.
+   * pulses, and no "clear" yet. (Which warnings are news again is the engine's: a rebuilt one
+   * has said nothing.)
    */
   lost() {
     this.scheduler?.lose();
     this.clear?.interrupt();
-    this.voice.queue.forgetWarnings();
-    this.live.queue.forgetWarnings();
   }
 
   /** Repeat: says the last thing said again, now. */

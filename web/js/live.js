@@ -7,33 +7,27 @@
  * to the polite one. Each text is a new line added to its region (a log: `aria-relevant`
  * additions), so texts written in quick succession are each announced rather than the last one
  * replacing the others, and a repeated text is announced again; only the last `LIVE_KEEP` lines
- * are kept. The same `SpeechQueue` rules decide what is worth writing (an identical warning is
- * not repeated within the repeat interval); as the page cannot know when a screen reader has
- * finished, each item counts as said once written.
+ * are kept. The same `SpeechQueue` rules decide what is written and in which order; as the page
+ * cannot know when a screen reader has finished, each item counts as said once written.
  */
-import { SpeechQueue, PRIORITY, REPEAT_DEFAULT_MS } from './speech-queue.js';
+import { SpeechQueue, PRIORITY } from './speech-queue.js';
 
 /** Lines kept in each region. */
 export const LIVE_KEEP = 3;
 
 export class LiveRegionChannel {
   /**
-   * @param {{polite: HTMLElement, assertive: HTMLElement, repeatMs?: number, now?: () => number}} options
+   * @param {{polite: HTMLElement, assertive: HTMLElement, now?: () => number}} options
    */
-  constructor({ polite, assertive, repeatMs = REPEAT_DEFAULT_MS, now = () => performance.now() }) {
+  constructor({ polite, assertive, now = () => performance.now() }) {
     this.polite = polite;
     this.assertive = assertive;
     this.now = now;
-    this.queue = new SpeechQueue({ repeatMs });
-  }
-
-  /** Sets the repeat interval (ms). */
-  set repeatMs(ms) {
-    this.queue.repeatMs = ms;
+    this.queue = new SpeechQueue();
   }
 
   /**
-   * Writes `item` for the screen reader, unless the queue's rules drop it.
+   * Writes `item` for the screen reader, unless the queue's rules drop it (stale).
    * @param {import('./speech-queue.js').SpeechItem} item
    */
   say(item) {

@@ -179,7 +179,7 @@ const methodPage = {
   say: (text, level) => feedback.say(text, level),
   unlock: (text) => feedback.unlock(text),
   methods: loadTools,
-  wording: () => ({ units: settings.units, step_m: settings.step }),
+  wording: () => ({ units: settings.units, step_m: settings.step, language: settings.language }),
   // AR distance and the two-shot pictures take the camera: the obstacle warnings stop first.
   pauseWalking: () => {
     if (!session) return false;
@@ -195,7 +195,11 @@ const xr = bindXr({
   overlay: byId('ar-overlay'),
 });
 const stereoUi = { baseline: byId('stereo-baseline'), colour: byId('stereo-colour'), result: byId('stereo-result') };
-const camera = () => engineConfig(settings, 1, 1).camera;
+/** The camera in force (a stated focal length, else the calibration's, else the default), from the core. */
+const camera = async () => {
+  const { camera: calibrated, stated_focal } = engineConfig(settings, 1, 1);
+  return (await loadTools()).cameraInForce(calibrated, stated_focal);
+};
 bindStereo({ ...methodPage, ui: { ...stereoUi, left: byId('stereo-left'), right: byId('stereo-right'), measure: byId('stereo-measure') }, camera });
 bindTwoShot({ ...methodPage, ui: { ...stereoUi, first: byId('twoshot-first'), second: byId('twoshot-second') }, camera });
 

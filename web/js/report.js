@@ -16,7 +16,8 @@
  * @property {TrackedObstacle[]} obstacles confirmed obstacles, the most urgent first (in the
  *   walker's path, then the soonest contact, then the nearest), the rest by distance
  * @property {{phrase: string, band_phrase: string, distance_m: number, bearing_deg: number, urgency: 'warning'|'close',
- *   interrupt: boolean}|null} warning what to say now, if anything
+ *   interrupt: boolean, repeat: boolean}|null} warning what to say now, if anything (`repeat`: the
+ *   words of the warning before it, said again after the repeat interval; no news)
  */
 
 /**

@@ -214,12 +214,10 @@ export function workingSize(width, height, longSide = SCHEMA.working_long_side_p
   return { width: even(width), height: even(height) };
 }
 
-/** Relative SD of a focal length the user stated (`focal` or `hfov`). */
-const STATED_FOCAL_REL_SIGMA = 0.02;
-
 /**
  * The core's `EngineConfig` for the given settings and working size. A focal length or field
- * of view from the settings counts as calibrated (the user stated it); else the stored
+ * of view from the settings is the core's `stated_focal` (calibrated: the user stated it, and
+ * the core turns a field of view into a focal length); else the stored
  * calibration applies, with its own uncertainty; otherwise the core's uncalibrated
  * 26 mm-equivalent prior. The camera height's SD is the stored record's when it is about the
  * height in force.
@@ -239,10 +237,11 @@ export function engineConfig(settings, width, height) {
   };
   const record = settings.camera_height;
   if (record && Math.abs(record.height_m - settings.height) < 1e-9) config.camera_height_sigma_m = record.sigma_m;
-  const stated = settings.focal ?? (settings.hfov === null ? null : 0.5 / Math.tan((settings.hfov * Math.PI) / 360));
   const calibration = settings.calibration;
-  if (stated !== null) {
-    config.camera = { focal_per_long_side: stated, principal_point_rel: [0.5, 0.5], calibrated: true, focal_rel_sigma: STATED_FOCAL_REL_SIGMA };
+  if (settings.focal !== null) {
+    config.stated_focal = { focal_per_long_side: settings.focal };
+  } else if (settings.hfov !== null) {
+    config.stated_focal = { hfov_deg: settings.hfov };
   } else if (calibration) {
     config.camera = {
       focal_per_long_side: calibration.focal_per_long_side,

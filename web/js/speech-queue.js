@@ -8,16 +8,17 @@
  * 1. Priorities (`PRIORITY`): obstacles outrank advice, and only failures outrank obstacles.
  *    A more urgent item cuts off a less urgent one being said; a warning the core marks
  *    `interrupt` (something got closer, or a new obstacle in the path) cuts off one of equal
- *    priority. The one exception: a warning that only repeats the last one (the same words,
- *    after the repeat interval) is no news and waits for a message being said.
+ *    priority. The one exception: a warning the core marks `repeat` (the same words as the
+ *    warning before it, after the repeat interval) is no news and waits for a message being said.
  * 2. Only the newest warning is worth saying: a warning replaces any warning still waiting
  *    ("path clear" never replaces a real one), and a warning that waited longer than
  *    `STALE_WARNING_MS` is dropped (the core will say the current one again). Likewise a user
  *    request replaces an earlier one still waiting.
- * 3. An identical warning is not repeated within the repeat interval (`repeatMs`, the user's
- *    setting, 2–30 s) unless `force` (the user asked for it again).
- * 4. Messages (start, failures, notes) are never dropped: they wait their turn by priority, and
+ * 3. Messages (start, failures, notes) are never dropped: they wait their turn by priority, and
  *    one cut off by something more urgent is said again, whole, after it.
+ *
+ * When a warning is said again, and whether the same words are, is the core's warning policy
+ * (`src/warn.rs`), not the queue's: it says each warning it is offered.
  */
 
 /** How urgent an item is; a higher number cuts in on a lower one. */
@@ -37,7 +38,7 @@ export const PRIORITY = Object.freeze({
 });
 
 /**
- * What an item is, for rules 2–4: `warning` (a core warning, or "path clear"), `message`
+ * What an item is, for rules 2 and 3: `warning` (a core warning, or "path clear"), `message`
  * (page text that must be heard), `asked` (the user's request).
  * @typedef {'warning'|'message'|'asked'} ItemKind
  */
@@ -49,7 +50,7 @@ export const PRIORITY = Object.freeze({
  * @property {number} priority one of `PRIORITY`
  * @property {ItemKind} kind
  * @property {boolean} [interrupt] the core's "cut off what is being said" flag
- * @property {boolean} [force] bypasses the repeat interval (user-asked repeats)
+ * @property {boolean} [repeat] the core's "the words of the warning before" flag (no news)
  * @property {string} [lang] its language (BCP 47) when not the channel's
  * @property {boolean} [notice] a page message said in every channel (`feedback.js`)
  */
@@ -58,22 +59,14 @@ export const PRIORITY = Object.freeze({
 
 /** A warning that waited longer than this (ms) is no longer about where the obstacle is. */
 export const STALE_WARNING_MS = 2500;
-/**
- * Slack on the repeat interval (ms): the core repeats a warning after exactly the interval of
- * frame time, and reports arrive with a few tens of ms of jitter; the page must not drop it.
- */
-export const REPEAT_SLACK_MS = 300;
-/** The repeat interval's default and the user's range (ms). */
-export const REPEAT_DEFAULT_MS = 4000;
 
 /**
  * Rule 1: whether `item` cuts off `said`, the item being said.
  * @param {SpeechItem} item
  * @param {SpeechItem} said
- * @param {boolean} repeat `item` repeats the last warning
  */
-function cutsIn(item, said, repeat) {
-  if (repeat && said.kind === 'message') return false;
+function cutsIn(item, said) {
+  if (item.repeat && said.kind === 'message') return false;
   return item.priority > said.priority || (Boolean(item.interrupt) && item.priority === said.priority);
 }
 
@@ -85,17 +78,11 @@ function replaces(item, { item: waiting }) {
 
 /** The speech policy. Pure: every method is told the time (ms, any monotonic clock). */
 export class SpeechQueue {
-  /** @param {{repeatMs?: number}} [options] */
-  constructor({ repeatMs = REPEAT_DEFAULT_MS } = {}) {
-    this.repeatMs = repeatMs;
+  constructor() {
     /** The item being spoken: `{item, startedMs}`, or null. */
     this.current = null;
     /** Items waiting, `{item, offeredMs}`, most urgent first (first come first within a priority). */
     this.waiting = [];
-    /** Warning text → when it was last accepted (ms), for rule 3. */
-    this.lastWarned = new Map();
-    /** The words of the last warning accepted, for rule 1's repeats. */
-    this.lastWarningText = null;
   }
 
   /** The item being spoken, or null. */
@@ -110,24 +97,14 @@ export class SpeechQueue {
    * @returns {SpeechAction[]} what to do now
    */
   offer(item, nowMs) {
-    // 1. Rule 3: an identical warning within the repeat interval is dropped.
-    let repeat = false;
-    if (item.kind === 'warning' && !item.force) {
-      const last = this.lastWarned.get(item.text);
-      if (last !== undefined && nowMs - last < this.repeatMs - REPEAT_SLACK_MS) return [];
-      this.lastWarned.set(item.text, nowMs);
-      this.forgetOldWarnings(nowMs);
-      repeat = item.text === this.lastWarningText;
-      this.lastWarningText = item.text;
-    }
-    // 2. Rule 2: a warning or request replaces one of its kind still waiting.
+    // 1. Rule 2: a warning or request replaces one of its kind still waiting.
     this.waiting = this.waiting.filter((w) => !replaces(item, w));
     this.enqueue({ item, offeredMs: nowMs }, (w) => w.item.priority < item.priority);
-    // 3. Rule 1: cut in on something less urgent.
+    // 2. Rule 1: cut in on something less urgent.
     const current = this.current;
-    if (!current || !cutsIn(item, current.item, repeat)) return this.next(nowMs);
+    if (!current || !cutsIn(item, current.item)) return this.next(nowMs);
     this.current = null;
-    // Rule 4: a message cut off is said again, first among its priority.
+    // Rule 3: a message cut off is said again, first among its priority.
     if (current.item.kind === 'message') {
       this.enqueue({ item: current.item, offeredMs: nowMs }, (w) => w.item.priority <= current.item.priority);
     }
@@ -172,22 +149,5 @@ export class SpeechQueue {
       return [{ type: 'speak', item }];
     }
     return [];
-  }
-
-  /**
-   * Forgets which warnings were said (rule 3): after the page told the user there are no
-   * warnings (the camera stopped, the engine restarting, the page hidden), the next warning is
-   * news even in the same words.
-   */
-  forgetWarnings() {
-    this.lastWarned.clear();
-    this.lastWarningText = null;
-  }
-
-  /** Keeps the repeat memory small: entries older than the interval no longer matter. */
-  forgetOldWarnings(nowMs) {
-    for (const [text, t] of this.lastWarned) {
-      if (nowMs - t >= this.repeatMs) this.lastWarned.delete(text);
-    }
   }
 }

@@ -6,7 +6,6 @@
  */
 import { openCamera, grabFrame } from './camera.js';
 import { listenOrientation, requestOrientationPermission } from './orientation.js';
-import { amount } from './stereo-words.js';
 import { stereoAnswer, pixelsOf, showResult } from './stereo.js';
 
 /** Largest turn between the shots (degrees), the core's default. */
@@ -18,8 +17,8 @@ const SETTLE_MS = 600;
 
 /** What the mode says besides the core's check and the distance. */
 export const TWO_SHOT_SAY = Object.freeze({
-  first: (baseline_m, wording) =>
-    `First picture taken. Slide the phone ${amount(baseline_m, wording)} straight to the right, keep it facing the same way, then tap Take the second picture.`,
+  first: (baseline) =>
+    `First picture taken. Slide the phone ${baseline} straight to the right, keep it facing the same way, then tap Take the second picture.`,
   needFirst: 'Take the first picture first.',
   paused: 'Obstacle warnings stopped while you take the pictures.',
   camera: 'The camera could not start, so no picture was taken.',
@@ -36,11 +35,11 @@ export function freshSample(sample, nowMs) {
  * @param {object} options
  * @param {{first: HTMLButtonElement, second: HTMLButtonElement, baseline: HTMLInputElement,
  *          colour: HTMLSelectElement, result: HTMLElement}} options.ui
- * @param {() => object|undefined} options.camera the calibration's `CameraIntrinsics`, if any
+ * @param {() => Promise<object>} options.camera the `CameraIntrinsics` in force (stated or calibrated)
  * @param {(text: string, level?: string) => void} options.say
  * @param {(text: string) => void} options.unlock
  * @param {() => Promise<{stereoColourBlob: Function, twoShotCheck: Function}>} options.methods
- * @param {() => {units: string, step_m: number}} [options.wording] the user's units and step (metres)
+ * @param {() => {units: string, step_m: number, language: string}} [options.wording] the user's units, step (metres) and language
  * @param {() => boolean} [options.pauseWalking] stops the obstacle warnings (the camera is taken
  *   for the pictures); true when they were running
  */
@@ -105,7 +104,8 @@ export function bindTwoShot({ ui, camera, say, unlock, methods, wording = () => 
       return tell(TWO_SHOT_SAY.camera, 'alert');
     }
     showResult(ui.result, null);
-    tell(TWO_SHOT_SAY.first(baseline_m, wording()));
+    const { lengthWords } = await methods();
+    tell(TWO_SHOT_SAY.first(lengthWords(baseline_m, wording())));
   });
 
   ui.second.addEventListener('click', async () => {
@@ -121,7 +121,7 @@ export function bindTwoShot({ ui, camera, say, unlock, methods, wording = () => 
       release();
       return tell(TWO_SHOT_SAY.camera, 'alert');
     }
-    const { twoShotCheck, stereoColourBlob } = await methods();
+    const { twoShotCheck, stereoColourBlob, measurementWords } = await methods();
     const check = twoShotCheck(first.sample, second.sample, MAX_ROTATION_DEG);
     ui.result.dataset.twoShot = check.outcome;
     // Turned, or no orientation to tell: the first picture is kept, the second is taken again.
@@ -129,10 +129,11 @@ export function bindTwoShot({ ui, camera, say, unlock, methods, wording = () => 
     release();
     const colour = ui.colour.value;
     const { width, height } = first;
+    const cam = await camera();
     const answer = stereoAnswer(
-      () => stereoColourBlob(first.rgba, second.rgba, width, height, baseline_m, camera(), colour),
+      () => stereoColourBlob(first.rgba, second.rgba, width, height, baseline_m, cam, colour),
       colour,
-      wording(),
+      (d, s) => measurementWords(d, s, wording()),
     );
     first = null;
     showResult(ui.result, answer.result);

@@ -6,7 +6,6 @@
  * HSV colour blob in both pictures and turns the disparity of its centroids into a depth, with
  * the focal length of the pictures' EXIF (or the calibration's, or the phone default).
  */
-import { distanceWords } from './stereo-words.js';
 import { focal35mm } from './stereo-exif.js';
 
 /** Longest side the pictures are decoded at (pixels): enough disparity, bounded memory. */
@@ -25,13 +24,19 @@ export const STEREO_SAY = Object.freeze({
 });
 
 /**
+ * The words of a distance and its SD (metres): the core's (`measurementWords` of the tools'
+ * module, in the user's units and language), "2.4 metres, give or take 10 centimetres".
+ * @typedef {(distance_m: number, sigma_m: number) => string} MeasuredWords
+ */
+
+/**
  * The words for a stereo answer.
  * @param {{distance_m: number, sigma_m: number, calibrated: boolean}} result the binding's
  * @param {string} colour
- * @param {{units?: string, step_m?: number}} [wording] the user's units and step (metres)
+ * @param {MeasuredWords} measured
  */
-export function stereoWords(result, colour, wording = {}) {
-  const words = `The ${colour} object is ${distanceWords(result.distance_m, result.sigma_m, wording)} away.`;
+export function stereoWords(result, colour, measured) {
+  const words = `The ${colour} object is ${measured(result.distance_m, result.sigma_m)} away.`;
   return result.calibrated ? words : `${words} ${STEREO_SAY.defaultCamera}`;
 }
 
@@ -39,13 +44,13 @@ export function stereoWords(result, colour, wording = {}) {
  * Measures a pair and words the answer, or why there is none.
  * @param {() => {distance_m: number, sigma_m: number, calibrated: boolean}} measure calls the binding
  * @param {string} colour
- * @param {{units?: string, step_m?: number}} [wording] the user's units and step (metres)
+ * @param {MeasuredWords} measured
  * @returns {{text: string, level: 'asked'|'alert', result?: object}}
  */
-export function stereoAnswer(measure, colour, wording = {}) {
+export function stereoAnswer(measure, colour, measured) {
   try {
     const result = measure();
-    return { text: stereoWords(result, colour, wording), level: 'asked', result };
+    return { text: stereoWords(result, colour, measured), level: 'asked', result };
   } catch (error) {
     if (error?.name === 'NoMatch') return { text: STEREO_SAY.notFound(colour), level: 'asked' };
     if (error?.name === 'BeyondRange') return { text: STEREO_SAY.swapped, level: 'asked' };
@@ -79,8 +84,8 @@ async function decode(file) {
 /**
  * The camera to use: the left picture's own, from its EXIF `FocalLengthIn35mmFilm` through the
  * core's conversion (`cameraFrom35mm`: the diagonal convention, its range and its SD), which
- * describes that very photo; else the calibration's (made on the video stream, whose crop may
- * differ from a photo's); else undefined (the core's phone default).
+ * describes that very photo; else the one in force (stated, or the calibration's made on the
+ * video stream, whose crop may differ from a photo's; else the core's phone default).
  */
 async function cameraFor(calibrated, file, width, height, cameraFrom35mm) {
   const f35 = focal35mm(new Uint8Array(await file.arrayBuffer()));
@@ -97,11 +102,11 @@ async function cameraFor(calibrated, file, width, height, cameraFrom35mm) {
  * @param {object} options
  * @param {{left: HTMLInputElement, right: HTMLInputElement, baseline: HTMLInputElement,
  *          colour: HTMLSelectElement, measure: HTMLButtonElement, result: HTMLElement}} options.ui
- * @param {() => object|undefined} options.camera the calibration's `CameraIntrinsics`, if any
+ * @param {() => Promise<object>} options.camera the `CameraIntrinsics` in force (stated or calibrated)
  * @param {(text: string, level?: string) => void} options.say the page's feedback
  * @param {(text: string) => void} options.unlock speaks inside the tap (unlocks speech)
- * @param {() => Promise<{stereoColourBlob: Function, cameraFrom35mm: Function}>} options.methods
- * @param {() => {units: string, step_m: number}} [options.wording] the user's units and step (metres)
+ * @param {() => Promise<{stereoColourBlob: Function, cameraFrom35mm: Function, measurementWords: Function}>} options.methods
+ * @param {() => {units: string, step_m: number, language: string}} [options.wording] the user's units, step (metres) and language
  */
 export function bindStereo({ ui, camera, say, unlock, methods, wording = () => ({}) }) {
   const tell = (text, level = 'asked') => {
@@ -123,9 +128,11 @@ export function bindStereo({ ui, camera, say, unlock, methods, wording = () => (
     }
     const [l, r] = pair;
     if (l.width !== r.width || l.height !== r.height) return tell(STEREO_SAY.sizes);
-    const { stereoColourBlob, cameraFrom35mm } = await methods();
-    const cam = await cameraFor(camera(), left, l.width, l.height, cameraFrom35mm).catch(() => camera());
-    const answer = stereoAnswer(() => stereoColourBlob(l.rgba, r.rgba, l.width, l.height, baseline_m, cam, colour), colour, wording());
+    const { stereoColourBlob, cameraFrom35mm, measurementWords } = await methods();
+    const inForce = await camera();
+    const cam = await cameraFor(inForce, left, l.width, l.height, cameraFrom35mm).catch(() => inForce);
+    const measured = (d, s) => measurementWords(d, s, wording());
+    const answer = stereoAnswer(() => stereoColourBlob(l.rgba, r.rgba, l.width, l.height, baseline_m, cam, colour), colour, measured);
     showResult(ui.result, answer.result);
     tell(answer.text, answer.level);
   });

@@ -8,6 +8,9 @@ import init, {
   anchor_distance,
   anchor_from_depth,
   camera_from_35mm_equivalent,
+  camera_in_force,
+  length_words,
+  measurement_words,
   camera_height_entered,
   camera_height_from_body,
   camera_height_from_floor_aims,
@@ -20,7 +23,7 @@ let loading = null;
 
 /**
  * Loads the tools' module (once) and returns its bindings.
- * @returns {Promise<{Calibrator: Function, cameraHeightEntered: Function, cameraHeightFromBody: Function, cameraHeightFromFloorAims: Function, anchorDistance: Function, anchorFromDepth: Function, cameraFrom35mm: Function, stereoColourBlob: Function, twoShotCheck: Function}>}
+ * @returns {Promise<{Calibrator: Function, cameraHeightEntered: Function, cameraHeightFromBody: Function, cameraHeightFromFloorAims: Function, anchorDistance: Function, anchorFromDepth: Function, cameraFrom35mm: Function, cameraInForce: Function, stereoColourBlob: Function, twoShotCheck: Function, measurementWords: Function, lengthWords: Function}>}
  */
 export async function loadTools() {
   loading ??= init({ module_or_path: new URL('../pkg-tools/sightline_web_tools_bg.wasm', import.meta.url) });
@@ -33,7 +36,10 @@ export async function loadTools() {
     anchorDistance: anchor_distance,
     anchorFromDepth: anchor_from_depth,
     cameraFrom35mm: camera_from_35mm_equivalent,
+    cameraInForce: camera_in_force,
     stereoColourBlob: stereo_colour_blob,
     twoShotCheck: two_shot_check,
+    measurementWords: measurement_words,
+    lengthWords: length_words,
   };
 }

@@ -13,7 +13,7 @@
  * case 2 runs from the first utterance not started, so that a warning that cuts in on a stuck
  * message does not restart it: a stuck voice is handed over within 2 s.
  */
-import { SpeechQueue, REPEAT_DEFAULT_MS } from './speech-queue.js';
+import { SpeechQueue } from './speech-queue.js';
 
 /** A voice that has not started an utterance this long after `speak()` is stuck (ms). */
 export const START_TIMEOUT_MS = 1000;
@@ -39,7 +39,7 @@ const CUT_OFF = new Set(['interrupted', 'canceled']);
 export class VoiceChannel {
   /**
    * @param {{synth?: SpeechSynthesis, Utterance?: typeof SpeechSynthesisUtterance,
-   *          lang?: string, rate?: number, repeatMs?: number,
+   *          lang?: string, rate?: number,
    *          onFailure?: (reason: string, unsaid: import('./speech-queue.js').SpeechItem[]) => void,
    *          now?: () => number}} [options]
    */
@@ -48,7 +48,6 @@ export class VoiceChannel {
     Utterance = globalThis.SpeechSynthesisUtterance,
     lang = 'en-GB',
     rate = 1.1,
-    repeatMs = REPEAT_DEFAULT_MS,
     onFailure = () => {},
     now = () => performance.now(),
   } = {}) {
@@ -60,7 +59,7 @@ export class VoiceChannel {
     this.voiceName = '';
     this.onFailure = onFailure;
     this.now = now;
-    this.queue = new SpeechQueue({ repeatMs });
+    this.queue = new SpeechQueue();
     this.failed = !this.available;
     /** The utterance being spoken: kept referenced so no browser collects it before `end`. */
     this.utterance = null;
@@ -75,11 +74,6 @@ export class VoiceChannel {
   /** True when this browser can speak at all. */
   get available() {
     return Boolean(this.synth && this.Utterance);
-  }
-
-  /** Sets the repeat interval (ms). */
-  set repeatMs(ms) {
-    this.queue.repeatMs = ms;
   }
 
   /** Offers an item (see `SpeechQueue.offer`). */

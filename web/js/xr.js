@@ -6,7 +6,6 @@
  * shown every frame and spoken at a calm rate, computed by the core from the XR poses.
  * Feature-detected: elsewhere the button says "AR distance is not supported on this phone".
  */
-import { distanceWords } from './stereo-words.js';
 
 /** Everything the mode says. */
 export const XR_SAY = Object.freeze({
@@ -77,8 +76,8 @@ const orientationOf = (t) => new Float64Array([t.orientation.x, t.orientation.y,
  * @param {HTMLElement} options.overlay the DOM overlay shown over the camera view
  * @param {(text: string, level?: string) => void} options.say the page's feedback
  * @param {(text: string) => void} options.unlock speaks inside the tap (unlocks speech)
- * @param {() => Promise<{anchorDistance: Function, anchorFromDepth: Function}>} options.methods
- * @param {() => {units: string, step_m: number}} [options.wording] the user's units and step (metres)
+ * @param {() => Promise<{anchorDistance: Function, anchorFromDepth: Function, measurementWords: Function}>} options.methods
+ * @param {() => {units: string, step_m: number, language: string}} [options.wording] the user's units, step (metres) and language
  * @param {() => boolean} [options.pauseWalking] stops the obstacle warnings (the camera is the
  *   AR session's now); true when they were running
  * @param {() => number} [options.now] the clock (ms)
@@ -132,7 +131,7 @@ export function bindXr({
 
   /** Sets up the layer, the spaces and the hit test of `current`, then runs its frame loop. */
   async function track(current) {
-    const { anchorDistance, anchorFromDepth } = await methods();
+    const { anchorDistance, anchorFromDepth, measurementWords } = await methods();
     const gl = document.createElement('canvas').getContext('webgl', { xrCompatible: true });
     const layer = new XRWebGLLayer(current, gl);
     current.updateRenderState({ baseLayer: layer });
@@ -175,7 +174,7 @@ export function bindXr({
       if (!anchor) return;
       try {
         const r = anchorDistance(positionOf(pose.transform), orientationOf(pose.transform), anchor.point, anchor.fromDepth);
-        const words = distanceWords(r.distance_m, r.sigma_m, wording());
+        const words = measurementWords(r.distance_m, r.sigma_m, wording());
         status.textContent = `Anchor: ${words} (${r.horizontal_m.toFixed(2)} m along the floor, ${bearingText(r.bearing_deg)}).`;
         if (pacer.due(now(), r.distance_m)) {
           say(`${anchor.fresh ? 'Anchor placed' : 'Anchor'}, ${words}.`, 'asked');

@@ -317,6 +317,7 @@ fn a_valid_frame_returns_a_report_of_the_documented_shape() {
                 "interrupt",
                 "method",
                 "phrase",
+                "repeat",
                 "urgency"
             ]
         );

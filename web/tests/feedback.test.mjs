@@ -92,7 +92,6 @@ test('screen-reader channel: the live regions get the text and speechSynthesis i
   r.feedback.unlock('Starting Sightline.');
   r.feedback.start(WARN);
   r.feedback.report(warningReport('Obstacle, 2 metres, ahead', 2));
-  r.feedback.report(warningReport('Obstacle, 2 metres, ahead', 2));
   r.at(1000);
   r.feedback.report(warningReport('Obstacle, under 1 metre, ahead', 0.6, 'close'));
   r.feedback.say('Obstacle detection stopped. Restarting.', 'alert');

@@ -3,7 +3,6 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { focusReader } from '../js/focus.js';
 import { arSupported, bearingText, SpeakPacer, SPEAK_EVERY_MS, SPEAK_UNCHANGED_MS } from '../js/xr.js';
-import { distanceWords } from '../js/stereo-words.js';
 import { stereoWords } from '../js/stereo.js';
 import { focal35mm } from '../js/stereo-exif.js';
 
@@ -47,23 +46,11 @@ test('AR: the distance is said at a calm rate, sooner only when it changed', () 
   assert.equal(pacer.due(SPEAK_EVERY_MS + 1 + SPEAK_UNCHANGED_MS, 2.7), true, 'unchanged, but long ago');
 });
 
-test('words: distances rounded, with their uncertainty', () => {
-  assert.equal(distanceWords(2.43, 0.1), '2.4 metres, give or take 10 centimetres');
-  assert.equal(distanceWords(0.456, 0.004), '46 centimetres, give or take 1 centimetre');
-  assert.equal(distanceWords(1.02, 1.3), '1 metre, give or take 1.3 metres');
-  assert.equal(
-    stereoWords({ distance_m: 2, sigma_m: 0.05, calibrated: true }, 'red'),
-    'The red object is 2 metres, give or take 5 centimetres away.',
-  );
-  assert.match(stereoWords({ distance_m: 2, sigma_m: 0.2, calibrated: false }, 'blue'), /default camera setting/);
-  // In the user's units: feet (inches for a small SD), steps of their length.
-  assert.equal(distanceWords(2.4, 0.1, { units: 'feet' }), '7.9 feet, give or take 4 inches');
-  assert.equal(distanceWords(2.4, 0.5, { units: 'feet' }), '7.9 feet, give or take 1.6 feet');
-  assert.equal(distanceWords(2.38, 0.07, { units: 'steps', step_m: 0.7 }), '3.4 steps, give or take 0.1 steps');
-  assert.equal(
-    stereoWords({ distance_m: 0.3048, sigma_m: 0.0254, calibrated: true }, 'red', { units: 'feet' }),
-    'The red object is 1 foot, give or take 1 inch away.',
-  );
+test("stereo answer: the core's words for the distance, and the default camera said", () => {
+  // The distance's words are the core's (`Wording::write_measurement`, tested in Rust).
+  const measured = (d, s) => `${d} m ± ${s}`;
+  assert.equal(stereoWords({ distance_m: 2, sigma_m: 0.05, calibrated: true }, 'red', measured), 'The red object is 2 m ± 0.05 away.');
+  assert.match(stereoWords({ distance_m: 2, sigma_m: 0.2, calibrated: false }, 'blue', measured), /default camera setting/);
 });
 
 /** A JPEG's first bytes with an APP1 EXIF segment holding FocalLengthIn35mmFilm = `f35`. */

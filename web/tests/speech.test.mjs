@@ -1,17 +1,19 @@
 /**
- * The speech queue's rules (priorities, cancel, repeat interval, staleness, lost events) and
+ * The speech queue's rules (priorities, cancel, the core's repeats, staleness, lost events) and
  * the voice that carries them out, with a fake `speechSynthesis`.
  */
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { SpeechQueue, PRIORITY, STALE_WARNING_MS, REPEAT_SLACK_MS } from '../js/speech-queue.js';
+import { SpeechQueue, PRIORITY, STALE_WARNING_MS } from '../js/speech-queue.js';
 import { VoiceChannel, START_TIMEOUT_MS, RETRY_START_TIMEOUT_MS, maxSpeakMs } from '../js/voice.js';
 import { random } from './support.mjs';
 
 const warning = (text, extra = {}) => ({ text, priority: PRIORITY.warning, kind: 'warning', ...extra });
 const close = (text, extra = {}) => ({ text, priority: PRIORITY.close, kind: 'warning', ...extra });
 const message = (text, level = 'info') => ({ text, priority: PRIORITY[level], kind: 'message' });
-const asked = (text) => ({ text, priority: PRIORITY.asked, kind: 'asked', force: true });
+const asked = (text) => ({ text, priority: PRIORITY.asked, kind: 'asked' });
+/** A warning the core marks a repeat: the words of the one before it, after the interval. */
+const again = { repeat: true };
 
 /** The actions as short strings: "speak TEXT" or "cancel". */
 const show = (actions) => actions.map((a) => (a.type === 'cancel' ? 'cancel' : `speak ${a.item.text}`));
@@ -51,34 +53,44 @@ test('an equal priority waits unless the core marks it "interrupt" (closer)', ()
   assert.deepEqual(show(q.finished(q.speaking, 2500)), [], 'the replaced, waiting warning is gone');
 });
 
-test('a warning that only repeats the last one waits for a message instead of cutting it off', () => {
-  const q = new SpeechQueue({ repeatMs: 4000 });
+test('a warning the core marks a repeat waits for a message instead of cutting it off', () => {
+  const q = new SpeechQueue();
   q.offer(warning('Obstacle, 2 metres, ahead'), 0);
   q.finished(q.speaking, 1400);
   q.offer(message('Running. Hold the phone upright, camera facing ahead.'), 1500);
-  assert.deepEqual(show(q.offer(warning('Obstacle, 2 metres, ahead'), 4000)), [], 'the repeat waits');
+  assert.deepEqual(show(q.offer(warning('Obstacle, 2 metres, ahead', again), 4000)), [], 'the repeat waits');
   assert.deepEqual(show(q.finished(q.speaking, 4400)), ['speak Obstacle, 2 metres, ahead']);
   q.offer(message('A note.'), 5000);
   assert.deepEqual(show(q.offer(warning('Obstacle, 2 metres, left'), 5100)), [], 'waits behind the repeat being said');
   q.finished(q.speaking, 5800);
   assert.deepEqual(show(q.finished(q.speaking, 6500)), ['speak A note.']);
-  assert.deepEqual(show(q.offer(warning('Obstacle, 2 metres, ahead'), 8100)).slice(0, 1), ['cancel'], 'different words from the last: news, it cuts in');
+  assert.deepEqual(show(q.offer(warning('Obstacle, 2 metres, ahead'), 8100)).slice(0, 1), ['cancel'], 'not a repeat: news, it cuts in');
   q.hush();
   q.offer(close('Obstacle, 1 metre, ahead'), 9000);
   q.finished(q.speaking, 9500);
   q.offer(message('Another note.'), 9600);
-  assert.deepEqual(show(q.offer(close('Obstacle, 1 metre, ahead'), 13000)), [], 'not even a close repeat: the close tone goes on');
+  assert.deepEqual(show(q.offer(close('Obstacle, 1 metre, ahead', again), 13000)), [], 'not even a close repeat: the close tone goes on');
+});
+
+test('the queue says every warning it is offered: when the same words come again is the core\'s rule', () => {
+  const q = new SpeechQueue();
+  const text = 'Obstacle, 2 metres, ahead';
+  assert.deepEqual(show(q.offer(warning(text), 0)), [`speak ${text}`]);
+  q.finished(q.speaking, 1500);
+  assert.deepEqual(show(q.offer(warning(text), 1600)), [`speak ${text}`]);
+  q.finished(q.speaking, 3000);
+  assert.deepEqual(show(q.offer(asked(text), 3100)), [`speak ${text}`], 'repeat-last');
 });
 
 test('a message is cut off by every new warning and said whole once they stop; a repeat waits', () => {
-  const q = new SpeechQueue({ repeatMs: 4000 });
+  const q = new SpeechQueue();
   const note = 'Playing the sample recording: its warnings are not about your surroundings.';
   q.offer(message(note), 0);
   q.offer(warning('Obstacle, 1.5 metres, left'), 500);
   assert.deepEqual(show(q.finished(q.speaking, 1900)), [`speak ${note}`]);
   assert.deepEqual(show(q.offer(warning('Obstacle, 1.5 metres, right'), 3400)), ['cancel', 'speak Obstacle, 1.5 metres, right'], 'news cuts in again');
   assert.deepEqual(show(q.finished(q.speaking, 4800)), [`speak ${note}`]);
-  assert.deepEqual(show(q.offer(warning('Obstacle, 1.5 metres, right'), 7500)), [], 'a repeat is no news: it waits');
+  assert.deepEqual(show(q.offer(warning('Obstacle, 1.5 metres, right', again), 7500)), [], 'a repeat is no news: it waits');
   assert.deepEqual(show(q.finished(q.speaking, 8500)), ['speak Obstacle, 1.5 metres, right']);
 });
 
@@ -106,25 +118,6 @@ test('a warning that waited too long is dropped: the core will say the current o
   q.offer(message('Again.', 'alert'), 5000);
   q.offer(warning('Obstacle, 2 metres, left'), 5100);
   assert.deepEqual(show(q.finished(q.speaking, 5100 + STALE_WARNING_MS)), ['speak Obstacle, 2 metres, left']);
-});
-
-test('an identical warning is not repeated within the repeat interval; the user can force it', () => {
-  const q = new SpeechQueue({ repeatMs: 4000 });
-  const text = 'Obstacle, 2 metres, ahead';
-  assert.deepEqual(show(q.offer(warning(text), 0)), [`speak ${text}`]);
-  q.finished(q.speaking, 1500);
-  for (const t of [1600, 2500, 4000 - REPEAT_SLACK_MS - 1]) assert.deepEqual(show(q.offer(warning(text), t)), [], `t=${t}`);
-  assert.deepEqual(show(q.offer(warning('Obstacle, 2 metres, left'), 3000)), ['speak Obstacle, 2 metres, left'], 'another text is said');
-  q.finished(q.speaking, 3500);
-  assert.deepEqual(show(q.offer(warning(text), 4000 - REPEAT_SLACK_MS)), [`speak ${text}`], 'the core repeats after the interval, with jitter');
-  q.finished(q.speaking, 4500);
-  assert.deepEqual(show(q.offer(asked(text), 4600)), [`speak ${text}`], 'repeat-last is never dropped');
-  // A user-set interval.
-  const slow = new SpeechQueue({ repeatMs: 30000 });
-  slow.offer(warning(text), 0);
-  slow.finished(slow.speaking, 1000);
-  assert.deepEqual(show(slow.offer(warning(text), 20000)), []);
-  assert.deepEqual(show(slow.offer(warning(text), 30000)), [`speak ${text}`]);
 });
 
 test('messages are never dropped as repeats', () => {
@@ -266,7 +259,7 @@ test('queue properties on seeded random runs: one voice, obstacles first, messag
   for (let seed = 1; seed <= RUNS; seed++) {
     const next = random(seed);
     const pick = (list) => list[Math.floor(next() * list.length)];
-    const q = new SpeechQueue({ repeatMs: pick([2000, 4000, 10000]) });
+    const q = new SpeechQueue();
     let t = 0;
     let current = null; // what the "browser" is saying
     const offeredMessages = [];
@@ -294,25 +287,23 @@ test('queue properties on seeded random runs: one voice, obstacles first, messag
         continue;
       }
       let item;
-      if (roll < 0.6) item = warning(pick(texts), { interrupt: next() < 0.3 });
-      else if (roll < 0.72) item = close(pick(texts), { interrupt: next() < 0.5 });
+      if (roll < 0.6) item = warning(pick(texts), { interrupt: next() < 0.3, repeat: next() < 0.2 });
+      else if (roll < 0.72) item = close(pick(texts), { interrupt: next() < 0.5, repeat: next() < 0.2 });
       else if (roll < 0.8) item = asked(`Answer ${step}.`);
       else item = message(`Note ${seed}.${step}.`, pick(['info', 'info', 'alert']));
       if (item.text === 'Path clear.') item.priority = PRIORITY.info;
       if (item.kind === 'message') offeredMessages.push({ text: item.text, t });
       offeredAt.set(item, t);
       const saying = current?.item;
-      const repeat = item.kind === 'warning' && item.text === q.lastWarningText;
-      const before = q.lastWarned.get(item.text);
-      const dropped = item.kind === 'warning' && before !== undefined && t - before < q.repeatMs - REPEAT_SLACK_MS;
+      const repeat = Boolean(item.repeat) && saying?.kind === 'message';
       apply(q.offer(item, t));
       // Obstacles first: a warning that is news cuts off any page message or answer.
-      if (!dropped && item.priority >= PRIORITY.warning && saying && saying.priority < PRIORITY.warning && !repeat) {
+      if (item.priority >= PRIORITY.warning && saying && saying.priority < PRIORITY.warning && !repeat) {
         assert.equal(current?.item, item, `seed ${seed} step ${step}: "${item.text}" waited behind "${saying.text}"`);
         checked++;
       }
       // Only failures outrank a close warning.
-      if (!dropped && item.priority === PRIORITY.close && saying && saying.priority < PRIORITY.close && !repeat) {
+      if (item.priority === PRIORITY.close && saying && saying.priority < PRIORITY.close && !repeat) {
         assert.equal(current?.item, item, `seed ${seed} step ${step}: a close warning waited`);
       }
     }
@@ -330,13 +321,4 @@ test('queue properties on seeded random runs: one voice, obstacles first, messag
   }
   assert.ok(checked > 200, `the "obstacles first" case came up ${checked} times`);
   console.log(`speech queue: ${RUNS} seeded runs of ${STEPS} steps; "obstacles first" checked ${checked} times`);
-});
-
-test('after "no warnings now", the same warning is news again', () => {
-  const q = new SpeechQueue({ repeatMs: 4000 });
-  q.offer(warning('Obstacle, about 2 metres, ahead'), 0);
-  q.finished(q.speaking, 1500);
-  assert.deepEqual(show(q.offer(warning('Obstacle, about 2 metres, ahead'), 2000)), [], 'within the interval');
-  q.forgetWarnings();
-  assert.deepEqual(show(q.offer(warning('Obstacle, about 2 metres, ahead'), 2100)), ['speak Obstacle, about 2 metres, ahead']);
 });
