@@ -1,10 +1,16 @@
 //! The page's own messages, by key, in every locale of [`crate::phrase::LOCALES`]: starting and
 //! stopping, every failure and recovery of a walk, the channel, "Path clear.", "what's ahead?"
-//! and its answers. The warnings themselves are worded by [`crate::phrase`]. The page reads
+//! and its answers; the stereo pair, the two-shot pictures, the AR anchor, the known-width
+//! calibration and the camera height. The warnings themselves, and measured lengths, are worded
+//! by [`crate::phrase`]. The page reads
 //! these as `web/js/messages.js`, which `tests/page_tables.rs` generates (`REGENERATE=1`) and
 //! fails on when stale, and looks each text up by its key in the user's language.
 //!
-//! A text may hold `{n}`, a number the page puts in.
+//! A text may hold `{name}` placeholders the page fills in: `{n}` a number; `{colour}` a colour's
+//! word (a `colour…` message); `{distance}`, `{baseline}`, `{sigma}` a length in the core's words
+//! ([`crate::phrase::Wording::write_measurement`]); `{the}`, `{The}`, `{No}` a calibration
+//! object's forms (`card…`, `sheet…`, `rectangle…`); numbers with the locale's `decimalPoint`;
+//! `{error}` an error's text. Both languages of a message hold the same placeholders.
 
 /// One message in every language.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -210,6 +216,330 @@ pub const MESSAGES: &[Message] = &[
         "Nichts im Blickfeld erkannt.",
     ),
     m("aheadMore", "And {n} more.", "Und {n} weitere."),
+    // The stereo pair (two photos).
+    m(
+        "stereoMissing",
+        "Choose a left and a right picture first.",
+        "Wählen Sie zuerst ein linkes und ein rechtes Bild.",
+    ),
+    m(
+        "stereoBaseline",
+        "Enter the distance between the two pictures, in metres, between 1 centimetre and 2 metres.",
+        "Geben Sie den Abstand zwischen den beiden Bildern in Metern ein, zwischen 1 Zentimeter und 2 Metern.",
+    ),
+    m(
+        "stereoSizes",
+        "The two pictures are not the same size: take both with the same camera and settings.",
+        "Die beiden Bilder sind nicht gleich groß: Nehmen Sie beide mit derselben Kamera und denselben Einstellungen auf.",
+    ),
+    m(
+        "stereoUnreadable",
+        "A picture could not be read. Choose a photo file.",
+        "Ein Bild konnte nicht gelesen werden. Wählen Sie eine Fotodatei.",
+    ),
+    m(
+        "stereoNotFound",
+        "No {colour} object found in both pictures. Choose the object's colour, or take pictures where it stands out.",
+        "Kein Objekt in {colour} in beiden Bildern gefunden. Wählen Sie die Farbe des Objekts, oder nehmen Sie Bilder auf, in denen es sich abhebt.",
+    ),
+    m(
+        "stereoSwapped",
+        "The object does not shift the right way: the pictures may be swapped, or the object is too far for this baseline.",
+        "Das Objekt verschiebt sich nicht in die richtige Richtung: Die Bilder sind vielleicht vertauscht, oder das Objekt ist für diesen Abstand zu weit entfernt.",
+    ),
+    m("stereoMeasuring", "Measuring.", "Messung läuft."),
+    m(
+        "stereoDefaultCamera",
+        "This uses a default camera setting; calibrate for accuracy.",
+        "Dies nutzt eine Standard-Kameraeinstellung; kalibrieren Sie für mehr Genauigkeit.",
+    ),
+    m(
+        "stereoDistance",
+        "The {colour} object is {distance} away.",
+        "Das Objekt in {colour} ist {distance} entfernt.",
+    ),
+    m(
+        "stereoFailed",
+        "The distance could not be measured ({error}).",
+        "Die Entfernung konnte nicht gemessen werden ({error}).",
+    ),
+    m("colourRed", "red", "Rot"),
+    m("colourYellow", "yellow", "Gelb"),
+    m("colourGreen", "green", "Grün"),
+    m("colourBlue", "blue", "Blau"),
+    // Two pictures with one camera, slid sideways.
+    m(
+        "twoShotTakingFirst",
+        "Taking the first picture. Hold still.",
+        "Das erste Bild wird aufgenommen. Halten Sie still.",
+    ),
+    m(
+        "twoShotFirst",
+        "First picture taken. Slide the phone {baseline} straight to the right, keep it facing the same way, then tap Take the second picture.",
+        "Erstes Bild aufgenommen. Schieben Sie das Telefon {baseline} gerade nach rechts, lassen Sie es in dieselbe Richtung zeigen, und tippen Sie dann auf „Take the second picture“.",
+    ),
+    m(
+        "twoShotTakingSecond",
+        "Taking the second picture. Hold still.",
+        "Das zweite Bild wird aufgenommen. Halten Sie still.",
+    ),
+    m(
+        "twoShotNeedFirst",
+        "Take the first picture first.",
+        "Nehmen Sie zuerst das erste Bild auf.",
+    ),
+    m(
+        "twoShotPaused",
+        "Obstacle warnings stopped while you take the pictures.",
+        "Die Hinderniswarnungen sind angehalten, während Sie die Bilder aufnehmen.",
+    ),
+    m(
+        "twoShotCamera",
+        "The camera could not start, so no picture was taken.",
+        "Die Kamera konnte nicht starten, daher wurde kein Bild aufgenommen.",
+    ),
+    m(
+        "twoShotBaseline",
+        "Enter how far you will slide the phone, in metres, between 1 centimetre and 2 metres.",
+        "Geben Sie ein, wie weit Sie das Telefon verschieben, in Metern, zwischen 1 Zentimeter und 2 Metern.",
+    ),
+    m("twoShotSteady", "Second picture taken.", "Zweites Bild aufgenommen."),
+    m(
+        "twoShotTurned",
+        "The phone turned. Keep it facing the same way, slide it sideways, and take the second picture again.",
+        "Das Telefon hat sich gedreht. Lassen Sie es in dieselbe Richtung zeigen, schieben Sie es seitwärts, und nehmen Sie das zweite Bild noch einmal auf.",
+    ),
+    m(
+        "twoShotNoOrientation",
+        "Cannot tell whether the phone turned. Hold it still and try again.",
+        "Es lässt sich nicht sagen, ob sich das Telefon gedreht hat. Halten Sie es still und versuchen Sie es noch einmal.",
+    ),
+    // The AR anchor.
+    m(
+        "xrUnsupported",
+        "AR distance is not supported on this phone.",
+        "AR-Entfernung wird auf diesem Telefon nicht unterstützt.",
+    ),
+    m(
+        "xrOffered",
+        "Tap AR distance, aim at the floor where the object stands, and tap the screen to place the anchor.",
+        "Tippen Sie auf „AR distance“, zielen Sie auf den Boden, wo das Objekt steht, und tippen Sie auf den Bildschirm, um den Anker zu setzen.",
+    ),
+    m(
+        "xrStarted",
+        "AR distance started. Aim at the floor where the object stands, then tap the screen.",
+        "AR-Entfernung gestartet. Zielen Sie auf den Boden, wo das Objekt steht, und tippen Sie dann auf den Bildschirm.",
+    ),
+    m(
+        "xrNoSurface",
+        "No surface found there yet. Move the phone slowly from side to side, then tap again.",
+        "Dort wurde noch keine Fläche gefunden. Bewegen Sie das Telefon langsam hin und her, und tippen Sie dann noch einmal.",
+    ),
+    m("xrEnded", "AR distance ended.", "AR-Entfernung beendet."),
+    m(
+        "xrPaused",
+        "Obstacle warnings stopped while AR distance runs.",
+        "Die Hinderniswarnungen sind angehalten, solange die AR-Entfernung läuft.",
+    ),
+    m(
+        "xrFailed",
+        "AR distance could not start.",
+        "AR-Entfernung konnte nicht starten.",
+    ),
+    m("xrPlaced", "Anchor placed, {distance}.", "Anker gesetzt, {distance}."),
+    m("xrAnchor", "Anchor, {distance}.", "Anker, {distance}."),
+    // Numbers the page writes itself.
+    m("decimalPoint", ".", ","),
+    m("range", "{lo} to {hi}", "{lo} bis {hi}"),
+    m("metresExact", "{n} metres", "{n} Meter"),
+    // The known-width calibration: the reference object, in the forms the sentences need.
+    m("cardThe", "the card", "die Karte"),
+    m("cardTheStart", "The card", "Die Karte"),
+    m("cardNo", "No card", "Keine Karte"),
+    m("sheetThe", "the sheet", "das Blatt"),
+    m("sheetTheStart", "The sheet", "Das Blatt"),
+    m("sheetNo", "No sheet", "Kein Blatt"),
+    m("rectangleThe", "the rectangle", "das Rechteck"),
+    m("rectangleTheStart", "The rectangle", "Das Rechteck"),
+    m("rectangleNo", "No rectangle", "Kein Rechteck"),
+    m(
+        "calFound",
+        "Found {the}. Hold still.",
+        "Gefunden: {the}. Halten Sie still.",
+    ),
+    m(
+        "calTooSmall",
+        "{The} is too small in the view: move it closer, and enter the new distance.",
+        "{The} ist im Bild zu klein: Gehen Sie näher heran, und geben Sie den neuen Abstand ein.",
+    ),
+    m(
+        "calCutOff",
+        "{The} is cut off at the edge: centre it in the view.",
+        "{The} ist am Rand abgeschnitten: Rücken Sie das Objekt in die Bildmitte.",
+    ),
+    m(
+        "calTilted",
+        "{The} is tilted: hold it flat, facing the camera.",
+        "{The} ist gekippt: Halten Sie das Objekt flach, zur Kamera gerichtet.",
+    ),
+    m(
+        "calNotFound",
+        "{No} found: stand it against a darker background, in front of the camera.",
+        "{No} gefunden: Stellen Sie das Objekt vor einen dunkleren Hintergrund, vor der Kamera.",
+    ),
+    m(
+        "calBegin",
+        "Calibrating: hold the phone still, facing the object.",
+        "Kalibrierung: Halten Sie das Telefon still, auf das Objekt gerichtet.",
+    ),
+    m("calStopped", "Calibration stopped.", "Kalibrierung beendet."),
+    m(
+        "calCameraFailed",
+        "The camera could not start, so there is nothing to calibrate with.",
+        "Die Kamera konnte nicht starten, daher kann nicht kalibriert werden.",
+    ),
+    m(
+        "calBadDistance",
+        "Enter the distance from the camera to the object, {range} metres, then tap Begin again.",
+        "Geben Sie den Abstand von der Kamera zum Objekt ein, {range} Meter, und tippen Sie dann noch einmal auf „Begin calibration“.",
+    ),
+    m(
+        "calBadCheckDistance",
+        "Enter the object's new distance, {range} metres, then tap Check again.",
+        "Geben Sie den neuen Abstand des Objekts ein, {range} Meter, und tippen Sie dann noch einmal auf „Check“.",
+    ),
+    m(
+        "calBadCustom",
+        "Enter the longer side of your rectangle in millimetres, 10 to 10000, then tap Begin again.",
+        "Geben Sie die längere Seite Ihres Rechtecks in Millimetern ein, 10 bis 10000, und tippen Sie dann noch einmal auf „Begin calibration“.",
+    ),
+    m(
+        "calNoCalibration",
+        "There is no calibration to check yet: calibrate first.",
+        "Es gibt noch keine Kalibrierung zum Prüfen: Kalibrieren Sie zuerst.",
+    ),
+    m(
+        "calChecking",
+        "Checking the calibration. Hold the phone still, facing the object.",
+        "Die Kalibrierung wird geprüft. Halten Sie das Telefon still, auf das Objekt gerichtet.",
+    ),
+    m(
+        "calFailed",
+        "Calibration failed: {error}.",
+        "Kalibrierung fehlgeschlagen: {error}.",
+    ),
+    m("calShot", "Shot {n} of {total}.", "Aufnahme {n} von {total}."),
+    m(
+        "calDone",
+        "Calibrated from {shots} shots, within about {percent} percent.",
+        "Aus {shots} Aufnahmen kalibriert, auf etwa {percent} Prozent genau.",
+    ),
+    m(
+        "calSaved",
+        "Saved: it applies when you next tap Start.",
+        "Gespeichert: Sie gilt ab dem nächsten Tippen auf Start.",
+    ),
+    m(
+        "calThisVisit",
+        "Used for this visit only (this browser keeps no settings): it applies when you next tap Start.",
+        "Nur für diesen Besuch (dieser Browser speichert keine Einstellungen): Sie gilt ab dem nächsten Tippen auf Start.",
+    ),
+    m(
+        "calHowToCheck",
+        "To check it, place the object at another distance, enter it under Check, and tap Check.",
+        "Zum Prüfen stellen Sie das Objekt in einen anderen Abstand, geben ihn unter „Check“ ein und tippen auf „Check“.",
+    ),
+    m(
+        "calChecked",
+        "Checked: {measured} measured, {expected} expected.",
+        "Geprüft: {measured} gemessen, {expected} erwartet.",
+    ),
+    m(
+        "calCheckGood",
+        "Within {n} percent: the calibration is good.",
+        "Innerhalb von {n} Prozent: Die Kalibrierung ist gut.",
+    ),
+    m(
+        "calCheckBad",
+        "More than {n} percent off: check the distances and calibrate again.",
+        "Mehr als {n} Prozent daneben: Prüfen Sie die Abstände und kalibrieren Sie neu.",
+    ),
+    // The camera height.
+    m(
+        "heightSaved",
+        "Camera height saved: {height}{how}, give or take {sigma}. It applies when you next tap Start.",
+        "Kamerahöhe gespeichert: {height}{how}, plus minus {sigma}. Sie gilt ab dem nächsten Tippen auf Start.",
+    ),
+    m(
+        "heightThisVisit",
+        "Camera height set for this visit: {height}{how}, give or take {sigma}. It applies when you next tap Start.",
+        "Kamerahöhe für diesen Besuch gesetzt: {height}{how}, plus minus {sigma}. Sie gilt ab dem nächsten Tippen auf Start.",
+    ),
+    m(
+        "heightFromBody",
+        ", from your body height at {hold}",
+        ", aus Ihrer Körpergröße, Telefon auf {hold}",
+    ),
+    m("holdChest", "chest height", "Brusthöhe"),
+    m("holdEye", "eye height", "Augenhöhe"),
+    m("holdWaist", "waist height", "Hüfthöhe"),
+    m("heightFromAim", ", from 1 floor aim", ", aus 1 Bodenmarke"),
+    m("heightFromAims", ", from {n} floor aims", ", aus {n} Bodenmarken"),
+    m(
+        "heightNotSaved",
+        "Camera height not saved: {error}.",
+        "Kamerahöhe nicht gespeichert: {error}.",
+    ),
+    m(
+        "heightBad",
+        "Enter the camera height, {range} metres, then tap Save again.",
+        "Geben Sie die Kamerahöhe ein, {range} Meter, und tippen Sie dann noch einmal auf Speichern.",
+    ),
+    m(
+        "heightBodyBad",
+        "Enter your body height, {range} metres, then tap again.",
+        "Geben Sie Ihre Körpergröße ein, {range} Meter, und tippen Sie dann noch einmal.",
+    ),
+    m(
+        "heightMarkBad",
+        "Enter the floor mark's distance, {range} metres, then tap again.",
+        "Geben Sie den Abstand der Bodenmarke ein, {range} Meter, und tippen Sie dann noch einmal.",
+    ),
+    m(
+        "heightSaving",
+        "Saving the camera height.",
+        "Die Kamerahöhe wird gespeichert.",
+    ),
+    m(
+        "heightWorking",
+        "Working out the camera height.",
+        "Die Kamerahöhe wird berechnet.",
+    ),
+    m(
+        "aimHold",
+        "Hold the centre of the view on the mark, and keep still.",
+        "Halten Sie die Bildmitte auf die Marke, und halten Sie still.",
+    ),
+    m(
+        "aimDenied",
+        "Motion permission refused, so no aim can be recorded.",
+        "Zugriff auf die Bewegungssensoren verweigert, daher kann keine Marke angezielt werden.",
+    ),
+    m(
+        "aimTooFew",
+        "Aim not recorded: only {n} readings came from the motion sensors.",
+        "Marke nicht aufgezeichnet: Nur {n} Messwerte kamen von den Bewegungssensoren.",
+    ),
+    m(
+        "aimRecorded",
+        "Aim {n} recorded. Aim at another mark, or tap Work it out from my aims.",
+        "Marke {n} aufgezeichnet. Zielen Sie auf eine weitere Marke, oder tippen Sie auf „Work it out from my aims“.",
+    ),
+    m(
+        "aimNone",
+        "Record an aim at a floor mark first.",
+        "Zielen Sie zuerst auf eine Bodenmarke.",
+    ),
 ];
 
 /// The text of `key` in the locale tagged `tag`, if both exist.
@@ -228,6 +558,17 @@ mod tests {
     use super::*;
     use crate::phrase::LOCALES;
 
+    /// The `{name}` placeholders of a text, sorted.
+    fn placeholders(text: &str) -> Vec<&str> {
+        let mut names: Vec<&str> = text
+            .split('{')
+            .skip(1)
+            .filter_map(|rest| rest.split_once('}').map(|(name, _)| name))
+            .collect();
+        names.sort_unstable();
+        names
+    }
+
     #[test]
     fn every_key_once_and_every_locale_has_every_text() {
         for (i, m) in MESSAGES.iter().enumerate() {
@@ -240,8 +581,8 @@ mod tests {
                 let text = text(m.key, locale.tag).unwrap_or_default();
                 assert!(!text.trim().is_empty(), "{} in {}", m.key, locale.tag);
                 assert_eq!(
-                    text.contains("{n}"),
-                    m.en.contains("{n}"),
+                    placeholders(text),
+                    placeholders(m.en),
                     "{} in {}: the same placeholders",
                     m.key,
                     locale.tag
@@ -251,5 +592,22 @@ mod tests {
         }
         assert_eq!(text("starting", "fr"), None);
         assert_eq!(text("nothing", "en"), None);
+    }
+
+    #[test]
+    fn the_cores_own_message_keys_have_their_texts() {
+        use crate::methods::stereo::two_shot::TwoShotOutcome;
+        for outcome in [
+            TwoShotOutcome::Steady { rotation_deg: 0.0 },
+            TwoShotOutcome::RotatedTooMuch { rotation_deg: 9.0 },
+            TwoShotOutcome::NoOrientation,
+        ] {
+            for locale in LOCALES {
+                assert!(
+                    text(outcome.message_key(), locale.tag).is_some(),
+                    "{outcome:?}"
+                );
+            }
+        }
     }
 }

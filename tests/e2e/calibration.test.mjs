@@ -15,6 +15,7 @@ import AxeBuilder from '@axe-core/playwright';
 import { encodeY4m } from '../../web/sample/y4m.mjs';
 import { setUp, launch, spiedContext, openPage, spoken, reports, waitFor, holdOrientation, OUT } from './helpers.mjs';
 import { Steadiness, guidanceText, STEADY_FRAMES } from '../../web/js/calibrate.js';
+import { setLanguage } from '../../web/js/words.js';
 
 /** The fake camera's frame size (pixels) and the focal length the frames are drawn with. */
 const W = 640;
@@ -40,6 +41,10 @@ test('steadiness: a shot after a run of found frames whose widths agree within 2
   assert.ok(!run([found(150), found(155), found(150), found(155)]).some(Boolean), 'widths 3 % apart: not steady');
   assert.equal(guidanceText({ outcome: 'cut_off_at_edge' }, 'card'), 'The card is cut off at the edge: centre it in the view.');
   assert.match(guidanceText({ outcome: 'not_found' }, 'sheet'), /^No sheet found/);
+  setLanguage('de');
+  assert.equal(guidanceText({ outcome: 'cut_off_at_edge' }, 'card'), 'Die Karte ist am Rand abgeschnitten: Rücken Sie das Objekt in die Bildmitte.');
+  assert.match(guidanceText({ outcome: 'not_found' }, 'sheet'), /^Kein Blatt gefunden/);
+  setLanguage('en');
 });
 
 /**
@@ -219,6 +224,12 @@ test('camera height from body height: 1.75 m at the chest gives 1.26 m (0.72 × 
     await page.click('#height-save');
     await heard(page, /^Camera height saved: 1\.30 metres, give or take 2 centimetres/, 5000, errors);
     assert.equal((await storeOf(page)).values.camera_height.source, 'entered');
+    // In German: the words, the decimal comma and the length alike (the core's tables).
+    await page.goto(`${env.server.url}?language=de`);
+    await page.click('#calibration summary');
+    await page.fill('#height-entered', '1.3');
+    await page.click('#height-save');
+    await heard(page, /^Kamerahöhe gespeichert: 1,30 Meter, plus minus 2 Zentimeter\. Sie gilt/, 5000, errors);
   } finally {
     await browser.close();
   }

@@ -193,15 +193,15 @@ fn points_inside(
 struct TwoShotReading {
     /// `steady`, `rotated_too_much` or `no_orientation`.
     outcome: &'static str,
-    /// The words to say.
-    phrase: &'static str,
+    /// The key of the words to say, in the core's messages (`messages.js`).
+    message: &'static str,
     /// Rotation between the shots (degrees), when both had an orientation.
     rotation_deg: Option<f64>,
 }
 
 /// Checks that the phone did not turn more than `max_rotation_deg` (degrees) between the two
 /// shots of the two-shot mode, from the orientation samples (the core's `OrientationSample`
-/// objects, or `null`) at each shot. Returns `{ outcome, phrase, rotation_deg }`.
+/// objects, or `null`) at each shot. Returns `{ outcome, message, rotation_deg }`.
 ///
 /// # Errors
 /// A JS `Error` named `InvalidInput` when a sample is not shaped like an `OrientationSample`.
@@ -231,7 +231,7 @@ pub fn two_shot_check(
     };
     let reading = TwoShotReading {
         outcome: outcome.key(),
-        phrase: outcome.phrase_en(),
+        message: outcome.message_key(),
         rotation_deg,
     };
     serde_wasm_bindgen::to_value(&reading)

@@ -174,8 +174,8 @@ fn the_two_shot_check_catches_a_turn_of_the_phone() {
         get(&turned, "outcome").as_string().as_deref(),
         Some("rotated_too_much")
     );
-    let phrase = get(&turned, "phrase").as_string().expect("a phrase");
-    assert!(phrase.contains("turned"), "{phrase}");
+    let message = get(&turned, "message").as_string().expect("a message key");
+    assert_eq!(message, "twoShotTurned");
     let none = two_shot_check(JsValue::NULL, sample(30.0, 85.0), 1.0).expect("valid");
     assert_eq!(
         get(&none, "outcome").as_string().as_deref(),

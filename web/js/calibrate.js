@@ -22,7 +22,8 @@ import { loadTools } from './tools.js';
 import { openCamera, grabFrame } from './camera.js';
 import { saveSettings } from './settings-store.js';
 import { inRange, rangeOf } from './settings.js';
-import { bindCameraHeight, numberOf, metres } from './camera-height.js';
+import { bindCameraHeight, numberOf } from './camera-height.js';
+import { CALIBRATION_SAY } from './words.js';
 
 /** Shots per calibration. */
 export const SHOTS = 5;
@@ -42,21 +43,8 @@ const MAX_LONG_SIDE = 640;
 /** The presets' words, for what is said. */
 const OBJECT_WORDS = { id1_card: 'card', a4: 'sheet', us_letter: 'sheet', custom: 'rectangle' };
 
-/** The reference object's accepted distances, as said: "0.05 to 50". */
-const OBJECT_DISTANCES = rangeOf('object_distance_m').join(' to ');
-
-/** What the calibration screen says (guidance is in `guidanceText`). */
-export const CALIBRATION_SAY = Object.freeze({
-  begin: 'Calibrating: hold the phone still, facing the object.',
-  stopped: 'Calibration stopped.',
-  cameraFailed: 'The camera could not start, so there is nothing to calibrate with.',
-  badDistance: `Enter the distance from the camera to the object, ${OBJECT_DISTANCES} metres, then tap Begin again.`,
-  badCheckDistance: `Enter the object's new distance, ${OBJECT_DISTANCES} metres, then tap Check again.`,
-  badCustom: 'Enter the longer side of your rectangle in millimetres, 10 to 10000, then tap Begin again.',
-  noCalibration: 'There is no calibration to check yet: calibrate first.',
-  checking: 'Checking the calibration. Hold the phone still, facing the object.',
-  failed: 'Calibration failed',
-});
+/** The reference object's accepted distances (metres). */
+const OBJECT_DISTANCES = rangeOf('object_distance_m');
 
 /**
  * What to say for one frame's analysis (the core's guidance), e.g. "Too small: move it
@@ -67,15 +55,15 @@ export const CALIBRATION_SAY = Object.freeze({
 export function guidanceText(analysis, word) {
   switch (analysis.outcome) {
     case 'found':
-      return `Found the ${word}. Hold still.`;
+      return CALIBRATION_SAY.found(word);
     case 'too_small':
-      return `The ${word} is too small in the view: move it closer, and enter the new distance.`;
+      return CALIBRATION_SAY.tooSmall(word);
     case 'cut_off_at_edge':
-      return `The ${word} is cut off at the edge: centre it in the view.`;
+      return CALIBRATION_SAY.cutOff(word);
     case 'tilted':
-      return `The ${word} is tilted: hold it flat, facing the camera.`;
+      return CALIBRATION_SAY.tilted(word);
     default:
-      return `No ${word} found: stand it against a darker background, in front of the camera.`;
+      return CALIBRATION_SAY.notFound(word);
   }
 }
 
@@ -207,7 +195,7 @@ export function bindCalibration({ storage, video, ui, say, unlock, beforeCamera,
           }
         } catch (error) {
           if (error?.name?.startsWith('Calibration') || error?.name === 'FrameSizeMismatch') {
-            stop(`${CALIBRATION_SAY.failed}: ${error.message}.`);
+            stop(CALIBRATION_SAY.failed(error.message));
             return;
           }
           // No frame yet (the video is still starting): try again.
@@ -217,7 +205,7 @@ export function bindCalibration({ storage, video, ui, say, unlock, beforeCamera,
       step();
     } catch (error) {
       console.error(`Sightline calibration: ${error?.name}: ${error?.message}`);
-      if (run === current) stop(error?.name?.startsWith('Calibration') ? `${CALIBRATION_SAY.failed}: ${error.message}.` : CALIBRATION_SAY.cameraFailed);
+      if (run === current) stop(error?.name?.startsWith('Calibration') ? CALIBRATION_SAY.failed(error.message) : CALIBRATION_SAY.cameraFailed);
     }
   };
 
@@ -232,7 +220,7 @@ export function bindCalibration({ storage, video, ui, say, unlock, beforeCamera,
     const object = objectOfForm();
     const distance_m = numberOf(ui.form.elements.distance_m);
     if (!object) return unlock(CALIBRATION_SAY.badCustom);
-    if (!inRange('object_distance_m', distance_m)) return unlock(CALIBRATION_SAY.badDistance);
+    if (!inRange('object_distance_m', distance_m)) return unlock(CALIBRATION_SAY.badDistance(OBJECT_DISTANCES));
     beforeCamera();
     unlock(CALIBRATION_SAY.begin);
     ui.status.textContent = CALIBRATION_SAY.begin;
@@ -241,7 +229,7 @@ export function bindCalibration({ storage, video, ui, say, unlock, beforeCamera,
       const n = calibrator.take_shot(distance_m);
       if (n < SHOTS) {
         // Shown, not said: the guidance ("found, hold still") is what must be heard.
-        ui.status.textContent = `Shot ${n} of ${SHOTS}.`;
+        ui.status.textContent = CALIBRATION_SAY.shot(n, SHOTS);
         return false;
       }
       const result = calibrator.finish();
@@ -258,11 +246,7 @@ export function bindCalibration({ storage, video, ui, say, unlock, beforeCamera,
       };
       const saved = store({ calibration, focal: null, hfov: null });
       const percent = Math.max(1, Math.round(calibration.focal_rel_sigma * 100));
-      stop(
-        `Calibrated from ${calibration.shots} shots, within about ${percent} percent. ` +
-          `${saved ? 'Saved' : 'Used for this visit only (this browser keeps no settings)'}: it applies when you next tap Start. ` +
-          'To check it, place the object at another distance, enter it under Check, and tap Check.',
-      );
+      stop(CALIBRATION_SAY.done(calibration.shots, percent, saved));
       return true;
     });
   });
@@ -275,7 +259,7 @@ export function bindCalibration({ storage, video, ui, say, unlock, beforeCamera,
     const distance_m = numberOf(ui.checkDistance);
     if (!calibration) return unlock(CALIBRATION_SAY.noCalibration);
     if (!object) return unlock(CALIBRATION_SAY.badCustom);
-    if (!inRange('object_distance_m', distance_m)) return unlock(CALIBRATION_SAY.badCheckDistance);
+    if (!inRange('object_distance_m', distance_m)) return unlock(CALIBRATION_SAY.badCheckDistance(OBJECT_DISTANCES));
     beforeCamera();
     unlock(CALIBRATION_SAY.checking);
     ui.status.textContent = CALIBRATION_SAY.checking;
@@ -283,10 +267,7 @@ export function bindCalibration({ storage, video, ui, say, unlock, beforeCamera,
       const v = calibrator.check(calibration.focal_per_long_side, calibration.focal_rel_sigma, distance_m, CHECK_TOLERANCE);
       const checked = { measured_m: v.measured_m, expected_m: v.expected_m, error_rel: v.error_rel, passed: v.passed };
       store({ calibration: { ...calibration, checked } });
-      const verdict = v.passed
-        ? `Within ${CHECK_TOLERANCE * 100} percent: the calibration is good.`
-        : `More than ${CHECK_TOLERANCE * 100} percent off: check the distances and calibrate again.`;
-      stop(`Checked: ${metres(v.measured_m)} measured, ${metres(v.expected_m)} expected. ${verdict}`);
+      stop(CALIBRATION_SAY.checked(v.measured_m, v.expected_m, CHECK_TOLERANCE * 100, v.passed));
       return true;
     });
   });

@@ -7,17 +7,15 @@
 import { loadTools } from './tools.js';
 import { inRange, rangeOf } from './settings.js';
 import { listenOrientation, requestOrientationPermission } from './orientation.js';
+import { say, metresExact, rangeWords } from './words.js';
 
-/** A range as said: "0.2 to 2.5". */
-const said = (key) => rangeOf(key).join(' to ');
+/** A setting's range as said: "0.2 to 2.5". */
+const said = (key) => rangeWords(rangeOf(key));
 
 /** How long one floor aim records the orientation (ms). */
 export const AIM_MS = 2000;
 /** Fewest orientation samples an aim needs (the core's `MIN_SAMPLES_PER_AIM`). */
 const MIN_AIM_SAMPLES = 15;
-
-/** Says a distance in metres, two decimals ("1.02 metres"). */
-export const metres = (m) => `${m.toFixed(2)} metres`;
 
 /** A number from a form field, or NaN. */
 export const numberOf = (field) => (field.value.trim() === '' ? NaN : Number(field.value));
@@ -37,34 +35,32 @@ export function bindCameraHeight({ ui, store, tell, unlock, settings }) {
   const saveHeight = async (compute, how) => {
     const status = ui.heightStatus;
     try {
-      const record = compute(await loadTools());
+      const tools = await loadTools();
+      const record = compute(tools);
       const saved = store({ height: record.height_m, camera_height: record });
       ui.heightForm.elements.height_m.value = record.height_m.toFixed(2);
-      const sigmaCm = Math.max(1, Math.round(record.sigma_m * 100));
-      tell(
-        `Camera height ${saved ? 'saved' : 'set for this visit'}: ${metres(record.height_m)}${how}, ` +
-          `give or take ${sigmaCm} centimetre${sigmaCm === 1 ? '' : 's'}. ` +
-          'It applies when you next tap Start.',
-        status,
-      );
+      // A height is entered in metres: its SD is said in centimetres, whatever the walk's units.
+      const sigma = tools.lengthWords(record.sigma_m, { units: 'metres', step_m: settings().step, language: settings().language });
+      tell(say(saved ? 'heightSaved' : 'heightThisVisit', { height: metresExact(record.height_m), how, sigma }), status);
     } catch (error) {
-      tell(`Camera height not saved: ${error?.message ?? error}.`, status);
+      tell(say('heightNotSaved', { error: error?.message ?? error }), status);
     }
   };
 
   ui.heightSave.addEventListener('click', () => {
     const height_m = numberOf(ui.heightForm.elements.height_m);
-    if (!inRange('height', height_m)) return unlock(`Enter the camera height, ${said('height')} metres, then tap Save again.`);
-    unlock('Saving the camera height.');
+    if (!inRange('height', height_m)) return unlock(say('heightBad', { range: said('height') }));
+    unlock(say('heightSaving'));
     saveHeight((tools) => tools.cameraHeightEntered(height_m), '');
   });
 
   ui.heightBody.addEventListener('click', () => {
     const body_m = numberOf(ui.heightForm.elements.body_height_m);
     const hold = ui.heightForm.elements.hold.value;
-    if (!inRange('body_height_m', body_m)) return unlock(`Enter your body height, ${said('body_height_m')} metres, then tap again.`);
-    unlock('Working out the camera height.');
-    saveHeight((tools) => tools.cameraHeightFromBody(body_m, hold), `, from your body height at ${hold} height`);
+    if (!inRange('body_height_m', body_m)) return unlock(say('heightBodyBad', { range: said('body_height_m') }));
+    unlock(say('heightWorking'));
+    const holdWords = say(`hold${hold[0].toUpperCase()}${hold.slice(1)}`);
+    saveHeight((tools) => tools.cameraHeightFromBody(body_m, hold), say('heightFromBody', { hold: holdWords }));
   });
 
   /** The floor aims recorded so far: `{distance_m, samples}` each. */
@@ -72,29 +68,30 @@ export function bindCameraHeight({ ui, store, tell, unlock, settings }) {
 
   ui.heightAim.addEventListener('click', () => {
     const distance_m = numberOf(ui.heightForm.elements.mark_m);
-    if (!inRange('floor_mark_m', distance_m)) return unlock(`Enter the floor mark's distance, ${said('floor_mark_m')} metres, then tap again.`);
+    if (!inRange('floor_mark_m', distance_m)) return unlock(say('heightMarkBad', { range: said('floor_mark_m') }));
     const permission = requestOrientationPermission(); // inside the tap (iOS)
-    unlock('Hold the centre of the view on the mark, and keep still.');
+    unlock(say('aimHold'));
     (async () => {
-      if ((await permission) === 'denied') return tell('Motion permission refused, so no aim can be recorded.', ui.heightStatus);
+      if ((await permission) === 'denied') return tell(say('aimDenied'), ui.heightStatus);
       const samples = [];
       const stopListening = listenOrientation((sample) => samples.push(sample));
       await new Promise((done) => setTimeout(done, AIM_MS));
       stopListening();
       if (samples.length < MIN_AIM_SAMPLES) {
-        return tell(`Aim not recorded: only ${samples.length} readings came from the motion sensors.`, ui.heightStatus);
+        return tell(say('aimTooFew', samples.length), ui.heightStatus);
       }
       aims.push({ distance_m, samples });
-      tell(`Aim ${aims.length} recorded. Aim at another mark, or tap Work it out from my aims.`, ui.heightStatus);
+      tell(say('aimRecorded', aims.length), ui.heightStatus);
     })();
   });
 
   ui.heightAims.addEventListener('click', () => {
-    if (!aims.length) return unlock('Record an aim at a floor mark first.');
-    unlock('Working out the camera height.');
+    if (!aims.length) return unlock(say('aimNone'));
+    unlock(say('heightWorking'));
     const recorded = aims;
     aims = [];
-    saveHeight((tools) => tools.cameraHeightFromFloorAims(recorded), `, from ${recorded.length} floor aim${recorded.length === 1 ? '' : 's'}`);
+    const from = recorded.length === 1 ? say('heightFromAim') : say('heightFromAims', recorded.length);
+    saveHeight((tools) => tools.cameraHeightFromFloorAims(recorded), from);
   });
 
   const height = settings().height;

@@ -27,6 +27,7 @@ import { EarconScheduler, CUES } from './earcons.js';
 import { describeAhead } from './ahead.js';
 import { warningText, speechLang } from './verbosity.js';
 import { FEEDBACK_SAY, setLanguage } from './words.js';
+import { DEFAULTS } from './settings.js';
 
 /** Words of the feedback itself (in `words.js`, in the user's language). */
 export { FEEDBACK_SAY };
@@ -73,7 +74,7 @@ export class Feedback {
    * Applies the channel, tones, verbosity, voice (rate, name) and language settings (they take
    * effect at once; the repeat interval is the engine's).
    */
-  configure({ output, tones, verbosity = 'numbers', rate = 1.1, voice = '', language = 'en' }) {
+  configure({ output, tones, verbosity = DEFAULTS.verbosity, rate = DEFAULTS.rate, voice = DEFAULTS.voice, language = DEFAULTS.language }) {
     this.output = output;
     this.tonesWithSpeech = tones === 'on';
     this.verbosity = verbosity;

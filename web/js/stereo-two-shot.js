@@ -7,6 +7,7 @@
 import { openCamera, grabFrame } from './camera.js';
 import { listenOrientation, requestOrientationPermission } from './orientation.js';
 import { stereoAnswer, pixelsOf, showResult } from './stereo.js';
+import { TWO_SHOT_SAY, say as message } from './words.js';
 
 /** Largest turn between the shots (degrees), the core's default. */
 export const MAX_ROTATION_DEG = 1;
@@ -14,16 +15,6 @@ export const MAX_ROTATION_DEG = 1;
 export const SAMPLE_FRESH_MS = 1000;
 /** Time for the camera to settle its exposure after it opens (ms). */
 const SETTLE_MS = 600;
-
-/** What the mode says besides the core's check and the distance. */
-export const TWO_SHOT_SAY = Object.freeze({
-  first: (baseline) =>
-    `First picture taken. Slide the phone ${baseline} straight to the right, keep it facing the same way, then tap Take the second picture.`,
-  needFirst: 'Take the first picture first.',
-  paused: 'Obstacle warnings stopped while you take the pictures.',
-  camera: 'The camera could not start, so no picture was taken.',
-  baseline: 'Enter how far you will slide the phone, in metres, between 1 centimetre and 2 metres.',
-});
 
 /** The latest orientation sample, if fresh at `nowMs`. */
 export function freshSample(sample, nowMs) {
@@ -95,7 +86,7 @@ export function bindTwoShot({ ui, camera, say, unlock, methods, wording = () => 
     const baseline_m = baseline();
     if (baseline_m === null) return unlock(TWO_SHOT_SAY.baseline);
     const paused = pauseWalking() ? `${TWO_SHOT_SAY.paused} ` : '';
-    unlock(`${paused}Taking the first picture. Hold still.`);
+    unlock(`${paused}${TWO_SHOT_SAY.takingFirst}`);
     try {
       first = await shoot();
     } catch (error) {
@@ -112,7 +103,7 @@ export function bindTwoShot({ ui, camera, say, unlock, methods, wording = () => 
     if (!first || !open) return unlock(TWO_SHOT_SAY.needFirst);
     const baseline_m = baseline();
     if (baseline_m === null) return unlock(TWO_SHOT_SAY.baseline);
-    unlock('Taking the second picture. Hold still.');
+    unlock(TWO_SHOT_SAY.takingSecond);
     let second;
     try {
       second = await shoot();
@@ -125,7 +116,7 @@ export function bindTwoShot({ ui, camera, say, unlock, methods, wording = () => 
     const check = twoShotCheck(first.sample, second.sample, MAX_ROTATION_DEG);
     ui.result.dataset.twoShot = check.outcome;
     // Turned, or no orientation to tell: the first picture is kept, the second is taken again.
-    if (check.outcome !== 'steady') return tell(check.phrase);
+    if (check.outcome !== 'steady') return tell(message(check.message));
     release();
     const colour = ui.colour.value;
     const { width, height } = first;
@@ -137,6 +128,6 @@ export function bindTwoShot({ ui, camera, say, unlock, methods, wording = () => 
     );
     first = null;
     showResult(ui.result, answer.result);
-    tell(`${check.phrase} ${answer.text}`, answer.level);
+    tell(`${message(check.message)} ${answer.text}`, answer.level);
   });
 }

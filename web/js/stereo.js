@@ -7,21 +7,10 @@
  * the focal length of the pictures' EXIF (or the calibration's, or the phone default).
  */
 import { focal35mm } from './stereo-exif.js';
+import { STEREO_SAY } from './words.js';
 
 /** Longest side the pictures are decoded at (pixels): enough disparity, bounded memory. */
 export const MAX_SIDE_PX = 1600;
-
-/** What the section says besides the distance. */
-export const STEREO_SAY = Object.freeze({
-  missing: 'Choose a left and a right picture first.',
-  baseline: 'Enter the distance between the two pictures, in metres, between 1 centimetre and 2 metres.',
-  sizes: 'The two pictures are not the same size: take both with the same camera and settings.',
-  unreadable: 'A picture could not be read. Choose a photo file.',
-  notFound: (colour) => `No ${colour} object found in both pictures. Choose the object's colour, or take pictures where it stands out.`,
-  swapped: 'The object does not shift the right way: the pictures may be swapped, or the object is too far for this baseline.',
-  measuring: 'Measuring.',
-  defaultCamera: 'This uses a default camera setting; calibrate for accuracy.',
-});
 
 /**
  * The words of a distance and its SD (metres): the core's (`measurementWords` of the tools'
@@ -36,7 +25,7 @@ export const STEREO_SAY = Object.freeze({
  * @param {MeasuredWords} measured
  */
 export function stereoWords(result, colour, measured) {
-  const words = `The ${colour} object is ${measured(result.distance_m, result.sigma_m)} away.`;
+  const words = STEREO_SAY.distance(colour, measured(result.distance_m, result.sigma_m));
   return result.calibrated ? words : `${words} ${STEREO_SAY.defaultCamera}`;
 }
 
@@ -55,7 +44,7 @@ export function stereoAnswer(measure, colour, measured) {
     if (error?.name === 'NoMatch') return { text: STEREO_SAY.notFound(colour), level: 'asked' };
     if (error?.name === 'BeyondRange') return { text: STEREO_SAY.swapped, level: 'asked' };
     console.error(`Sightline stereo: ${error?.name}: ${error?.message}`);
-    return { text: `The distance could not be measured (${error?.name ?? 'Error'}).`, level: 'alert' };
+    return { text: STEREO_SAY.failed(error?.name ?? 'Error'), level: 'alert' };
   }
 }
 

@@ -47,7 +47,7 @@ export class VoiceChannel {
     synth = globalThis.speechSynthesis,
     Utterance = globalThis.SpeechSynthesisUtterance,
     lang = 'en-GB',
-    rate = 1.1,
+    rate = 1,
     onFailure = () => {},
     now = () => performance.now(),
   } = {}) {

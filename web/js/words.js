@@ -1,8 +1,7 @@
 /**
- * Everything the page itself says (the calibration's words are still in `calibrate.js`), looked
- * up by key in the user's language from the core's message table (`src/messages.rs`, generated
- * into `messages.js`): plain words, what happened, and what still works. The warnings are the
- * core's own phrases.
+ * Everything the page itself says, looked up by key in the user's language from the core's
+ * message table (`src/messages.rs`, generated into `messages.js`): plain words, what happened,
+ * and what still works. The warnings and measured lengths are the core's own phrases.
  */
 import { MESSAGES } from './messages.js';
 
@@ -14,17 +13,26 @@ export function setLanguage(tag) {
   language = MESSAGES[tag] ? tag : 'en';
 }
 
-/** The text of `key` in the current language, `{n}` replaced by `n`. */
-export function say(key, n) {
+/**
+ * The text of `key` in the current language, its placeholders filled: a number `values` is
+ * `{n}`; an object's properties are `{name}` each.
+ * @param {string} key
+ * @param {number|Record<string, string|number>} [values]
+ */
+export function say(key, values) {
   const text = MESSAGES[language][key] ?? MESSAGES.en[key];
   if (text === undefined) throw new Error(`no message ${key}`);
-  return n === undefined ? text : text.replace('{n}', String(n));
+  if (values === undefined) return text;
+  const named = typeof values === 'object' ? values : { n: values };
+  return text.replace(/\{(\w+)\}/g, (whole, name) => (name in named ? String(named[name]) : whole));
 }
 
-/** A frozen table whose properties are the messages of `keys` (by `alias → key`), read in the
- * language current when each is read. */
-function table(aliases) {
-  const out = {};
+/**
+ * A frozen table whose properties are the messages of `aliases` (by `alias → key`), read in the
+ * language current when each is read, and the `functions` that fill a message's placeholders.
+ */
+function table(aliases, functions = {}) {
+  const out = { ...functions };
   for (const [alias, key] of Object.entries(aliases)) {
     Object.defineProperty(out, alias, { get: () => say(key), enumerable: true });
   }
@@ -75,6 +83,96 @@ export const CHANNEL_SAY = table({ voice: 'channelVoice', reader: 'channelReader
 
 /** Words of the feedback itself. */
 export const FEEDBACK_SAY = table(same('clear', 'pointAhead', 'speechFailed', 'nothingYet'));
+
+/** `x` with `digits` decimals (all it has when omitted), in the language's decimal point. */
+export const decimal = (x, digits) => (digits === undefined ? String(x) : x.toFixed(digits)).replace('.', say('decimalPoint'));
+
+/** A length in metres to the centimetre: "1.50 metres" (a calibration's figures). */
+export const metresExact = (m) => say('metresExact', { n: decimal(m, 2) });
+
+/** "0.05 to 50": a setting's range, `[lo, hi]`. */
+export const rangeWords = ([lo, hi]) => say('range', { lo: decimal(lo), hi: decimal(hi) });
+
+/** A colour of the stereo pair's object (`red`, `yellow`, `green`, `blue`) in words. */
+const colourWord = (colour) => say(`colour${colour[0].toUpperCase()}${colour.slice(1)}`);
+
+/** What the stereo pair says besides the distance's own words. */
+export const STEREO_SAY = table(
+  {
+    missing: 'stereoMissing',
+    baseline: 'stereoBaseline',
+    sizes: 'stereoSizes',
+    unreadable: 'stereoUnreadable',
+    swapped: 'stereoSwapped',
+    measuring: 'stereoMeasuring',
+    defaultCamera: 'stereoDefaultCamera',
+  },
+  {
+    notFound: (colour) => say('stereoNotFound', { colour: colourWord(colour) }),
+    distance: (colour, distance) => say('stereoDistance', { colour: colourWord(colour), distance }),
+    failed: (error) => say('stereoFailed', { error }),
+  },
+);
+
+/** What the two-shot mode says besides the core's check and the distance. */
+export const TWO_SHOT_SAY = table(
+  {
+    takingFirst: 'twoShotTakingFirst',
+    takingSecond: 'twoShotTakingSecond',
+    needFirst: 'twoShotNeedFirst',
+    paused: 'twoShotPaused',
+    camera: 'twoShotCamera',
+    baseline: 'twoShotBaseline',
+  },
+  { first: (baseline) => say('twoShotFirst', { baseline }) },
+);
+
+/** What the AR distance says. */
+export const XR_SAY = table(
+  {
+    unsupported: 'xrUnsupported',
+    offered: 'xrOffered',
+    started: 'xrStarted',
+    noSurface: 'xrNoSurface',
+    ended: 'xrEnded',
+    paused: 'xrPaused',
+    failed: 'xrFailed',
+  },
+  {
+    placed: (distance) => say('xrPlaced', { distance }),
+    anchor: (distance) => say('xrAnchor', { distance }),
+  },
+);
+
+/**
+ * What the known-width calibration says. Its reference object is `card`, `sheet` or
+ * `rectangle` (a word's forms are the core's: "the card", "The card", "No card").
+ */
+export const CALIBRATION_SAY = table(
+  {
+    begin: 'calBegin',
+    stopped: 'calStopped',
+    cameraFailed: 'calCameraFailed',
+    badCustom: 'calBadCustom',
+    noCalibration: 'calNoCalibration',
+    checking: 'calChecking',
+  },
+  {
+    badDistance: (range) => say('calBadDistance', { range: rangeWords(range) }),
+    badCheckDistance: (range) => say('calBadCheckDistance', { range: rangeWords(range) }),
+    failed: (error) => say('calFailed', { error }),
+    shot: (n, total) => say('calShot', { n, total }),
+    found: (object) => say('calFound', { the: say(`${object}The`) }),
+    tooSmall: (object) => say('calTooSmall', { The: say(`${object}TheStart`) }),
+    cutOff: (object) => say('calCutOff', { The: say(`${object}TheStart`) }),
+    tilted: (object) => say('calTilted', { The: say(`${object}TheStart`) }),
+    notFound: (object) => say('calNotFound', { No: say(`${object}No`) }),
+    done: (shots, percent, saved) =>
+      `${say('calDone', { shots, percent })} ${say(saved ? 'calSaved' : 'calThisVisit')} ${say('calHowToCheck')}`,
+    checked: (measured_m, expected_m, percent, passed) =>
+      `${say('calChecked', { measured: metresExact(measured_m), expected: metresExact(expected_m) })} ${say(passed ? 'calCheckGood' : 'calCheckBad', { n: percent })}`,
+  },
+);
 
 /** The answers to "what's ahead?" that are not the core's phrases. */
 export const AHEAD_SAY = table({ notRunning: 'aheadNotRunning', noView: 'aheadNoView', noPose: 'aheadNoPose', nothing: 'aheadNothing' });

@@ -6,17 +6,7 @@
  * shown every frame and spoken at a calm rate, computed by the core from the XR poses.
  * Feature-detected: elsewhere the button says "AR distance is not supported on this phone".
  */
-
-/** Everything the mode says. */
-export const XR_SAY = Object.freeze({
-  unsupported: 'AR distance is not supported on this phone.',
-  offered: 'Tap AR distance, aim at the floor where the object stands, and tap the screen to place the anchor.',
-  started: 'AR distance started. Aim at the floor where the object stands, then tap the screen.',
-  noSurface: 'No surface found there yet. Move the phone slowly from side to side, then tap again.',
-  ended: 'AR distance ended.',
-  paused: 'Obstacle warnings stopped while AR distance runs.',
-  failed: 'AR distance could not start.',
-});
+import { XR_SAY } from './words.js';
 
 /** Fastest the distance is repeated (ms), and the change that is worth saying sooner (metres). */
 export const SPEAK_EVERY_MS = 3000;
@@ -177,7 +167,7 @@ export function bindXr({
         const words = measurementWords(r.distance_m, r.sigma_m, wording());
         status.textContent = `Anchor: ${words} (${r.horizontal_m.toFixed(2)} m along the floor, ${bearingText(r.bearing_deg)}).`;
         if (pacer.due(now(), r.distance_m)) {
-          say(`${anchor.fresh ? 'Anchor placed' : 'Anchor'}, ${words}.`, 'asked');
+          say(anchor.fresh ? XR_SAY.placed(words) : XR_SAY.anchor(words), 'asked');
           anchor.fresh = false;
         }
       } catch (error) {

@@ -41,15 +41,13 @@ impl TwoShotOutcome {
         }
     }
 
-    /// The English phrase to speak.
+    /// The key of the words to say, in [`crate::messages::MESSAGES`].
     #[must_use]
-    pub fn phrase_en(&self) -> &'static str {
+    pub fn message_key(&self) -> &'static str {
         match self {
-            Self::Steady { .. } => "Second picture taken.",
-            Self::RotatedTooMuch { .. } => {
-                "The phone turned. Keep it facing the same way, slide it sideways, and take the second picture again."
-            }
-            Self::NoOrientation => "Cannot tell whether the phone turned. Hold it still and try again.",
+            Self::Steady { .. } => "twoShotSteady",
+            Self::RotatedTooMuch { .. } => "twoShotTurned",
+            Self::NoOrientation => "twoShotNoOrientation",
         }
     }
 }
@@ -134,9 +132,8 @@ mod tests {
             check_two_shot(None, Some(&upright), max),
             TwoShotOutcome::NoOrientation
         );
-        assert!(TwoShotOutcome::NoOrientation
-            .phrase_en()
-            .contains("Cannot tell"));
+        let words = crate::messages::text(TwoShotOutcome::NoOrientation.message_key(), "en");
+        assert!(words.is_some_and(|w| w.contains("Cannot tell")));
     }
 
     #[test]
