@@ -22,6 +22,13 @@ function truthAt(rec, t_ms) {
   return rec.truth.reduce((best, entry) => (Math.abs(entry.t_ms - local) < Math.abs(best.t_ms - local) ? entry : best));
 }
 
+/** The report's obstacle that its warning is about, in short: its box, method, label and SD. */
+function warnedObstacle(report) {
+  const o = report.obstacles.find((x) => Math.abs(x.distance_m - report.warning.distance_m) < 1e-9);
+  if (!o) return 'no obstacle of the report';
+  return `track ${o.id}, box [${o.box.map((v) => Math.round(v)).join(',')}], ${o.method}, ${o.label ?? 'unnamed'}, σ ${o.sigma_m.toFixed(2)} m`;
+}
+
 test('without a camera the sample recording plays and its warnings are spoken', async () => {
   const context = await spiedContext(env.browser, { serviceWorkers: 'block' });
   const page = await context.newPage();
@@ -36,7 +43,7 @@ test('without a camera the sample recording plays and its warnings are spoken', 
   for (const text of said) console.log(`[sample] spoken: "${text}"`);
   const checked = all
     .filter((r) => r.warning)
-    .map((r) => ({ t_ms: r.t_ms, warning: r.warning, truth: truthAt(rec, r.t_ms) }));
+    .map((r) => ({ t_ms: r.t_ms, warning: r.warning, truth: truthAt(rec, r.t_ms), obstacle: warnedObstacle(r) }));
   for (const { t_ms, warning, truth } of checked) {
     console.log(
       `[sample] t=${(t_ms / 1000).toFixed(1)} s "${warning.phrase}" (engine ${warning.distance_m.toFixed(2)} m, ` +
@@ -50,9 +57,10 @@ test('without a camera the sample recording plays and its warnings are spoken', 
   // the recording has an orientation sample at every frame's time, so the pitch is exact.
   const model = { height_m: WALK.camera_height_m, focal_px: pixelCamera(WALK.width_px, WALK.height_px, WALK.hfov_deg).f };
   assert.ok(checked.length > 0, 'reports carry the warnings');
-  for (const { t_ms, warning, truth } of checked) {
+  for (const { t_ms, warning, truth, obstacle } of checked) {
     const allowed = tiltAllowedM(truth.distance_m, model);
-    const at = `t=${(t_ms / 1000).toFixed(1)} s "${warning.phrase}"`;
+    // The warned obstacle's own figures, so that a failure says what the engine saw.
+    const at = `t=${(t_ms / 1000).toFixed(1)} s "${warning.phrase}" (${obstacle})`;
     console.log(`[sample] ${at}: ${warning.distance_m.toFixed(2)} m vs truth ${truth.distance_m.toFixed(2)} m, allowed ± ${allowed.toFixed(3)} m`);
     assert.ok(Math.abs(warning.distance_m - truth.distance_m) <= allowed, `${at}: ${warning.distance_m.toFixed(2)} m, truth ${truth.distance_m.toFixed(2)} m (± ${allowed.toFixed(2)} m)`);
     const words = spokenRange(warning.phrase);
