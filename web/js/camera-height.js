@@ -37,10 +37,11 @@ export function bindCameraHeight({ ui, store, tell, unlock, settings }) {
     try {
       const tools = await loadTools();
       const record = compute(tools);
+      // A height is entered in metres: its SD is said in centimetres, whatever the walk's units.
+      // Worded before it is stored, so that a failure here never says "not saved" of a saved one.
+      const sigma = tools.lengthWords(record.sigma_m, { units: 'metres', step_m: settings().step, language: settings().language });
       const saved = store({ height: record.height_m, camera_height: record });
       ui.heightForm.elements.height_m.value = record.height_m.toFixed(2);
-      // A height is entered in metres: its SD is said in centimetres, whatever the walk's units.
-      const sigma = tools.lengthWords(record.sigma_m, { units: 'metres', step_m: settings().step, language: settings().language });
       tell(say(saved ? 'heightSaved' : 'heightThisVisit', { height: metresExact(record.height_m), how, sigma }), status);
     } catch (error) {
       tell(say('heightNotSaved', { error: error?.message ?? error }), status);
