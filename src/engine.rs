@@ -246,7 +246,8 @@ pub struct Engine {
     detector: GroundPlaneDetector,
     observations: Vec<Obstacle>,
     detections: Detections,
-    /// The boxes of the latest detections, where the floor is not learnt (scratch).
+    /// The boxes of the latest detections whose size fits their class, where the floor is not
+    /// learnt (scratch; [`Detections::believed_boxes`]).
     known_boxes: Vec<[f64; 4]>,
     disnet: Option<DisNet>,
     focus: Option<Focus>,
@@ -384,28 +385,20 @@ impl Engine {
             camera_height_m: self.config.camera_height_m,
             noise: &self.noise,
         };
+        let setup = FrameSetup {
+            scene,
+            sizes: &self.config.size_priors,
+        };
+        self.detections.measure(t_ms, &setup, self.disnet.as_mut());
         self.known_boxes.clear();
-        if (t_ms - self.detections.t_ms).abs() <= crate::observe::DETECTIONS_STALE_MS {
-            let boxes = self.detections.items.iter().map(|d| d.box_px);
-            self.known_boxes.extend(boxes);
-        }
+        self.known_boxes.extend(self.detections.believed_boxes());
         self.detector.detect(
             &self.input,
             &scene,
             &self.known_boxes,
             &mut self.observations,
         )?;
-        let setup = FrameSetup {
-            scene,
-            sizes: &self.config.size_priors,
-        };
-        let learned = merge_detections(
-            &mut self.observations,
-            &mut self.detections,
-            t_ms,
-            &setup,
-            self.disnet.as_mut(),
-        );
+        let learned = merge_detections(&mut self.observations, &mut self.detections, t_ms, &setup);
         merge_focus(
             &mut self.observations,
             self.focus.as_ref(),

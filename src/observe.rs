@@ -106,6 +106,52 @@ impl Detections {
             });
         }
     }
+
+    /// Step 1 for one frame at `t_ms`: measures each detection as an obstacle (none when they
+    /// are stale), `disnet`, where given, joining the fusion of each. A measured size distance
+    /// is made less certain by how far the walker may have moved since the detection's frame
+    /// ([`WALKER_SPEED_MPS`]). Call before the ground detector, which is told
+    /// [`Detections::believed_boxes`], and before [`merge_detections`].
+    pub fn measure(&mut self, t_ms: f64, setup: &FrameSetup<'_>, mut disnet: Option<&mut DisNet>) {
+        let Self {
+            items, measured, ..
+        } = self;
+        measured.clear();
+        if (t_ms - self.t_ms).abs() > DETECTIONS_STALE_MS {
+            return;
+        }
+        let age_s = ((t_ms - self.t_ms) / 1000.0).max(0.0);
+        for d in items.iter() {
+            if let Some(mut m) = obstacle_of_detection(d, setup, disnet.as_deref_mut()) {
+                if let Some(p) = m.pinhole.as_mut() {
+                    p.sigma_m = p.sigma_m.hypot(WALKER_SPEED_MPS * age_s);
+                }
+                measured.push(m);
+            }
+        }
+        // Named (whole, size-checked) objects first, largest first; then the rest by score.
+        let rank = |m: &Measured| match m.obstacle.label {
+            Some(_) => (0, -area(&m.obstacle.box_px)),
+            None => (1, -f64::from(m.score)),
+        };
+        measured.sort_unstable_by(|a, b| {
+            let (ra, rb) = (rank(a), rank(b));
+            ra.0.cmp(&rb.0).then(ra.1.total_cmp(&rb.1))
+        });
+    }
+
+    /// The boxes (working pixels) of the measured detections whose size does not contradict
+    /// their class: where an object stands, so the floor is not learnt there. A box the engine
+    /// itself judges wrong says nothing about the floor: the sample walk's wall and floor, boxed
+    /// whole as a "Laptop" (0.42–0.66) by the full-frame tile, had kept the floor from being
+    /// learnt over three quarters of the frame, and the floor tiles at its right edge were
+    /// warned of as an obstacle 1.7 m away.
+    pub fn believed_boxes(&self) -> impl Iterator<Item = [f64; 4]> + '_ {
+        self.measured
+            .iter()
+            .filter(|m| !m.obstacle.methods_disagree)
+            .map(|m| m.obstacle.box_px)
+    }
 }
 
 /// The camera, pose and noise one frame's observations are made with, and the class sizes.
@@ -167,6 +213,12 @@ struct Measured {
 /// Step 1: a detection as an obstacle with its methods fused, or `None` for a class without a
 /// size prior or a box no method can measure.
 ///
+/// A box cut off by both the frame's top and bottom has neither a foot nor a height, and is
+/// `None`. The network's boxes of that kind are mostly its whole input tile, scored 0.4–0.66
+/// as "Laptop" or "Table" over the e2e clips' wall and floor: taken as the bottom row's bound,
+/// such a box pulled the box 3.7 m ahead in its columns to "Laptop, about 1 metre". What truly
+/// fills the view that near, the ground detector sees from the frame's bottom row up.
+///
 /// A box cut off by the frame's top or bottom has lost part of its height, so only its foot's
 /// tilt distance is used (for a cut bottom, the bottom row's floor distance, an upper bound).
 /// It is named only when its size can be checked against its class and fits: a whole box whose
@@ -193,6 +245,9 @@ fn obstacle_of_detection(
         axis: SizeAxis::Height,
     };
     let cut = FrameCut::of(&d.box_px, setup.scene.camera.height_px);
+    if cut.top && cut.bottom {
+        return None;
+    }
     // DisNet reads the box's full extent, so a cut box's answer would be thrown away unread.
     let disnet = disnet.filter(|_| !(cut.top || cut.bottom));
     let estimates = estimate_box(&mono, &d.box_px, Some(&prior), disnet);
@@ -289,49 +344,26 @@ fn same_object(o: &Obstacle, m: &Measured) -> bool {
             || (m.bound && o.estimate.distance_m > seen.estimate.distance_m))
 }
 
-/// Steps 2–3: merges `detections` into `observations` (the ground-plane obstacles), keeping at
-/// most [`MAX_OBSTACLES`]; `disnet`, where given, joins the fusion of detections of their own.
+/// Steps 2–3: merges the detections [`Detections::measure`] measured for this frame into
+/// `observations` (the ground-plane obstacles), keeping at most [`MAX_OBSTACLES`].
 /// Returns true when the detections were fresh: the learned detector looked at this frame.
 ///
 /// Fresh detections are evidence: those standing alone become obstacles (and count as the
 /// learned detector having looked). Until they are stale, later frames (the detector runs
 /// slower than the camera) still use them to name the ground obstacles they cover, keep an
-/// object's parts together and fuse their size's distance into the ground's — made less certain
-/// by how far the walker may have moved since ([`WALKER_SPEED_MPS`]) — but never make an
+/// object's parts together and fuse their size's distance into the ground's, but never make an
 /// obstacle of them again.
 pub fn merge_detections(
     observations: &mut Vec<Obstacle>,
     detections: &mut Detections,
     t_ms: f64,
     setup: &FrameSetup<'_>,
-    mut disnet: Option<&mut DisNet>,
 ) -> bool {
     let fresh = std::mem::replace(&mut detections.fresh, false);
     if (t_ms - detections.t_ms).abs() > DETECTIONS_STALE_MS {
         return false;
     }
-    let Detections {
-        items, measured, ..
-    } = detections;
-    measured.clear();
-    let age_s = ((t_ms - detections.t_ms) / 1000.0).max(0.0);
-    for d in items.iter() {
-        if let Some(mut m) = obstacle_of_detection(d, setup, disnet.as_deref_mut()) {
-            if let Some(p) = m.pinhole.as_mut() {
-                p.sigma_m = p.sigma_m.hypot(WALKER_SPEED_MPS * age_s);
-            }
-            measured.push(m);
-        }
-    }
-    // Named (whole, size-checked) objects first, largest first; then the rest by score.
-    let rank = |m: &Measured| match m.obstacle.label {
-        Some(_) => (0, -area(&m.obstacle.box_px)),
-        None => (1, -f64::from(m.score)),
-    };
-    measured.sort_unstable_by(|a, b| {
-        let (ra, rb) = (rank(a), rank(b));
-        ra.0.cmp(&rb.0).then(ra.1.total_cmp(&rb.1))
-    });
+    let measured = &detections.measured;
     // The ground-plane obstacles come first; each merges with at most one detection.
     let ground = observations.len().min(MAX_OBSTACLES);
     let mut merged = [false; MAX_OBSTACLES];
@@ -493,6 +525,18 @@ pub fn merge_focus(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Steps 1–3 on `detections` for a frame at `t_ms`, as the engine takes them.
+    fn measure_and_merge(
+        observations: &mut Vec<Obstacle>,
+        detections: &mut Detections,
+        t_ms: f64,
+        setup: &FrameSetup<'_>,
+        disnet: Option<&mut DisNet>,
+    ) -> bool {
+        detections.measure(t_ms, setup, disnet);
+        merge_detections(observations, detections, t_ms, setup)
+    }
     use crate::camera::CameraIntrinsics;
     use crate::methods::tilt::{estimate_at_pixel, TiltNoise};
     use crate::pose::Pose;
@@ -567,7 +611,7 @@ mod tests {
     /// What `detections` give at 0 ms with no ground obstacle to merge into.
     fn alone(detections: &Detections, setup: &FrameSetup<'_>) -> Vec<Obstacle> {
         let mut seen = vec![];
-        merge_detections(&mut seen, &mut detections.clone(), 0.0, setup, None);
+        measure_and_merge(&mut seen, &mut detections.clone(), 0.0, setup, None);
         seen
     }
 
@@ -577,7 +621,7 @@ mod tests {
         let setup = setup_of(&cam, &pose, &sizes);
         let b = person_box(&cam, 4.0);
         let mut seen = vec![ground_obstacle(&cam, &pose, b)];
-        merge_detections(&mut seen, &mut detections(b, 0.0), 100.0, &setup, None);
+        measure_and_merge(&mut seen, &mut detections(b, 0.0), 100.0, &setup, None);
         assert_eq!(seen.len(), 1);
         let o = seen[0];
         assert_eq!(
@@ -599,7 +643,7 @@ mod tests {
         let b = person_box(&cam, 4.0);
         let mut seen = vec![ground_obstacle(&cam, &pose, b)];
         let mut unsure = scored_detections(b, 0.0, NAMING_MIN_SCORE - 0.1);
-        merge_detections(&mut seen, &mut unsure, 100.0, &setup, None);
+        measure_and_merge(&mut seen, &mut unsure, 100.0, &setup, None);
         assert_eq!(seen.len(), 1);
         assert_eq!(
             (seen[0].label, seen[0].estimate.method),
@@ -611,13 +655,13 @@ mod tests {
         let box_of = |score| Detection::from_class(4, score, b).unwrap();
         let (unsure, less) = (NAMING_MIN_SCORE - 0.05, NAMING_MIN_SCORE - 0.1);
         two.set(0.0, &[box_of(unsure), box_of(less)], 320.0, 240.0);
-        merge_detections(&mut seen, &mut two, 100.0, &setup, None);
+        measure_and_merge(&mut seen, &mut two, 100.0, &setup, None);
         assert_eq!(seen.len(), 2, "{seen:?}");
         assert!(seen.iter().all(|o| o.label.is_none()));
         // Named, the second box is a part of the first: one obstacle.
         let mut seen = vec![ground_obstacle(&cam, &pose, b)];
         two.set(0.0, &[box_of(0.9), box_of(0.8)], 320.0, 240.0);
-        merge_detections(&mut seen, &mut two, 100.0, &setup, None);
+        measure_and_merge(&mut seen, &mut two, 100.0, &setup, None);
         assert_eq!(seen.len(), 1, "{seen:?}");
         assert_eq!(seen[0].label, Some("Person"));
     }
@@ -628,7 +672,7 @@ mod tests {
         let setup = setup_of(&cam, &pose, &sizes);
         let b = person_box(&cam, 6.0);
         let mut seen = vec![];
-        merge_detections(&mut seen, &mut detections(b, 0.0), 100.0, &setup, None);
+        measure_and_merge(&mut seen, &mut detections(b, 0.0), 100.0, &setup, None);
         assert_eq!(seen.len(), 1);
         assert!(
             (seen[0].estimate.distance_m - 6.0).abs() < 0.3,
@@ -636,7 +680,7 @@ mod tests {
             seen[0].estimate.distance_m
         );
         let mut none = vec![];
-        merge_detections(
+        measure_and_merge(
             &mut none,
             &mut detections(b, 0.0),
             DETECTIONS_STALE_MS + 1.0,
@@ -652,10 +696,10 @@ mod tests {
         let setup = setup_of(&cam, &pose, &sizes);
         let b = person_box(&cam, 6.0);
         let mut without = vec![];
-        merge_detections(&mut without, &mut detections(b, 0.0), 0.0, &setup, None);
+        measure_and_merge(&mut without, &mut detections(b, 0.0), 0.0, &setup, None);
         let mut net = DisNet::new(crate::methods::disnet::DisNetModel::shipped().unwrap()).unwrap();
         let mut with = vec![];
-        merge_detections(
+        measure_and_merge(
             &mut with,
             &mut detections(b, 0.0),
             0.0,
@@ -691,7 +735,7 @@ mod tests {
         let mut b = person_box(&cam, 4.0);
         b[1] = b[3] - cam.focal_px * 1.7 / 2.5;
         let mut seen = vec![ground_obstacle(&cam, &pose, b)];
-        merge_detections(&mut seen, &mut detections(b, 0.0), 0.0, &setup, None);
+        measure_and_merge(&mut seen, &mut detections(b, 0.0), 0.0, &setup, None);
         assert!(seen.iter().any(|o| o.methods_disagree), "{seen:?}");
     }
 
@@ -743,7 +787,7 @@ mod tests {
         let half = cam.focal_px * 0.25 / 2.0;
         let b = [foot.0 - half, 0.0, foot.0 + half, foot.1];
         let mut seen = vec![ground_obstacle(&cam, &pose, b)];
-        merge_detections(&mut seen, &mut detections(b, 0.0), 0.0, &setup, None);
+        measure_and_merge(&mut seen, &mut detections(b, 0.0), 0.0, &setup, None);
         assert_eq!(seen.len(), 1, "{seen:?}");
         let o = seen[0];
         assert_eq!(
@@ -772,7 +816,7 @@ mod tests {
         let laptop_at = |b| class_detections(laptop, 0.9, b, 0.0);
         let mut seen = vec![ground_obstacle(&cam, &pose, b)];
         let before = seen[0].estimate;
-        merge_detections(&mut seen, &mut laptop_at(b), 0.0, &setup, None);
+        measure_and_merge(&mut seen, &mut laptop_at(b), 0.0, &setup, None);
         assert_eq!(seen.len(), 1, "{seen:?}");
         assert_eq!((seen[0].label, seen[0].estimate), (None, before));
         let unvouched = alone(&laptop_at(b), &setup);
@@ -780,8 +824,19 @@ mod tests {
         // The same box uncut, 1.2 m tall in full: still too big, and named neither.
         let whole = [10.0, foot - cam.focal_px * 1.2 / 4.0, 310.0, foot];
         let mut seen = vec![ground_obstacle(&cam, &pose, whole)];
-        merge_detections(&mut seen, &mut laptop_at(whole), 0.0, &setup, None);
+        measure_and_merge(&mut seen, &mut laptop_at(whole), 0.0, &setup, None);
         assert_eq!(seen[0].label, None, "{seen:?}");
+        // Nor does it keep the floor from being learnt under it; a person whose size fits does.
+        let mut wall = laptop_at(b);
+        wall.measure(0.0, &setup, None);
+        assert_eq!(wall.believed_boxes().count(), 0);
+        let person = person_box(&cam, 5.0);
+        let mut d = detections(person, 0.0);
+        d.measure(0.0, &setup, None);
+        assert_eq!(d.believed_boxes().collect::<Vec<_>>(), [person]);
+        // Stale detections are measured as none.
+        d.measure(DETECTIONS_STALE_MS + 1.0, &setup, None);
+        assert_eq!(d.believed_boxes().count(), 0);
     }
 
     #[test]
@@ -799,6 +854,18 @@ mod tests {
             "{}",
             seen[0].estimate.distance_m
         );
+        // Cut at the top as well, it has neither a foot nor a height: the sample walk's whole
+        // tile boxed as a "Laptop" over the box 3.7 m ahead neither bounds nor names it.
+        let far = person_box(&cam, 3.7);
+        let mut seen = vec![ground_obstacle(&cam, &pose, far)];
+        let before = seen[0].estimate;
+        let mut tile = class_detections(3, 0.6, [1.0, 0.5, 239.5, 239.5], 0.0);
+        measure_and_merge(&mut seen, &mut tile, 0.0, &setup, None);
+        assert_eq!(
+            (seen.len(), seen[0].label, seen[0].estimate),
+            (1, None, before)
+        );
+        assert_eq!(tile.believed_boxes().count(), 0);
     }
 
     /// The box of a 0.25 m wide leg of `person_box`'s person, at `x0`.
@@ -827,7 +894,7 @@ mod tests {
                 leg_box(&cam, 5.0, b[2] - 2.0 - cam.focal_px * 0.12 / 5.0),
             ),
         ];
-        assert!(merge_detections(
+        assert!(measure_and_merge(
             &mut seen,
             &mut detections(b, 0.0),
             0.0,
@@ -861,13 +928,13 @@ mod tests {
         };
         let mut d = detections(b, 0.0);
         let mut first = legs();
-        assert!(merge_detections(&mut first, &mut d, 0.0, &setup, None));
+        assert!(measure_and_merge(&mut first, &mut d, 0.0, &setup, None));
         // The legs' feet read 5.3 m, the person's size 5 m: fused, the size pulls the distance.
         // 1.2 s later, the same detections: still one Person, its pinhole fused less certainly
         // (the walker may have moved 1.8 m since), and nothing says the detector looked.
         let mut later = legs();
         let tilt_alone = later[0].estimate;
-        assert!(!merge_detections(
+        assert!(!measure_and_merge(
             &mut later,
             &mut d,
             DETECTIONS_STALE_MS,
@@ -883,8 +950,8 @@ mod tests {
         // Alone, a reused detection is no obstacle.
         let mut nothing = vec![];
         let mut again = detections(b, 0.0);
-        merge_detections(&mut vec![], &mut again, 0.0, &setup, None);
-        assert!(!merge_detections(
+        measure_and_merge(&mut vec![], &mut again, 0.0, &setup, None);
+        assert!(!measure_and_merge(
             &mut nothing,
             &mut again,
             300.0,
@@ -906,7 +973,7 @@ mod tests {
                 .position(|l| *l == worn)
                 .unwrap();
             let mut seen = vec![ground_obstacle(&cam, &pose, shoe)];
-            merge_detections(
+            measure_and_merge(
                 &mut seen,
                 &mut class_detections(class, 0.9, shoe, 0.0),
                 0.0,
@@ -941,7 +1008,7 @@ mod tests {
         ];
         d.set(0.0, &items, 320.0, 240.0);
         let mut seen = vec![];
-        merge_detections(&mut seen, &mut d, 0.0, &setup, None);
+        measure_and_merge(&mut seen, &mut d, 0.0, &setup, None);
         assert_eq!(seen.len(), 1, "{seen:?}");
         assert_eq!(seen[0].label, Some("Person"));
     }
@@ -959,7 +1026,7 @@ mod tests {
         let b = [40.0, 100.0, 200.0, 240.0];
         let body = [60.0, 125.0, 120.0, cam.cy_px + cam.focal_px * 1.4 / 9.0];
         let mut seen = vec![ground_obstacle(&cam, &pose, body)];
-        merge_detections(
+        measure_and_merge(
             &mut seen,
             &mut class_detections(car, 0.9, b, 0.0),
             0.0,

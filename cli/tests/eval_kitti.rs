@@ -151,8 +151,10 @@ fn truth_boxes_contract_and_regression_guard() {
 
 /// Median abs % of the fused estimate on the detector's own boxes (issue 4: ≤ 1.5× the truth-box
 /// goal), reached when the guard was set; and the detector's recall.
-/// (7.8 / 4.8 / 5.6 / 7.5 with the KITTI-fitted sizes and leaking folds.)
-const FUSED_DETECTOR: [f64; 4] = [8.2, 5.1, 5.8, 6.8];
+/// (7.8 / 4.8 / 5.6 / 7.5 with the KITTI-fitted sizes and leaking folds; 8.2 / 5.1 / 5.8 / 6.8
+/// before near-duplicate boxes were averaged by score, `ssd::DUPLICATE_IOU`, which took the
+/// app's own path from 9.6 / 6.1 / 6.3 to 9.0 / 5.7 / 5.6 % at 5–10 / 10–20 / 20–30 m.)
+const FUSED_DETECTOR: [f64; 4] = [8.9, 5.3, 5.8, 6.8];
 const RECALL: f64 = 0.970;
 
 #[test]

@@ -7,7 +7,8 @@
 //!    frame (where a walker's next steps are), blended over frames and never fed pixels that lie
 //!    above, or within a margin below, an obstacle's foot in the previous frame (so an obstacle
 //!    walked towards is never learnt as floor when it reaches the band), nor inside the boxes
-//!    the learned detector found (a car standing in the band from the first frame).
+//!    the learned detector found whose size fits their class (a car standing in the band from
+//!    the first frame).
 //! 3. Per column, from the bottom up to the horizon: the first run of at least `min_run_rows`
 //!    non-floor pixels; its lowest row is the foot point, moved to the strongest vertical luma
 //!    step within ±2 rows (the edge the run starts at). A pixel on a luma edge with floor on both

@@ -34,8 +34,10 @@ const HEIGHT_M = 1.65;
  * or within 2 SDs of the difference of two readings that each have the page's stated SD σ
  * (√2·σ; σ is what a user is told as "give or take"), whichever is wider. The page runs the network in LiteRT.js on the fp16 TFLite file and the CLI in tract
  * on its ONNX conversion, and the page's answers arrive when the page's load lets them, which
- * the CLI only models by their median delay: over four runs the page's reading of 000031's car
- * at 11.57 m was 10.82, 11.35, 11.35 and 11.83 m against the CLI's 11.99–12.04 m.
+ * the CLI only models by their median delay. Until near-duplicate boxes were averaged by score
+ * (`ssd::DUPLICATE_IOU`), the page's reading of 000031's car at 11.57 m was 10.53–11.83 m over
+ * six runs against the CLI's 12.0 m, as noise flipped which of two tiles' boxes won; it is now
+ * 10.72 m (10.65–10.81 m over a run's reports) against the CLI's 10.67 m.
  */
 const AGREE = 0.05;
 /** How many SDs of the difference (√2 × the page's stated SD) the agreement may also span. */
@@ -138,7 +140,11 @@ function atBearing(obstacles, b) {
 function heldAt(recent, b) {
   const seen = recent.map((r) => atBearing(r.obstacles, b)).filter(Boolean);
   if (seen.length === 0 || seen.length * 2 < recent.length) return null;
-  return { distance_m: median(seen.map((o) => o.distance_m)), sigma_m: median(seen.map((o) => o.sigma_m)), label: seen.at(-1).label };
+  const d = seen.map((o) => o.distance_m);
+  // Which tracks the readings came from and their spread, so that a failure says why.
+  const tracks = [...new Set(seen.map((o) => `${o.id}:${o.method}:${o.label ?? '-'}`))].join(' ');
+  const spread = `${seen.length} of ${recent.length} reports, ${Math.min(...d).toFixed(2)}–${Math.max(...d).toFixed(2)} m, tracks ${tracks}`;
+  return { distance_m: median(d), sigma_m: median(seen.map((o) => o.sigma_m)), label: seen.at(-1).label, spread };
 }
 
 /**
@@ -197,7 +203,7 @@ function throughApp(frames, inferenceMs) {
 
 /** The page's distance at `o`'s box, and how it compares with `o`'s (the CLI's), in words. */
 function describe(o, seen) {
-  const page = seen ? `${seen.distance_m.toFixed(2)} ± ${seen.sigma_m.toFixed(2)} m (${seen.label ?? 'Obstacle'})` : 'nothing at its bearing';
+  const page = seen ? `${seen.distance_m.toFixed(2)} ± ${seen.sigma_m.toFixed(2)} m (${seen.label ?? 'Obstacle'}; ${seen.spread})` : 'nothing at its bearing';
   const cli = o.distance_m === null ? 'nothing' : `${o.distance_m.toFixed(2)} m (${o.label ?? 'Obstacle'})`;
   const diff = seen && o.distance_m !== null ? `, ${((100 * (seen.distance_m - o.distance_m)) / o.distance_m).toFixed(1)} %` : '';
   return `truth ${o.truth_m.toFixed(2)} m; CLI ${cli}; page ${page}${diff}`;

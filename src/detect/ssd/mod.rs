@@ -1,0 +1,159 @@
+//! Decoding of MediaPipe's SSD-MobileNetV2 (OpenImages v4, 24 classes) — everything around the
+//! network, which itself runs elsewhere: natively in the `sightline-ssd` crate (tract, on the
+//! ONNX conversion), in the browser in LiteRT.js (on the original TFLite file, driven by
+//! `sightline-web-ssd`):
+//!
+//! 1. [`TilePlan`] (`tiles`): which square crops of a frame to feed the 300×300 network. A wide frame
+//!    (KITTI's 1242×375) squeezed to a square shrinks objects 3× horizontally; square tiles keep
+//!    their shape, and extra half-height tiles along the horizon band magnify the far, small
+//!    objects that sit there (the camera model says where the horizon is).
+//! 2. [`input_from_rgba`] (`input`): bilinear resampling of a crop into the network's input, RGB in
+//!    [−1, 1], channels first (the ONNX conversion) or last (the TFLite original).
+//! 3. [`SsdDecoder::decode`] (`decode`): anchors (MediaPipe's `SsdAnchorsCalculator`: 6 layers, scales
+//!    0.2–0.95, strides 16…512, aspect ratios 1, 2, ½, 3, ⅓ plus one interpolated scale, a
+//!    reduced lowest layer, offset 0.5 → 1917 anchors), box decoding (`x, y` scaled by 10,
+//!    `h, w` by 5 and exponentiated), sigmoid class scores, class 0 ("???") ignored.
+//! 4. [`non_max_suppression`] (`nms`): greedy, per class, over all tiles of a frame. A box reaching a
+//!    tile edge that lies inside the frame is the visible part of an object that may go on
+//!    beyond the tile (a near person cut at the knees by a horizon-zoom tile): it yields to a
+//!    box of the same class from another tile that holds most of it, however they score.
+//!
+//! The settings follow MediaPipe's `object_detection_oid_v4_cpu.pbtxt` (Apache-2.0).
+
+mod decode;
+mod input;
+mod nms;
+mod tiles;
+
+pub use decode::SsdDecoder;
+pub use input::{input_from_rgba, InputLayout};
+pub use nms::{area, coverage, iou, non_max_suppression, DUPLICATE_IOU, NMS_IOU};
+pub use tiles::{Tile, TilePlan};
+
+use serde::Serialize;
+
+/// Side of the network's square input (pixels).
+pub const INPUT_SIDE: usize = 300;
+/// Values in one network input: 3 × 300 × 300.
+pub const INPUT_LEN: usize = 3 * INPUT_SIDE * INPUT_SIDE;
+/// Anchors, and so boxes, per inference.
+pub const NUM_ANCHORS: usize = 1917;
+/// Classes per box, including the background class 0.
+pub const NUM_CLASSES: usize = 24;
+
+/// The model's label map, in class-index order (class 0 is background).
+pub const LABELS: [&str; NUM_CLASSES] = [
+    "???",
+    "Bicycle",
+    "Boot",
+    "Laptop",
+    "Person",
+    "Chair",
+    "Cattle",
+    "Desk",
+    "Cat",
+    "Computer mouse",
+    "Computer monitor",
+    "Box",
+    "Mug",
+    "Coffee cup",
+    "Stationary bicycle",
+    "Table",
+    "Bottle",
+    "High heels",
+    "Vehicle",
+    "Footwear",
+    "Dog",
+    "Book",
+    "Camera",
+    "Car",
+];
+
+/// One detected object.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Detection {
+    /// Class label from [`LABELS`].
+    pub label: &'static str,
+    /// Class index into [`LABELS`].
+    #[serde(skip)]
+    pub class: usize,
+    /// Confidence in 0–1 (sigmoid of the class logit).
+    pub score: f32,
+    /// Box `[x1, y1, x2, y2]` in pixels of the frame the tiles were cut from.
+    #[serde(rename = "box")]
+    pub box_px: [f64; 4],
+    /// The sides (left, top, right, bottom) at which the box reaches an edge of its tile that
+    /// lies inside the frame: there the object may go on beyond what the tile showed.
+    #[serde(skip)]
+    pub cut_edges: [bool; 4],
+}
+
+impl Detection {
+    /// Values per detection in a flat array: class index, score, x1, y1, x2, y2.
+    pub const FLAT_LEN: usize = 6;
+
+    /// A detection of class index `class` (into [`LABELS`]), or `None` for the background class,
+    /// an index out of range, or a score outside 0–1.
+    #[must_use]
+    pub fn from_class(class: usize, score: f32, box_px: [f64; 4]) -> Option<Self> {
+        let valid = (1..NUM_CLASSES).contains(&class) && (0.0..=1.0).contains(&score);
+        valid.then(|| Self {
+            label: LABELS[class],
+            class,
+            score,
+            box_px,
+            cut_edges: [false; 4],
+        })
+    }
+
+    /// Reads detections from a flat array of [`Detection::FLAT_LEN`] values each, scaling the
+    /// boxes by `scale` (e.g. from the detector's frame to the working frame); invalid entries
+    /// are skipped. Calls `each` per detection, so that nothing is allocated.
+    pub fn each_from_flat(flat: &[f64], scale: f64, mut each: impl FnMut(Self)) {
+        for chunk in flat.chunks_exact(Self::FLAT_LEN) {
+            let class = chunk[0];
+            if !(class.is_finite() && class >= 0.0 && class.fract() == 0.0) {
+                continue;
+            }
+            let box_px = [
+                chunk[2] * scale,
+                chunk[3] * scale,
+                chunk[4] * scale,
+                chunk[5] * scale,
+            ];
+            if let Some(d) = Self::from_class(class as usize, chunk[1] as f32, box_px) {
+                each(d);
+            }
+        }
+    }
+
+    /// This detection as [`Detection::FLAT_LEN`] values, appended to `out`.
+    pub fn push_flat(&self, out: &mut Vec<f64>) {
+        out.extend([self.class as f64, f64::from(self.score)]);
+        out.extend(self.box_px);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn flat_round_trip_skips_what_is_not_a_detection() {
+        let d = Detection::from_class(4, 0.8, [1.0, 2.0, 3.0, 4.0]).unwrap();
+        let mut flat = vec![];
+        d.push_flat(&mut flat);
+        flat.extend([0.0, 0.9, 0.0, 0.0, 1.0, 1.0]); // background
+        flat.extend([99.0, 0.9, 0.0, 0.0, 1.0, 1.0]); // no such class
+        flat.extend([2.5, 0.9, 0.0, 0.0, 1.0, 1.0]); // not an index
+        flat.extend([f64::NAN, 0.9, 0.0, 0.0, 1.0, 1.0]);
+        flat.extend([23.0, 7.0, 0.0, 0.0, 1.0, 1.0]); // not a score
+        let mut back = vec![];
+        Detection::each_from_flat(&flat, 2.0, |d| back.push(d));
+        assert_eq!(back.len(), 1);
+        assert_eq!(
+            (back[0].label, back[0].box_px),
+            ("Person", [2.0, 4.0, 6.0, 8.0])
+        );
+    }
+}
