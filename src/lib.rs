@@ -6,27 +6,43 @@
 //! performs I/O and has no web dependency, so it builds and tests natively.
 //!
 //! Units: metres, pixels, milliseconds; degrees at the boundary and radians inside, as names say.
+//!
+//! ## A frame's way through the core
+//!
+//! [`engine::Engine::process_frame`] takes one frame through the modules in the order they are
+//! listed below: [`vision`] (luma and chroma planes, blur) → [`detect`] (the ground-plane
+//! detector's obstacles and their foot points; the learned detector's boxes, decoded in
+//! [`detect::ssd`] and pushed by the page) → [`observe`] (each detection measured and merged
+//! with the ground obstacles), which measures with [`estimate`] over the distance [`methods`]
+//! and [`fuse`]s them → [`track`] (obstacles followed across frames, confirmed) → [`warn`] (at
+//! most one warning, never repeated), worded by [`phrase`]. Under every stage lie the
+//! geometry of [`camera`] and [`pose`] and the class sizes of [`priors`]; beside them,
+//! [`calibrate`] (the user's calibrations), [`settings`] and [`messages`] (what the page checks
+//! and says), [`record`] (recordings to replay) and [`error`].
 #![deny(missing_docs)]
 
-pub mod calibrate;
-pub mod camera;
-pub mod error;
-pub mod estimate;
-pub mod fuse;
-pub mod messages;
-pub mod methods;
+// The engine, then its stages in the order a frame meets them.
+pub mod engine;
+pub mod vision;
+pub mod detect;
 pub mod observe;
+pub mod estimate;
+pub mod methods;
+pub mod fuse;
+pub mod track;
+pub mod warn;
 pub mod phrase;
+// What every stage stands on.
+pub mod camera;
 pub mod pose;
 pub mod priors;
+// Beside the walk: calibration, the page's settings and words, recordings, errors.
+pub mod calibrate;
+pub mod settings;
+pub mod messages;
+pub mod record;
+pub mod error;
 
 pub use error::SightlineError;
 /// The vector and quaternion types of the public API (poses, rays).
 pub use glam;
-pub mod detect;
-pub mod engine;
-pub mod record;
-pub mod settings;
-pub mod track;
-pub mod vision;
-pub mod warn;

@@ -1,0 +1,271 @@
+//! The learned detector's latest detections, and step 1: each measured as an obstacle.
+
+use serde::Serialize;
+
+use super::FrameSetup;
+use crate::detect::ssd::{area, Detection};
+use crate::detect::{Obstacle, Sources};
+use crate::estimate::{estimate_box, MonoSetup, SizeAxis};
+use crate::methods::disnet::DisNet;
+use crate::methods::Estimate;
+
+/// Most detections kept from one run of the learned detector.
+pub const MAX_DETECTIONS: usize = 64;
+/// Detections older than this are not used for a frame (milliseconds). The detector runs slower
+/// than the camera: a detector frame took 0.5 s in the page on the project's machines, and 2–4
+/// times as long on a mid-range phone; its detections reach the engine that late and must
+/// still serve the frames until the next ones arrive. Within this time the tracker, and the
+/// distance and overlap checks of every merge, keep an old box from naming what has moved.
+pub const DETECTIONS_STALE_MS: f64 = 1200.0;
+/// SD of a detected box edge (pixels of the working frame).
+const BOX_EDGE_SIGMA_PX: f64 = 2.0;
+
+/// The latest detections of the learned detector, in working-frame pixels. They are evidence
+/// once: the first frame analysed after they arrive uses them, later frames do not (else one
+/// false box, reused over frames, would confirm itself).
+#[derive(Debug, Clone, Serialize)]
+pub struct Detections {
+    /// Time of the frame they were found in (ms).
+    pub t_ms: f64,
+    /// The detections (at most [`MAX_DETECTIONS`]).
+    pub items: Vec<Detection>,
+    /// True until a frame has used them.
+    pub fresh: bool,
+    /// The detections measured for one frame, in merge order (scratch, allocated once).
+    #[serde(skip)]
+    pub(super) measured: Vec<Measured>,
+}
+
+impl Default for Detections {
+    fn default() -> Self {
+        Self {
+            t_ms: f64::NEG_INFINITY,
+            items: Vec::with_capacity(MAX_DETECTIONS),
+            fresh: false,
+            measured: Vec::with_capacity(MAX_DETECTIONS),
+        }
+    }
+}
+
+impl Detections {
+    /// Replaces the detections with those of the frame at `t_ms`, keeping the best-scoring
+    /// [`MAX_DETECTIONS`] and dropping boxes that are not finite or not inside `width × height`.
+    pub fn set(&mut self, t_ms: f64, detections: &[Detection], width: f64, height: f64) {
+        self.t_ms = t_ms;
+        self.fresh = true;
+        self.items.clear();
+        let valid = |d: &&Detection| {
+            let [x1, y1, x2, y2] = d.box_px;
+            d.score.is_finite()
+                && x1.is_finite()
+                && y1.is_finite()
+                && x2.is_finite()
+                && y2.is_finite()
+                && x1 < x2
+                && y1 < y2
+                && x2 > 0.0
+                && y2 > 0.0
+                && x1 < width
+                && y1 < height
+        };
+        for d in detections.iter().filter(valid).take(MAX_DETECTIONS) {
+            let [x1, y1, x2, y2] = d.box_px;
+            self.items.push(Detection {
+                box_px: [x1.max(0.0), y1.max(0.0), x2.min(width), y2.min(height)],
+                ..*d
+            });
+        }
+    }
+
+    /// Step 1 for one frame at `t_ms`: measures each detection as an obstacle (none when they
+    /// are stale), `disnet`, where given, joining the fusion of each. A measured size distance
+    /// is made less certain by how far the walker may have moved since the detection's frame
+    /// ([`WALKER_SPEED_MPS`]). Call before the ground detector, which is told
+    /// [`Detections::believed_boxes`], and before [`merge_detections`].
+    pub fn measure(&mut self, t_ms: f64, setup: &FrameSetup<'_>, mut disnet: Option<&mut DisNet>) {
+        let Self {
+            items, measured, ..
+        } = self;
+        measured.clear();
+        if (t_ms - self.t_ms).abs() > DETECTIONS_STALE_MS {
+            return;
+        }
+        let age_s = ((t_ms - self.t_ms) / 1000.0).max(0.0);
+        for d in items.iter() {
+            if let Some(mut m) = obstacle_of_detection(d, setup, disnet.as_deref_mut()) {
+                if let Some(p) = m.pinhole.as_mut() {
+                    p.sigma_m = p.sigma_m.hypot(WALKER_SPEED_MPS * age_s);
+                }
+                measured.push(m);
+            }
+        }
+        // Named (whole, size-checked) objects first, largest first; then the rest by score.
+        let rank = |m: &Measured| match m.obstacle.label {
+            Some(_) => (0, -area(&m.obstacle.box_px)),
+            None => (1, -f64::from(m.score)),
+        };
+        measured.sort_unstable_by(|a, b| {
+            let (ra, rb) = (rank(a), rank(b));
+            ra.0.cmp(&rb.0).then(ra.1.total_cmp(&rb.1))
+        });
+    }
+
+    /// The boxes (working pixels) of the measured detections whose size does not contradict
+    /// their class: where an object stands, so the floor is not learnt there. A box the engine
+    /// itself judges wrong says nothing about the floor: the sample walk's wall and floor, boxed
+    /// whole as a "Laptop" (0.42–0.66) by the full-frame tile, had kept the floor from being
+    /// learnt over three quarters of the frame, and the floor tiles at its right edge were
+    /// warned of as an obstacle 1.7 m away.
+    pub fn believed_boxes(&self) -> impl Iterator<Item = [f64; 4]> + '_ {
+        self.measured
+            .iter()
+            .filter(|m| !m.obstacle.methods_disagree)
+            .map(|m| m.obstacle.box_px)
+    }
+}
+
+/// Distance within which a box edge counts as at the frame's edge (pixels): the detector's
+/// boxes are clamped to the frame, so a box going on beyond it ends exactly there.
+const FRAME_EDGE_MARGIN_PX: f64 = 1.0;
+
+/// Which of a box's vertical extremes the frame cuts off.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct FrameCut {
+    /// The box reaches the frame's top: the object may go on above it.
+    top: bool,
+    /// The box reaches the frame's bottom: the foot is out of view.
+    bottom: bool,
+}
+
+impl FrameCut {
+    /// The cut of `box_px` in a frame `height_px` tall.
+    fn of(box_px: &[f64; 4], height_px: u32) -> Self {
+        Self {
+            top: box_px[1] <= FRAME_EDGE_MARGIN_PX,
+            bottom: box_px[3] >= f64::from(height_px) - FRAME_EDGE_MARGIN_PX,
+        }
+    }
+}
+
+/// True when a box cut off at the top is already too tall for its class: pinhole from the
+/// visible height can only over-read the distance (the whole object is taller), so a pinhole
+/// distance more than three combined SDs nearer than the foot's says the class is wrong — a
+/// wall filling the view is not a laptop.
+fn too_big_for_its_class(pinhole: &Estimate, tilt: &Estimate) -> bool {
+    let sigma = pinhole.sigma_m.hypot(tilt.sigma_m);
+    pinhole.distance_m + 3.0 * sigma < tilt.distance_m
+}
+
+/// One detection, measured.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Measured {
+    /// The detector's score (0–1).
+    pub(super) score: f32,
+    /// The obstacle it stands for.
+    pub(super) obstacle: Obstacle,
+    /// Its pinhole estimate, to fuse into a ground obstacle of the same object.
+    pub(super) pinhole: Option<Estimate>,
+    /// True when its own methods vouch for it, so that it may be an obstacle of its own.
+    pub(super) stands_alone: bool,
+    /// True when its foot is below the frame: its distance is an upper bound.
+    pub(super) bound: bool,
+}
+
+/// Step 1: a detection as an obstacle with its methods fused, or `None` for a class without a
+/// size prior or a box no method can measure.
+///
+/// A box cut off by both the frame's top and bottom has neither a foot nor a height, and is
+/// `None`. The network's boxes of that kind are mostly its whole input tile, scored 0.4–0.66
+/// as "Laptop" or "Table" over the e2e clips' wall and floor: taken as the bottom row's bound,
+/// such a box pulled the box 3.7 m ahead in its columns to "Laptop, about 1 metre". What truly
+/// fills the view that near, the ground detector sees from the frame's bottom row up.
+///
+/// A box cut off by the frame's top or bottom has lost part of its height, so only its foot's
+/// tilt distance is used (for a cut bottom, the bottom row's floor distance, an upper bound).
+/// It is named only when its size can be checked against its class and fits: a whole box whose
+/// methods agree, or a box cut at the top that is not already too big for its class. A box cut
+/// at the bottom keeps its name as scored: nothing in view can contradict it, and it stands
+/// alone, since what is that near must be warned about. A box cut at the top can only be shown
+/// too big, never too small, for its class (the SSD's false boxes over the floor's edge in the
+/// e2e clip were such), so it needs a ground obstacle to vouch for it.
+fn obstacle_of_detection(
+    d: &Detection,
+    setup: &FrameSetup<'_>,
+    disnet: Option<&mut DisNet>,
+) -> Option<Measured> {
+    if WORN_CLASSES.contains(&d.label) {
+        return None;
+    }
+    let prior = setup.sizes.get(d.label)?;
+    let mono = MonoSetup {
+        camera: *setup.scene.camera,
+        pose: Some(*setup.scene.pose),
+        camera_height_m: setup.scene.camera_height_m,
+        tilt_noise: *setup.scene.noise,
+        box_sigma_px: BOX_EDGE_SIGMA_PX,
+        axis: SizeAxis::Height,
+    };
+    let cut = FrameCut::of(&d.box_px, setup.scene.camera.height_px);
+    if cut.top && cut.bottom {
+        return None;
+    }
+    // DisNet reads the box's full extent, so a cut box's answer would be thrown away unread.
+    let disnet = disnet.filter(|_| !(cut.top || cut.bottom));
+    let estimates = estimate_box(&mono, &d.box_px, Some(&prior), disnet);
+    let (estimate, pinhole, disagree) = if cut.bottom {
+        (estimates.tilt.ok()?, None, false)
+    } else if cut.top {
+        let tilt = estimates.tilt.ok()?;
+        let too_big = estimates
+            .pinhole
+            .is_ok_and(|p| too_big_for_its_class(&p, &tilt));
+        (tilt, None, too_big)
+    } else {
+        (estimates.fused?, estimates.pinhole.ok(), estimates.disagree)
+    };
+    let label = (d.score >= NAMING_MIN_SCORE && !disagree).then_some(d.label);
+    let mut obstacle = Obstacle::from_box(
+        estimate,
+        d.box_px,
+        setup.scene.camera,
+        setup.scene.pose,
+        label,
+    )?;
+    obstacle.methods_disagree = disagree;
+    obstacle.sources = Sources::LEARNED;
+    Some(Measured {
+        score: d.score,
+        obstacle,
+        pinhole,
+        stands_alone: !disagree && (cut.bottom || !cut.top),
+        bound: cut.bottom,
+    })
+}
+
+/// The detector's classes of what people wear. On a street they are on someone's feet: the
+/// walker is warned of the person (and the ground detector still sees a shoe left on the
+/// floor, unnamed). Named, they call a person's leg "Footwear" (the detector scored a KITTI
+/// pedestrian's shoes 0.64–0.65 and the pedestrian 0.53).
+pub const WORN_CLASSES: [&str; 3] = ["Footwear", "Boot", "High heels"];
+
+/// Lowest detector score at which an obstacle is called by the detector's class ("Person, …"),
+/// when its size fits the class too; below it the box still counts (as a distance), but it is
+/// an "Obstacle". It is the page's own detection threshold (`detector-link.js` `MIN_SCORE`):
+/// what keeps a wrong name unsaid is the size check ([`crate::fuse::methods_disagree`],
+/// [`too_big_for_its_class`]) and the tracker's confirmation, not the score.
+///
+/// Measured on two kinds of scene:
+/// - the 101 KITTI frames through the app (`eval kitti --through app`). This model scores
+///   pedestrians low: at 0.5, 17 of 27 found pedestrians were named Person and 151 of 169 cars
+///   Car; at 0.4, 26 of 27 and 169 of 169. Raw, its "Person" boxes of 0.4–0.5 were 15 people
+///   and 52 not, but after the size check and confirmation the named obstacles within 15 m that
+///   match no labelled object and no DontCare region went only from 8 to 14 (Bicycle 5 → 8, at
+///   the frames' left edge where bicycles stand parked; Car 3 → 4; Person 0 → 2);
+/// - the tests' synthetic box, which the model calls a "Laptop" at 0.40–0.53 from afar and up to
+///   0.71 filling the view: the size check keeps that name unsaid whatever the score (the e2e
+///   clips' phrases call it an "Obstacle" or, as it is, a "Box").
+pub const NAMING_MIN_SCORE: f32 = 0.4;
+
+/// The fastest a walker closes on an obstacle (m/s): how much less certain a detection's
+/// distance grows each second after its frame.
+pub const WALKER_SPEED_MPS: f64 = 1.5;
