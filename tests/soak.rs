@@ -11,7 +11,7 @@ mod common;
 
 use common::{BoxObstacle, Scene};
 use sightline::camera::{CameraIntrinsics, CameraModel};
-use sightline::detect::ssd::Detection;
+use sightline::detect::ssd::{Class, Detection};
 use sightline::engine::{Engine, EngineConfig};
 use sightline::methods::disnet::DisNetModel;
 use sightline::pose::{OrientationSample, Pose, Reading};
@@ -74,7 +74,7 @@ fn memory_stays_flat_over_a_long_walk() {
         })
         .collect();
     let mut engine = Engine::new(config).unwrap();
-    let person = Detection::from_class(4, 0.9, [40.0, 20.0, 60.0, 80.0]).unwrap();
+    let person = Detection::of(Class::Person, 0.9, [40.0, 20.0, 60.0, 80.0]).unwrap();
     let mut warnings = 0usize;
     let mut step = |engine: &mut Engine, i: usize| {
         let t_ms = i as f64 * 100.0;

@@ -348,7 +348,8 @@ fn trace_delivery(frame_ms: f64, t_ms: f64, detections: &[Detection]) {
             let [x1, y1, x2, y2] = d.box_px;
             format!(
                 "{} {:.2} [{x1:.0},{y1:.0},{x2:.0},{y2:.0}]",
-                d.label, d.score
+                d.label(),
+                d.score
             )
         })
         .collect();

@@ -104,7 +104,7 @@ pub fn best_match<'a>(
     let accepted = matching_labels(kitti_class)?;
     detections
         .iter()
-        .filter(|d| accepted.contains(&d.label))
+        .filter(|d| accepted.contains(&d.label()))
         .map(|d| (iou(&d.box_px, box_px), d))
         .filter(|(overlap, _)| *overlap >= min_iou)
         .max_by(|a, b| a.0.total_cmp(&b.0))

@@ -3,7 +3,7 @@
 use serde::Serialize;
 
 use super::FrameSetup;
-use crate::detect::ssd::{area, Detection};
+use crate::detect::ssd::{area, Class, Detection};
 use crate::detect::{Obstacle, Sources};
 use crate::estimate::{estimate_box, MonoSetup, SizeAxis};
 use crate::methods::disnet::DisNet;
@@ -193,10 +193,10 @@ fn obstacle_of_detection(
     setup: &FrameSetup<'_>,
     disnet: Option<&mut DisNet>,
 ) -> Option<Measured> {
-    if WORN_CLASSES.contains(&d.label) {
+    if WORN_CLASSES.contains(&d.class) {
         return None;
     }
-    let prior = setup.sizes.get(d.label)?;
+    let prior = setup.sizes.get(d.label())?;
     let mono = MonoSetup {
         camera: *setup.scene.camera,
         pose: Some(*setup.scene.pose),
@@ -223,7 +223,7 @@ fn obstacle_of_detection(
     } else {
         (estimates.fused?, estimates.pinhole.ok(), estimates.disagree)
     };
-    let label = (d.score >= NAMING_MIN_SCORE && !disagree).then_some(d.label);
+    let label = (d.score >= NAMING_MIN_SCORE && !disagree).then_some(d.label());
     let mut obstacle = Obstacle::from_box(
         estimate,
         d.box_px,
@@ -246,7 +246,7 @@ fn obstacle_of_detection(
 /// walker is warned of the person (and the ground detector still sees a shoe left on the
 /// floor, unnamed). Named, they call a person's leg "Footwear" (the detector scored a KITTI
 /// pedestrian's shoes 0.64–0.65 and the pedestrian 0.53).
-pub const WORN_CLASSES: [&str; 3] = ["Footwear", "Boot", "High heels"];
+pub const WORN_CLASSES: [Class; 3] = [Class::Footwear, Class::Boot, Class::HighHeels];
 
 /// Lowest detector score at which an obstacle is called by the detector's class ("Person, …"),
 /// when its size fits the class too; below it the box still counts (as a distance), but it is

@@ -3,7 +3,7 @@
 use super::*;
 use crate::camera::CameraIntrinsics;
 use crate::camera::CameraModel;
-use crate::detect::ssd::Detection;
+use crate::detect::ssd::{Class, Detection};
 use crate::detect::Obstacle;
 use crate::methods::disnet::DisNet;
 use crate::methods::optical::FocusReading;
@@ -78,13 +78,13 @@ fn detections(b: [f64; 4], t_ms: f64) -> Detections {
 
 /// A person detection scoring `score`.
 fn scored_detections(b: [f64; 4], t_ms: f64, score: f32) -> Detections {
-    class_detections(4, score, b, t_ms)
+    class_detections(Class::Person, score, b, t_ms)
 }
 
-/// A detection of class `class` (an index into the detector's labels).
-fn class_detections(class: usize, score: f32, b: [f64; 4], t_ms: f64) -> Detections {
+/// A detection of `class`.
+fn class_detections(class: Class, score: f32, b: [f64; 4], t_ms: f64) -> Detections {
     let mut d = Detections::default();
-    let one = Detection::from_class(class, score, b).unwrap();
+    let one = Detection::of(class, score, b).unwrap();
     d.set(t_ms, &[one], 320.0, 240.0);
     d
 }
@@ -133,7 +133,7 @@ fn an_unsure_detection_gives_its_distance_but_not_its_name_and_merges_once() {
     // Two boxes of one object in one frame: the second does not fuse its pinhole in again.
     let mut seen = vec![ground_obstacle(&cam, &pose, b)];
     let mut two = Detections::default();
-    let box_of = |score| Detection::from_class(4, score, b).unwrap();
+    let box_of = |score| Detection::of(Class::Person, score, b).unwrap();
     let (unsure, less) = (NAMING_MIN_SCORE - 0.05, NAMING_MIN_SCORE - 0.1);
     two.set(0.0, &[box_of(unsure), box_of(less)], 320.0, 240.0);
     measure_and_merge(&mut seen, &mut two, 100.0, &setup, None);
@@ -290,10 +290,7 @@ fn a_box_filling_the_view_is_not_named_by_a_class_too_small_for_it() {
     let setup = setup_of(&cam, &pose, &sizes);
     let foot = cam.cy_px + cam.focal_px * 1.4 / 4.0;
     let b = [10.0, 0.0, 310.0, foot];
-    let laptop = crate::detect::ssd::LABELS
-        .iter()
-        .position(|l| *l == "Laptop")
-        .unwrap();
+    let laptop = Class::Laptop;
     let laptop_at = |b| class_detections(laptop, 0.9, b, 0.0);
     let mut seen = vec![ground_obstacle(&cam, &pose, b)];
     let before = seen[0].estimate;
@@ -340,7 +337,7 @@ fn a_box_cut_off_by_the_frame_keeps_only_the_bottom_row_bound() {
     let far = person_box(&cam, 3.7);
     let mut seen = vec![ground_obstacle(&cam, &pose, far)];
     let before = seen[0].estimate;
-    let mut tile = class_detections(3, 0.6, [1.0, 0.5, 239.5, 239.5], 0.0);
+    let mut tile = class_detections(Class::Laptop, 0.6, [1.0, 0.5, 239.5, 239.5], 0.0);
     measure_and_merge(&mut seen, &mut tile, 0.0, &setup, None);
     assert_eq!(
         (seen.len(), seen[0].label, seen[0].estimate),
@@ -449,22 +446,18 @@ fn what_people_wear_is_not_an_obstacle_of_its_own() {
     let foot = cam.cy_px + cam.focal_px * 1.4 / 5.0;
     let shoe = [150.0, foot - 8.0, 165.0, foot];
     for worn in WORN_CLASSES {
-        let class = crate::detect::ssd::LABELS
-            .iter()
-            .position(|l| *l == worn)
-            .unwrap();
         let mut seen = vec![ground_obstacle(&cam, &pose, shoe)];
         measure_and_merge(
             &mut seen,
-            &mut class_detections(class, 0.9, shoe, 0.0),
+            &mut class_detections(worn, 0.9, shoe, 0.0),
             0.0,
             &setup,
             None,
         );
-        assert_eq!(seen[0].label, None, "{worn}");
+        assert_eq!(seen[0].label, None, "{worn:?}");
         assert!(
-            alone(&class_detections(class, 0.9, shoe, 0.0), &setup).is_empty(),
-            "{worn}"
+            alone(&class_detections(worn, 0.9, shoe, 0.0), &setup).is_empty(),
+            "{worn:?}"
         );
     }
 }
@@ -476,16 +469,13 @@ fn a_box_inside_a_named_one_at_its_distance_is_a_part() {
     let (cam, pose, sizes) = scene();
     let setup = setup_of(&cam, &pose, &sizes);
     let b = person_box(&cam, 6.0);
-    let bike_class = crate::detect::ssd::LABELS
-        .iter()
-        .position(|l| *l == "Bicycle")
-        .unwrap();
+    let bike_class = Class::Bicycle;
     let bike_h = cam.focal_px * 1.05 / 6.0;
     let bike = [b[0] + 5.0, b[3] - bike_h, b[2] + 5.0, b[3]];
     let mut d = Detections::default();
     let items = [
-        Detection::from_class(bike_class, 0.9, bike).unwrap(),
-        Detection::from_class(4, 0.9, b).unwrap(),
+        Detection::of(bike_class, 0.9, bike).unwrap(),
+        Detection::of(Class::Person, 0.9, b).unwrap(),
     ];
     d.set(0.0, &items, 320.0, 240.0);
     let mut seen = vec![];
@@ -500,10 +490,7 @@ fn nothing_farther_shows_through_an_object_whose_foot_is_below_the_frame() {
     // car's own body, puts a "foot" on it at 9 m. The car is no farther than its bound.
     let (cam, pose, sizes) = scene();
     let setup = setup_of(&cam, &pose, &sizes);
-    let car = crate::detect::ssd::LABELS
-        .iter()
-        .position(|l| *l == "Car")
-        .unwrap();
+    let car = Class::Car;
     let b = [40.0, 100.0, 200.0, 240.0];
     let body = [60.0, 125.0, 120.0, cam.cy_px + cam.focal_px * 1.4 / 9.0];
     let mut seen = vec![ground_obstacle(&cam, &pose, body)];

@@ -265,7 +265,7 @@ pub fn evaluate_detected(
         .zip(&matches)
         .map(|(o, found)| {
             found.map_or_else(BoxEstimates::not_seen, |d| {
-                let prior = built_in(d.label);
+                let prior = built_in(d.label());
                 estimate_box(
                     &o.setup(Knowing::Nothing),
                     &d.box_px,

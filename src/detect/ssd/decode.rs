@@ -1,6 +1,6 @@
 //! The network's raw outputs as boxes in frame pixels: [`SsdDecoder`].
 
-use super::{Detection, Tile, INPUT_SIDE, LABELS, NUM_ANCHORS, NUM_CLASSES};
+use super::{Class, Detection, Tile, INPUT_SIDE, NUM_ANCHORS, NUM_CLASSES};
 use crate::error::SightlineError;
 use crate::vision::check_len;
 
@@ -105,6 +105,9 @@ impl SsdDecoder {
                 .skip(1)
                 .max_by(|a, b| a.1.total_cmp(b.1))
                 .unwrap_or((0, &f32::NEG_INFINITY));
+            let Some(class) = Class::from_index(class) else {
+                continue;
+            };
             if logit.is_nan() || logit < min_logit {
                 continue;
             }
@@ -120,7 +123,6 @@ impl SsdDecoder {
                 to_px(cy + h / 2.0, tile.y0),
             ];
             out.push(Detection {
-                label: LABELS[class],
                 class,
                 score: 1.0 / (1.0 + (-logit).exp()),
                 box_px,
@@ -165,7 +167,7 @@ mod tests {
         d.decode(&boxes, &logits, &tile, 0.5, &mut out).unwrap();
         assert_eq!(out.len(), 1);
         let det = out[0];
-        assert_eq!(det.label, "Person");
+        assert_eq!(det.class, Class::Person);
         assert!((det.score - 0.880_797).abs() < 1e-5);
         let a = d.anchors[index];
         let cx = 100.0 + f64::from(a.x) * 600.0;

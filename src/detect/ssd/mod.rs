@@ -69,14 +69,117 @@ pub const LABELS: [&str; NUM_CLASSES] = [
     "Car",
 ];
 
+/// One of the model's classes; its discriminant is its class index (0, the background, is no
+/// class).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Class {
+    /// "Bicycle".
+    Bicycle = 1,
+    /// "Boot".
+    Boot,
+    /// "Laptop".
+    Laptop,
+    /// "Person".
+    Person,
+    /// "Chair".
+    Chair,
+    /// "Cattle".
+    Cattle,
+    /// "Desk".
+    Desk,
+    /// "Cat".
+    Cat,
+    /// "Computer mouse".
+    ComputerMouse,
+    /// "Computer monitor".
+    ComputerMonitor,
+    /// "Box".
+    Box,
+    /// "Mug".
+    Mug,
+    /// "Coffee cup".
+    CoffeeCup,
+    /// "Stationary bicycle".
+    StationaryBicycle,
+    /// "Table".
+    Table,
+    /// "Bottle".
+    Bottle,
+    /// "High heels".
+    HighHeels,
+    /// "Vehicle".
+    Vehicle,
+    /// "Footwear".
+    Footwear,
+    /// "Dog".
+    Dog,
+    /// "Book".
+    Book,
+    /// "Camera".
+    Camera,
+    /// "Car".
+    Car,
+}
+
+impl Class {
+    /// Every class, in class-index order (from 1).
+    pub const ALL: [Class; NUM_CLASSES - 1] = [
+        Class::Bicycle,
+        Class::Boot,
+        Class::Laptop,
+        Class::Person,
+        Class::Chair,
+        Class::Cattle,
+        Class::Desk,
+        Class::Cat,
+        Class::ComputerMouse,
+        Class::ComputerMonitor,
+        Class::Box,
+        Class::Mug,
+        Class::CoffeeCup,
+        Class::StationaryBicycle,
+        Class::Table,
+        Class::Bottle,
+        Class::HighHeels,
+        Class::Vehicle,
+        Class::Footwear,
+        Class::Dog,
+        Class::Book,
+        Class::Camera,
+        Class::Car,
+    ];
+
+    /// The class of index `index`, or `None` for the background (0) or an index out of range.
+    #[must_use]
+    pub fn from_index(index: usize) -> Option<Self> {
+        Self::ALL.get(index.checked_sub(1)?).copied()
+    }
+
+    /// Its class index, as the network numbers it.
+    #[must_use]
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// Its label in the model's label map ("Person").
+    #[must_use]
+    pub fn label(self) -> &'static str {
+        LABELS[self.index()]
+    }
+}
+
+impl Serialize for Class {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(self.label())
+    }
+}
+
 /// One detected object.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Detection {
-    /// Class label from [`LABELS`].
-    pub label: &'static str,
-    /// Class index into [`LABELS`].
-    #[serde(skip)]
-    pub class: usize,
+    /// Its class, as its label in JSON.
+    #[serde(rename = "label")]
+    pub class: Class,
     /// Confidence in 0–1 (sigmoid of the class logit).
     pub score: f32,
     /// Box `[x1, y1, x2, y2]` in pixels of the frame the tiles were cut from.
@@ -92,18 +195,21 @@ impl Detection {
     /// Values per detection in a flat array: class index, score, x1, y1, x2, y2.
     pub const FLAT_LEN: usize = 6;
 
-    /// A detection of class index `class` (into [`LABELS`]), or `None` for the background class,
-    /// an index out of range, or a score outside 0–1.
+    /// A detection of `class`, or `None` for a score outside 0–1.
     #[must_use]
-    pub fn from_class(class: usize, score: f32, box_px: [f64; 4]) -> Option<Self> {
-        let valid = (1..NUM_CLASSES).contains(&class) && (0.0..=1.0).contains(&score);
-        valid.then(|| Self {
-            label: LABELS[class],
+    pub fn of(class: Class, score: f32, box_px: [f64; 4]) -> Option<Self> {
+        (0.0..=1.0).contains(&score).then_some(Self {
             class,
             score,
             box_px,
             cut_edges: [false; 4],
         })
+    }
+
+    /// Its class's label ("Person").
+    #[must_use]
+    pub fn label(&self) -> &'static str {
+        self.class.label()
     }
 
     /// Reads detections from a flat array of [`Detection::FLAT_LEN`] values each, scaling the
@@ -121,7 +227,9 @@ impl Detection {
                 chunk[4] * scale,
                 chunk[5] * scale,
             ];
-            if let Some(d) = Self::from_class(class as usize, chunk[1] as f32, box_px) {
+            let detection = Class::from_index(class as usize)
+                .and_then(|c| Self::of(c, chunk[1] as f32, box_px));
+            if let Some(d) = detection {
                 each(d);
             }
         }
@@ -129,7 +237,7 @@ impl Detection {
 
     /// This detection as [`Detection::FLAT_LEN`] values, appended to `out`.
     pub fn push_flat(&self, out: &mut Vec<f64>) {
-        out.extend([self.class as f64, f64::from(self.score)]);
+        out.extend([self.class.index() as f64, f64::from(self.score)]);
         out.extend(self.box_px);
     }
 }
@@ -140,7 +248,7 @@ mod tests {
 
     #[test]
     fn flat_round_trip_skips_what_is_not_a_detection() {
-        let d = Detection::from_class(4, 0.8, [1.0, 2.0, 3.0, 4.0]).unwrap();
+        let d = Detection::of(Class::Person, 0.8, [1.0, 2.0, 3.0, 4.0]).unwrap();
         let mut flat = vec![];
         d.push_flat(&mut flat);
         flat.extend([0.0, 0.9, 0.0, 0.0, 1.0, 1.0]); // background
@@ -152,7 +260,7 @@ mod tests {
         Detection::each_from_flat(&flat, 2.0, |d| back.push(d));
         assert_eq!(back.len(), 1);
         assert_eq!(
-            (back[0].label, back[0].box_px),
+            (back[0].label(), back[0].box_px),
             ("Person", [2.0, 4.0, 6.0, 8.0])
         );
     }

@@ -147,27 +147,23 @@ fn score_weighted_box<'a>(
 
 #[cfg(test)]
 mod tests {
-    use super::super::{Tile, LABELS};
+    use super::super::{Class, Tile};
     use super::*;
 
     #[test]
     fn nms_keeps_the_best_per_class() {
-        let det = |class: usize, score: f32, x: f64| Detection {
-            label: LABELS[class],
-            class,
-            score,
-            box_px: [x, 0.0, x + 10.0, 10.0],
-            cut_edges: [false; 4],
-        };
+        let det =
+            |class, score, x: f64| Detection::of(class, score, [x, 0.0, x + 10.0, 10.0]).unwrap();
+        let (person, car) = (Class::Person, Class::Car);
         let mut d = vec![
-            det(4, 0.6, 0.0),
-            det(4, 0.9, 1.0),
-            det(23, 0.7, 1.0),
-            det(4, 0.8, 50.0),
+            det(person, 0.6, 0.0),
+            det(person, 0.9, 1.0),
+            det(car, 0.7, 1.0),
+            det(person, 0.8, 50.0),
         ];
         non_max_suppression(&mut d, 0.5);
-        let kept: Vec<(usize, f32)> = d.iter().map(|d| (d.class, d.score)).collect();
-        assert_eq!(kept, [(4, 0.9), (4, 0.8), (23, 0.7)]);
+        let kept: Vec<(Class, f32)> = d.iter().map(|d| (d.class, d.score)).collect();
+        assert_eq!(kept, [(person, 0.9), (person, 0.8), (car, 0.7)]);
         assert!((iou(&[0.0, 0.0, 2.0, 2.0], &[1.0, 1.0, 3.0, 3.0]) - 1.0 / 7.0).abs() < 1e-12);
     }
 
@@ -177,7 +173,7 @@ mod tests {
         // scoring 0.50 and 0.53 by turns as the camera's noise changed.
         let small = [92.4, 195.6, 218.3, 324.4];
         let large = [85.2, 190.8, 223.0, 329.4];
-        let car = |score: f32, b: [f64; 4]| Detection::from_class(23, score, b).unwrap();
+        let car = |score: f32, b: [f64; 4]| Detection::of(Class::Car, score, b).unwrap();
         let kept = |a: f32, b: f32| {
             let mut d = vec![
                 car(a, small),
@@ -224,7 +220,7 @@ mod tests {
         assert_eq!(zoom.cut_edges(&knees), [false, false, false, true]);
         let det = |score: f32, box_px: [f64; 4], tile: &Tile| Detection {
             cut_edges: tile.cut_edges(&box_px),
-            ..Detection::from_class(4, score, box_px).unwrap()
+            ..Detection::of(Class::Person, score, box_px).unwrap()
         };
         let mut d = vec![det(0.9, knees, &zoom), det(0.7, whole, &full)];
         non_max_suppression(&mut d, 0.5);
