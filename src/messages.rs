@@ -32,6 +32,12 @@ const fn m(key: &'static str, en: &'static str, de: &'static str) -> Message {
 pub const MESSAGES: &[Message] = &[
     // A walk: its start, its state, what stops it and what brings it back.
     m("starting", "Starting Sightline.", "Sightline startet."),
+    m("startingState", "Starting…", "Startet …"),
+    m(
+        "detectorTime",
+        "Object detector: {n} ms a frame.",
+        "Objekterkennung: {n} ms pro Bild.",
+    ),
     m(
         "running",
         "Running. Hold the phone upright, camera facing ahead.",
@@ -539,6 +545,125 @@ pub const MESSAGES: &[Message] = &[
         "aimNone",
         "Record an aim at a floor mark first.",
         "Zielen Sie zuerst auf eine Bodenmarke.",
+    ),    // Settings: each one's name (the schema's keys, `src/settings.rs`), what is wrong with a
+    // value, and what became of it.
+    m("setting.height", "camera height", "Kamerahöhe"),
+    m("setting.hfov", "field of view", "Bildwinkel"),
+    m("setting.focal", "focal length", "Brennweite"),
+    m("setting.warn", "warning distance", "Warnabstand"),
+    m("setting.close", "close-warning distance", "Nahwarnabstand"),
+    m("setting.repeat", "repeat interval", "Wiederholungsabstand"),
+    m("setting.output", "way warnings reach you", "Weg der Warnungen"),
+    m("setting.tones", "tones with speech", "Töne zur Sprache"),
+    m("setting.verbosity", "verbosity", "Ausführlichkeit"),
+    m("setting.rate", "speech rate", "Sprechtempo"),
+    m("setting.voice", "voice", "Stimme"),
+    m("setting.haptics", "vibration", "Vibration"),
+    m("setting.language", "language", "Sprache"),
+    m("setting.directions", "direction style", "Richtungsangabe"),
+    m("setting.units", "units", "Einheiten"),
+    m("setting.step", "step length", "Schrittlänge"),
+    m("setting.source", "source", "Quelle"),
+    m("setting.calibration", "camera calibration", "Kamerakalibrierung"),
+    m("setting.camera_height", "camera height record", "gespeicherte Kamerahöhe"),
+    m(
+        "settingNotNumber",
+        "{name}: \"{value}\" is not a number from {min} to {max}",
+        "{name}: „{value}“ ist keine Zahl von {min} bis {max}",
+    ),
+    m(
+        "settingNotChoice",
+        "{name}: \"{value}\" is not one of {choices}",
+        "{name}: „{value}“ ist keiner der Werte {choices}",
+    ),
+    m(
+        "settingVoiceLong",
+        "{name}: a voice name longer than {n} characters",
+        "{name}: ein Stimmenname mit mehr als {n} Zeichen",
+    ),
+    m("settingBadRecord", "{name}: not a valid record", "{name}: kein gültiger Eintrag"),
+    m(
+        "settingCloseBeyond",
+        "the close-warning distance, {close} m, is beyond the warning distance: using {warn} m",
+        "der Nahwarnabstand, {close} m, liegt über dem Warnabstand: verwendet wird {warn} m",
+    ),
+    m(
+        "settingBothFocal",
+        "both a field of view and a focal length were given: using the focal length",
+        "Bildwinkel und Brennweite wurden beide angegeben: verwendet wird die Brennweite",
+    ),
+    m("settingIgnored", "Setting ignored: {problem}.", "Einstellung ignoriert: {problem}."),
+    m("ready", "Ready.", "Bereit."),
+    m("tapStart", "Tap Start.", "Tippen Sie auf Start."),
+    m(
+        "someIgnored",
+        "Some settings were ignored: {problems}.",
+        "Einige Einstellungen wurden ignoriert: {problems}.",
+    ),
+    m(
+        "storedInvalid",
+        "The stored {name} was not valid ({value}), so it was reset to its default ({default}).",
+        "Die gespeicherte Einstellung „{name}“ war ungültig ({value}) und wurde auf ihren Standardwert ({default}) zurückgesetzt.",
+    ),
+    m(
+        "storedDamaged",
+        "The stored {name} was damaged, so it was reset to its default ({default}).",
+        "Die gespeicherte Einstellung „{name}“ war beschädigt und wurde auf ihren Standardwert ({default}) zurückgesetzt.",
+    ),
+    m(
+        "storedBeyondWarn",
+        "The stored {name} was beyond the warning distance, so it was reset to its default ({default}).",
+        "Die gespeicherte Einstellung „{name}“ lag über dem Warnabstand und wurde auf ihren Standardwert ({default}) zurückgesetzt.",
+    ),
+    m("defaultNone", "none", "keiner"),
+    m("defaultBrowser", "the browser's default", "der des Browsers"),
+    m(
+        "storeUnreadable",
+        "The stored settings could not be read, so every setting was reset to its default.",
+        "Die gespeicherten Einstellungen konnten nicht gelesen werden, daher wurde jede Einstellung auf ihren Standardwert zurückgesetzt.",
+    ),
+    m(
+        "storeNewer",
+        "The stored settings come from a newer version of Sightline, so every setting was reset to its default.",
+        "Die gespeicherten Einstellungen stammen aus einer neueren Version von Sightline, daher wurde jede Einstellung auf ihren Standardwert zurückgesetzt.",
+    ),
+    m(
+        "storeReset",
+        "Every setting was reset to its default, and the calibration was removed.",
+        "Jede Einstellung wurde auf ihren Standardwert zurückgesetzt, und die Kalibrierung wurde entfernt.",
+    ),
+    m(
+        "storeResetVisit",
+        "Every setting was reset to its default for this visit (this browser keeps no settings).",
+        "Jede Einstellung wurde für diesen Besuch auf ihren Standardwert zurückgesetzt (dieser Browser speichert keine Einstellungen).",
+    ),
+    m(
+        "distancesAtStart",
+        " Distances change when you next tap Start.",
+        " Entfernungen ändern sich, wenn Sie das nächste Mal auf Start tippen.",
+    ),
+    m("notSaved", "Not saved: {problems}.", "Nicht gespeichert: {problems}."),
+    m("savedSetting", "Saved{later}{problems}.", "Gespeichert{later}{problems}."),
+    m(
+        "visitOnlySetting",
+        "Applied to this visit only (this browser keeps no settings){later}{problems}.",
+        "Nur für diesen Besuch übernommen (dieser Browser speichert keine Einstellungen){later}{problems}.",
+    ),
+    m(
+        "appliesAtStart",
+        ": applies when you next tap Start",
+        ": gilt, wenn Sie das nächste Mal auf Start tippen",
+    ),
+    m(
+        "linkVisitOnly",
+        "This link's settings apply to this visit only: {changes}.",
+        "Die Einstellungen dieses Links gelten nur für diesen Besuch: {changes}.",
+    ),
+    m("linkKept", "Kept on this phone: {changes}.", "Auf diesem Telefon behalten: {changes}."),
+    m(
+        "linkNotKept",
+        "Not kept: this browser keeps no settings. They apply to this visit only.",
+        "Nicht behalten: Dieser Browser speichert keine Einstellungen. Sie gelten nur für diesen Besuch.",
     ),
 ];
 
@@ -592,6 +717,22 @@ mod tests {
         }
         assert_eq!(text("starting", "fr"), None);
         assert_eq!(text("nothing", "en"), None);
+    }
+
+    #[test]
+    fn every_setting_and_record_of_the_schema_has_its_name() {
+        let schema = crate::settings::schema();
+        let keys = schema.settings.iter().map(|s| s.key);
+        for key in keys.chain(schema.records.iter().map(|r| r.key)) {
+            for locale in LOCALES {
+                let name = text(&format!("setting.{key}"), locale.tag);
+                assert!(
+                    name.is_some_and(|n| !n.is_empty()),
+                    "{key} in {}",
+                    locale.tag
+                );
+            }
+        }
     }
 
     #[test]

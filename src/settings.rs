@@ -39,8 +39,6 @@ pub enum Values {
         default: Option<f64>,
         /// Its unit ("m", "s", "deg", or "" for a ratio).
         unit: &'static str,
-        /// What it is, for messages ("camera height in metres").
-        what: &'static str,
     },
     /// One of `choices`.
     Choice {
@@ -61,10 +59,9 @@ pub enum Values {
 /// One setting.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Setting {
-    /// Its key in links and in the store ("height").
+    /// Its key in links and in the store ("height"); what the user is told it is called is the
+    /// message `setting.<key>` ([`crate::messages`]), in the user's language.
     pub key: &'static str,
-    /// What the user is told it is called ("camera height").
-    pub name: &'static str,
     /// Its values.
     #[serde(flatten)]
     pub values: Values,
@@ -73,10 +70,8 @@ pub struct Setting {
 /// A device record's numbers (kept on the device, never in a link).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Record {
-    /// Its key in the store.
+    /// Its key in the store; its name is the message `setting.<key>`.
     pub key: &'static str,
-    /// What the user is told it is called.
-    pub name: &'static str,
     /// Each number field and its range.
     pub ranges: Vec<(&'static str, Range)>,
 }
@@ -96,35 +91,21 @@ pub struct Schema {
 }
 
 /// A numeric setting.
-fn number(
-    key: &'static str,
-    name: &'static str,
-    range: Range,
-    default: Option<f64>,
-    (unit, what): (&'static str, &'static str),
-) -> Setting {
+fn number(key: &'static str, range: Range, default: Option<f64>, unit: &'static str) -> Setting {
     Setting {
         key,
-        name,
         values: Values::Number {
             range,
             default,
             unit,
-            what,
         },
     }
 }
 
 /// A setting of fixed values.
-fn choice(
-    key: &'static str,
-    name: &'static str,
-    choices: Vec<&'static str>,
-    default: &'static str,
-) -> Setting {
+fn choice(key: &'static str, choices: Vec<&'static str>, default: &'static str) -> Setting {
     Setting {
         key,
-        name,
         values: Values::Choice { choices, default },
     }
 }
@@ -137,103 +118,38 @@ pub fn schema() -> Schema {
     let on_off = || vec!["on", "off"];
     Schema {
         settings: vec![
-            number(
-                "height",
-                "camera height",
-                CAMERA_HEIGHT_M,
-                Some(engine.camera_height_m),
-                ("m", "camera height in metres"),
-            ),
-            number(
-                "hfov",
-                "field of view",
-                [20.0, 150.0],
-                None,
-                ("deg", "field of view in degrees"),
-            ),
-            number(
-                "focal",
-                "focal length",
-                [0.2, 5.0],
-                None,
-                ("", "focal length over the long side"),
-            ),
-            number(
-                "warn",
-                "warning distance",
-                [0.5, 8.0],
-                Some(warn.warn_distance_m),
-                ("m", "warning distance in metres"),
-            ),
-            number(
-                "close",
-                "close-warning distance",
-                [0.5, 8.0],
-                Some(warn.close_distance_m),
-                ("m", "close distance in metres"),
-            ),
+            number("height", CAMERA_HEIGHT_M, Some(engine.camera_height_m), "m"),
+            number("hfov", [20.0, 150.0], None, "deg"),
+            number("focal", [0.2, 5.0], None, ""),
+            number("warn", [0.5, 8.0], Some(warn.warn_distance_m), "m"),
+            number("close", [0.5, 8.0], Some(warn.close_distance_m), "m"),
             number(
                 "repeat",
-                "repeat interval",
                 [2.0, 30.0],
                 Some(warn.repeat_interval_ms / 1000.0),
-                ("s", "repeat interval in seconds"),
+                "s",
             ),
-            choice(
-                "output",
-                "way warnings reach you",
-                vec!["voice", "reader", "tones"],
-                "voice",
-            ),
-            choice("tones", "tones with speech", on_off(), "on"),
-            choice(
-                "verbosity",
-                "verbosity",
-                vec!["numbers", "bands", "tones"],
-                "numbers",
-            ),
-            number(
-                "rate",
-                "speech rate",
-                [0.5, 2.0],
-                Some(1.1),
-                ("", "speech rate"),
-            ),
+            choice("output", vec!["voice", "reader", "tones"], "voice"),
+            choice("tones", on_off(), "on"),
+            choice("verbosity", vec!["numbers", "bands", "tones"], "numbers"),
+            number("rate", [0.5, 2.0], Some(1.1), ""),
             Setting {
                 key: "voice",
-                name: "voice",
                 values: Values::Text {
                     max_chars: MAX_VOICE_NAME_CHARS,
                     default: "",
                 },
             },
-            choice("haptics", "vibration", on_off(), "on"),
-            choice(
-                "language",
-                "language",
-                LOCALES.iter().map(|l| l.tag).collect(),
-                "en",
-            ),
-            choice(
-                "directions",
-                "direction style",
-                vec!["sides", "clock"],
-                "sides",
-            ),
-            choice("units", "units", vec!["metres", "feet", "steps"], "metres"),
-            number(
-                "step",
-                "step length",
-                STEP_LENGTH_M,
-                Some(warn.step_length_m),
-                ("m", "step length in metres"),
-            ),
-            choice("source", "source", vec!["camera", "sample"], "camera"),
+            choice("haptics", on_off(), "on"),
+            choice("language", LOCALES.iter().map(|l| l.tag).collect(), "en"),
+            choice("directions", vec!["sides", "clock"], "sides"),
+            choice("units", vec!["metres", "feet", "steps"], "metres"),
+            number("step", STEP_LENGTH_M, Some(warn.step_length_m), "m"),
+            choice("source", vec!["camera", "sample"], "camera"),
         ],
         records: vec![
             Record {
                 key: "calibration",
-                name: "camera calibration",
                 ranges: vec![
                     ("focal_per_long_side", [0.2, 5.0]),
                     ("focal_rel_sigma", [0.0, 0.5]),
@@ -243,7 +159,6 @@ pub fn schema() -> Schema {
             },
             Record {
                 key: "camera_height",
-                name: "camera height record",
                 ranges: vec![("height_m", CAMERA_HEIGHT_M), ("sigma_m", [0.0, 1.0])],
             },
         ],

@@ -71,7 +71,7 @@ test('first run: the choice is explained, made with one button, remembered, and 
   assert.ok(await waitFor(async () => (await live(page)).some((l) => l.text === 'Warnings will go to your screen reader.'), 2000));
   assert.deepEqual(await spoken(page), []);
   await page.reload();
-  await page.waitForFunction(() => document.getElementById('state').textContent.startsWith('Ready'));
+  await page.waitForFunction(() => /^(Ready|Bereit)\./.test(document.getElementById('state').textContent));
   assert.equal(await page.isVisible('#first-run'), false, 'remembered');
   assert.equal(await page.isChecked('input[name="output"][value="reader"]'), true, 'and shown in Settings');
   await context.close();

@@ -220,7 +220,7 @@ export async function openPage(context, url, { firstRun = false } = {}) {
   const target = new URL(url);
   if (!firstRun && !target.searchParams.has('output')) target.searchParams.set('output', 'voice');
   await page.goto(target.href);
-  await page.waitForFunction(() => document.getElementById('state').textContent.startsWith('Ready'));
+  await page.waitForFunction(() => /^(Ready|Bereit)\./.test(document.getElementById('state').textContent));
   return { page, errors };
 }
 

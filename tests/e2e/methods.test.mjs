@@ -275,13 +275,13 @@ test('stereo pair: a red square shifted by 40 px at a 10 cm baseline is said to 
   assert.match(await measure(right, left), /may be swapped/, 'swapped pictures are named, not measured');
   // In the user's units: 2 m is 6.6 feet.
   await page.goto(`${env.server.url}?focal=2.5&units=feet&output=voice`);
-  await page.waitForFunction(() => document.getElementById('state').textContent.startsWith('Ready'));
+  await page.waitForFunction(() => /^(Ready|Bereit)\./.test(document.getElementById('state').textContent));
   await page.click('#methods summary');
   assert.equal(await measure(left, right), 'The red object is 6.6 feet, give or take 2 inches away.');
   assert.match(await measure(left, right, '0'), /^Enter the distance between the two pictures/);
   // In German, words and lengths alike (the core's tables).
   await page.goto(`${env.server.url}?focal=2.5&language=de&output=voice`);
-  await page.waitForFunction(() => document.getElementById('state').textContent.startsWith('Ready'));
+  await page.waitForFunction(() => /^(Ready|Bereit)\./.test(document.getElementById('state').textContent));
   await page.click('#methods summary');
   assert.equal(await measure(left, right), 'Das Objekt in Rot ist 2 Meter, plus minus 6 Zentimeter entfernt.');
   assert.match(await measure(right, left), /vielleicht vertauscht/);

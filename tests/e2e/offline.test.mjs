@@ -81,7 +81,7 @@ async function openControlled(url) {
   const context = await spiedContext(browser, { serviceWorkers: 'allow' });
   const page = await context.newPage();
   await page.goto(url);
-  await page.waitForFunction(() => document.getElementById('state').textContent.startsWith('Ready'));
+  await page.waitForFunction(() => /^(Ready|Bereit)\./.test(document.getElementById('state').textContent));
   await swReady(page);
   return { context, page };
 }
@@ -110,7 +110,7 @@ test('first visit: every file precached and checked, storage kept, "Ready to wor
   assert.ok(await waitFor(async () => (await spoken(page)).includes(SAY.ready), 30000), `said: ${JSON.stringify(await spoken(page))}`);
   await page.click('#start');
   await page.reload();
-  await page.waitForFunction(() => document.getElementById('state').textContent.startsWith('Ready'));
+  await page.waitForFunction(() => /^(Ready|Bereit)\./.test(document.getElementById('state').textContent));
   await page.click('#start');
   await page.waitForTimeout(1500);
   assert.equal((await spoken(page)).filter((t) => t === SAY.ready).length, 0, 'said once only, ever');
@@ -177,7 +177,7 @@ test('an update waits while Sightline runs, and takes over after Stop (the page 
   await page.click('#start');
   const reloaded = await waitFor(() => page.evaluate(() => window.__beforeUpdate !== true).catch(() => false), 15000, 200);
   assert.ok(reloaded, 'the page reloaded after Stop');
-  await page.waitForFunction(() => document.getElementById('state').textContent.startsWith('Ready'));
+  await page.waitForFunction(() => /^(Ready|Bereit)\./.test(document.getElementById('state').textContent));
   const after = await cacheNames(page);
   console.log(`[update] ${before} → ${after.join(', ')}; shown: "${await page.textContent('#said')}"`);
   assert.deepEqual(after, [`${before}-next`], 'the new version is the one in force, the old cache gone');
@@ -200,7 +200,7 @@ test('no room for the learned detector: said once, the rest goes on', async () =
   await cdp.send('Storage.overrideQuotaForOrigin', { origin: server.url.replace(/\/$/, ''), quotaSize: quota });
   console.log(`[quota] app files ${(core / 1048576).toFixed(1)} MiB, detector ${(detector / 1048576).toFixed(1)} MiB, quota ${(quota / 1048576).toFixed(1)} MiB`);
   await page.goto(`${server.url}?source=sample&output=voice`);
-  await page.waitForFunction(() => document.getElementById('state').textContent.startsWith('Ready'));
+  await page.waitForFunction(() => /^(Ready|Bereit)\./.test(document.getElementById('state').textContent));
   await swReady(page);
   await page.click('#start');
   const told = await waitFor(async () => (await spoken(page)).includes(SAY.noRoom), 90000, 500);

@@ -13,7 +13,7 @@ const UNCLEAN = 'Sightline stopped unexpectedly during the last walk, and gave n
 const env = setUp();
 
 const storeOf = (page) => page.evaluate(() => JSON.parse(localStorage.getItem('sightline.settings') ?? 'null'));
-const ready = (page) => page.waitForFunction(() => document.getElementById('state').textContent.startsWith('Ready'));
+const ready = (page) => page.waitForFunction(() => /^(Ready|Bereit)\./.test(document.getElementById('state').textContent));
 
 test('a crash mid-walk is told after the reload, urgently and once; a clean Stop is not', async () => {
   const context = await spiedContext(env.browser, { serviceWorkers: 'block' });

@@ -8,7 +8,8 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { resolveSettings, engineConfig, DEFAULTS } from '../../web/js/settings.js';
-import { readStore, writeStore, saveSettings, STORAGE_KEY, LEGACY_KEY, SCHEMA_VERSION, STORE_SAY } from '../../web/js/settings-store.js';
+import { readStore, writeStore, saveSettings, STORAGE_KEY, LEGACY_KEY, SCHEMA_VERSION } from '../../web/js/settings-store.js';
+import { STORE_SAY, problemText, say, setLanguage } from '../../web/js/words.js';
 import { warningText } from '../../web/js/verbosity.js';
 import { Feedback } from '../../web/js/feedback.js';
 import { TonePlayer } from '../../web/js/tones.js';
@@ -25,7 +26,8 @@ test('store: garbage JSON, a newer schema and a non-object are reset whole, with
     [JSON.stringify({ schema: SCHEMA_VERSION + 1, values: { warn: 3 } }), STORE_SAY.newer],
   ]) {
     const storage = memoryStorage({ [STORAGE_KEY]: text });
-    assert.deepEqual(readStore(storage), { stored: {}, problems: [said] }, text);
+    const { stored, problems } = readStore(storage);
+    assert.deepEqual({ stored, problems: problems.map(problemText) }, { stored: {}, problems: [said] }, text);
     assert.deepEqual(JSON.parse(storage.items[STORAGE_KEY]), { schema: SCHEMA_VERSION, values: {} }, 'rewritten empty');
   }
   assert.deepEqual(readStore(undefined), { stored: {}, problems: [] }, 'no storage: nothing stored, nothing to tell');
@@ -42,7 +44,7 @@ test('store: each out-of-range or damaged value is reset to its default and name
   const storage = memoryStorage({ [STORAGE_KEY]: JSON.stringify({ schema: SCHEMA_VERSION, values }) });
   const { stored, problems } = readStore(storage);
   assert.deepEqual(stored, { units: 'feet', repeat: 10, language: 'de', haptics: 'off', camera_height: values.camera_height });
-  assert.deepEqual(problems, [
+  assert.deepEqual(problems.map(problemText), [
     'The stored warning distance was not valid (99), so it was reset to its default (2.5).',
     'The stored close-warning distance was not valid ("abc"), so it was reset to its default (1).',
     'The stored speech rate was not valid (7), so it was reset to its default (1.1).',
@@ -52,7 +54,18 @@ test('store: each out-of-range or damaged value is reset to its default and name
   assert.deepEqual(JSON.parse(storage.items[STORAGE_KEY]).values, stored, 'the store is cleaned: told once');
   assert.deepEqual(readStore(storage).problems, []);
   const beyond = memoryStorage({ [STORAGE_KEY]: JSON.stringify({ schema: SCHEMA_VERSION, values: { warn: 2, close: 3 } }) });
-  assert.deepEqual(readStore(beyond).problems, ['The stored close-warning distance was beyond the warning distance, so it was reset to its default (1).']);
+  const told = readStore(beyond).problems;
+  assert.deepEqual(told.map(problemText), ['The stored close-warning distance was beyond the warning distance, so it was reset to its default (1).']);
+  // In German, with the locale's decimal point.
+  setLanguage('de');
+  try {
+    assert.deepEqual(told.map(problemText), ['Die gespeicherte Einstellung „Nahwarnabstand“ lag über dem Warnabstand und wurde auf ihren Standardwert (1) zurückgesetzt.']);
+    assert.equal(problemText(problems[0]), 'Die gespeicherte Einstellung „Warnabstand“ war ungültig (99) und wurde auf ihren Standardwert (2,5) zurückgesetzt.');
+    assert.equal(problemText(problems[4]), 'Die gespeicherte Einstellung „Kamerakalibrierung“ war beschädigt und wurde auf ihren Standardwert (keiner) zurückgesetzt.');
+    assert.equal(say('settingIgnored', { problem: problemText(resolveSettings('?warn=99').errors[0]) }), 'Einstellung ignoriert: Warnabstand: „99“ ist keine Zahl von 0,5 bis 8.');
+  } finally {
+    setLanguage('en');
+  }
 });
 
 test('store: schema 1 (a flat object under the old key) is migrated', () => {
@@ -154,9 +167,10 @@ test('settings survive a reload, and the sample is heard in the chosen language 
   await page.dispatchEvent('#set-rate', 'change');
   await page.uncheck('input[name="haptics"]');
   await page.selectOption('#set-units', 'feet');
-  assert.match(await page.textContent('#settings-note'), /^Saved/);
+  // In the language just chosen.
+  assert.match(await page.textContent('#settings-note'), /^Gespeichert\./);
   await page.reload();
-  await page.waitForFunction(() => document.getElementById('state').textContent.startsWith('Ready'));
+  await page.waitForFunction(() => /^(Ready|Bereit)\./.test(document.getElementById('state').textContent));
   const form = await page.evaluate(() => {
     const { elements } = document.getElementById('settings-form');
     return { verbosity: elements.verbosity.value, language: elements.language.value, rate: elements.rate.value, haptics: elements.haptics.checked, units: elements.units.value };
@@ -203,8 +217,22 @@ test('out-of-range stored values are reset to their defaults, the user is told w
   const told = await waitFor(async () => (await spoken(page)).find((t) => t.startsWith('The stored warning distance')), 5000);
   assert.ok(told, `said: ${JSON.stringify(await spoken(page))}`);
   await page.reload();
-  await page.waitForFunction(() => document.getElementById('state').textContent.startsWith('Ready'));
+  await page.waitForFunction(() => /^(Ready|Bereit)\./.test(document.getElementById('state').textContent));
   assert.equal(await page.textContent('#state'), 'Ready. Tap Start.', 'told once: the store was cleaned');
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
+test('in German, a damaged store and an ignored link setting are told in German, on screen and aloud', async () => {
+  const context = await contextWithStore(JSON.stringify({ schema: 2, values: { warn: 99, language: 'de' } }));
+  const { page, errors } = await openPage(context, `${env.server.url}?source=sample&close=abc`);
+  const reset = 'Die gespeicherte Einstellung „Warnabstand“ war ungültig (99) und wurde auf ihren Standardwert (2,5) zurückgesetzt.';
+  const ignored = 'Nahwarnabstand: „abc“ ist keine Zahl von 0,5 bis 8';
+  assert.equal(await page.textContent('#state'), `Bereit. ${reset} Einige Einstellungen wurden ignoriert: ${ignored}.`);
+  assert.equal(await page.textContent('#settings-note'), reset);
+  await page.click('#start');
+  const told = async () => (await spoken(page)).filter((t) => t === reset || t === `Einstellung ignoriert: ${ignored}.`);
+  assert.ok(await waitFor(async () => (await told()).length === 2, 8000), `said: ${JSON.stringify(await spoken(page))}`);
   assert.deepEqual(errors, []);
   await context.close();
 });

@@ -4,8 +4,9 @@
  * reader. What the link changes (against the stored settings and the defaults) is shown with a
  * button to keep it on this phone; only that tap stores it. `source` is never kept.
  */
-import { DEFAULTS, SETTING_NAMES, resolveSettings } from './settings.js';
+import { DEFAULTS, resolveSettings } from './settings.js';
 import { saveSettings } from './settings-store.js';
+import { decimal, say, settingName } from './words.js';
 
 /**
  * The settings a link changes: `[key, value]` for each one whose value differs from what would
@@ -20,8 +21,9 @@ export function linkChanges(settings, fromQuery, stored) {
   return fromQuery.filter((key) => key !== 'source' && key in DEFAULTS && settings[key] !== without[key]).map((key) => [key, settings[key]]);
 }
 
-/** The changes in words: "warning distance 5, field of view 65". */
-export const describeChanges = (changes) => changes.map(([key, value]) => `${SETTING_NAMES[key] ?? key} ${value}`).join(', ');
+/** The changes in words, in the current language: "warning distance 5, field of view 65". */
+export const describeChanges = (changes) =>
+  changes.map(([key, value]) => `${settingName(key)} ${typeof value === 'number' ? decimal(value) : value}`).join(', ');
 
 /**
  * Shows what the link changes and stores it when the user taps "keep".
@@ -31,15 +33,13 @@ export const describeChanges = (changes) => changes.map(([key, value]) => `${SET
 export function bindLinkSettings({ storage, changes, ui, tell }) {
   if (!changes.length) return;
   const words = describeChanges(changes);
-  ui.note.textContent = `This link's settings apply to this visit only: ${words}.`;
+  ui.note.textContent = say('linkVisitOnly', { changes: words });
   ui.note.hidden = false;
   ui.keep.hidden = false;
   ui.keep.addEventListener('click', () => {
     const saved = saveSettings(storage, Object.fromEntries(changes));
     ui.keep.hidden = true;
-    ui.note.textContent = saved
-      ? `Kept on this phone: ${words}.`
-      : 'Not kept: this browser keeps no settings. They apply to this visit only.';
+    ui.note.textContent = saved ? say('linkKept', { changes: words }) : say('linkNotKept');
     tell(ui.note.textContent);
   });
 }

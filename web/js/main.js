@@ -12,7 +12,7 @@
 import { applyRanges, resolveSettings, engineConfig } from './settings.js';
 import { readStore } from './settings-store.js';
 import { linkChanges, bindLinkSettings } from './link-settings.js';
-import { SAY, CHANNEL_SAY } from './words.js';
+import { SAY, CHANNEL_SAY, problemText, say } from './words.js';
 import { Feedback } from './feedback.js';
 import { TonePlayer } from './tones.js';
 import { requestOrientationPermission } from './orientation.js';
@@ -91,7 +91,7 @@ function toggle() {
   if (xr.active()) xr.stop();
   const motion = requestOrientationPermission();
   feedback.unlock(SAY.starting);
-  setState('Starting…', true);
+  setState(say('startingState'), true);
   const current = new Session({
     feedback,
     settings,
@@ -109,7 +109,7 @@ function toggle() {
     },
     onDetectorTiming: (medianMs) => {
       ui.detectorTime.hidden = false;
-      ui.detectorTime.textContent = `Object detector: ${Math.round(medianMs)} ms a frame.`;
+      ui.detectorTime.textContent = say('detectorTime', { n: Math.round(medianMs) });
     },
   });
   session = current;
@@ -214,8 +214,11 @@ const offline = bindOffline({
 // aloud at the first tap. Each once: a crash of the last walk, a damaged store, link settings
 // that were ignored.
 if (endedUncleanly()) feedback.tell(SAY.unclean, 'alert');
-if (storeProblems.length) byId('settings-note').textContent = storeProblems.join(' ');
-for (const problem of storeProblems) feedback.tell(problem);
-for (const error of settingErrors) feedback.tell(`Setting ignored: ${error}.`);
-const ready = storeProblems.length ? `Ready. ${storeProblems.join(' ')}` : 'Ready.';
-setState(settingErrors.length ? `${ready} Some settings were ignored: ${settingErrors.join('; ')}.` : `${ready} Tap Start.`, false);
+// Worded now that the settings have set the language (the feedback's).
+const storeTold = storeProblems.map(problemText);
+const ignored = settingErrors.map(problemText);
+if (storeTold.length) byId('settings-note').textContent = storeTold.join(' ');
+for (const problem of storeTold) feedback.tell(problem);
+for (const problem of ignored) feedback.tell(say('settingIgnored', { problem }));
+const ready = [say('ready'), ...storeTold].join(' ');
+setState(`${ready} ${ignored.length ? say('someIgnored', { problems: ignored.join('; ') }) : say('tapStart')}`, false);

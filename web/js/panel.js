@@ -8,7 +8,8 @@
  * button: after the first-run choice, focus goes to Start.
  */
 import { DEFAULTS, resolveSettings } from './settings.js';
-import { STORE_SAY, readStore, saveSettings, writeStore } from './settings-store.js';
+import { readStore, saveSettings, writeStore } from './settings-store.js';
+import { STORE_SAY, problemText, say } from './words.js';
 
 /** Settings the running engine was configured with: a change applies at the next Start. */
 const AT_NEXT_START = new Set(['warn', 'close', 'repeat', 'directions', 'units', 'step', 'language', 'height']);
@@ -54,17 +55,19 @@ export function bindPanel({ storage, settings, chosen, ui, onChange, running, te
     const key = field.name;
     const raw = field.type === 'checkbox' ? (field.checked ? 'on' : 'off') : field.value;
     const { settings: next, errors } = resolveSettings(new URLSearchParams({ [key]: raw }), readStore(storage).stored);
-    // Problems with this value (not with older stored ones), without resolveSettings' "link " prefix.
-    const problems = errors.filter((error) => !error.startsWith('stored ')).map((error) => error.replace(/^link /, ''));
-    if (problems.some((problem) => problem.startsWith(`${key}:`))) {
-      note.textContent = `Not saved: ${problems.join('; ')}.`;
+    // Problems with this value (not with older stored ones).
+    const fresh = errors.filter((error) => error.origin !== 'stored');
+    const problems = fresh.map(problemText).join('; ');
+    if (fresh.some((problem) => problem.setting === key)) {
+      note.textContent = say('notSaved', { problems });
       return;
     }
     const saved = store(storage, key, next[key]);
     const later = AT_NEXT_START.has(key) && running();
-    note.textContent =
-      `${saved ? 'Saved' : 'Applied to this visit only (this browser keeps no settings)'}` +
-      `${later ? ': applies when you next tap Start' : ''}${problems.length ? ` (${problems.join('; ')})` : ''}.`;
+    note.textContent = say(saved ? 'savedSetting' : 'visitOnlySetting', {
+      later: later ? say('appliesAtStart') : '',
+      problems: problems ? ` (${problems})` : '',
+    });
     onChange(key, next[key], later);
   });
   reset.addEventListener('click', () => {
@@ -76,8 +79,8 @@ export function bindPanel({ storage, settings, chosen, ui, onChange, running, te
     }
     for (const key of ['calibration', 'camera_height']) if (settings[key]) onChange(key, null, later);
     fillForm(form, settings);
-    const text = saved ? STORE_SAY.reset : 'Every setting was reset to its default for this visit (this browser keeps no settings).';
-    note.textContent = `${text}${later ? ' Distances change when you next tap Start.' : ''}`;
+    const text = saved ? STORE_SAY.reset : STORE_SAY.resetVisit;
+    note.textContent = `${text}${later ? say('distancesAtStart') : ''}`;
     tell(note.textContent);
   });
   return { show: (current) => fillForm(form, current) };

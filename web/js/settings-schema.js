@@ -27,7 +27,6 @@ export const SCHEMA = Object.freeze({
   "records": [
     {
       "key": "calibration",
-      "name": "camera calibration",
       "ranges": [
         [
           "focal_per_long_side",
@@ -61,7 +60,6 @@ export const SCHEMA = Object.freeze({
     },
     {
       "key": "camera_height",
-      "name": "camera height record",
       "ranges": [
         [
           "height_m",
@@ -84,74 +82,62 @@ export const SCHEMA = Object.freeze({
     {
       "default": 1.4,
       "key": "height",
-      "name": "camera height",
       "range": [
         0.2,
         2.5
       ],
       "type": "number",
-      "unit": "m",
-      "what": "camera height in metres"
+      "unit": "m"
     },
     {
       "default": null,
       "key": "hfov",
-      "name": "field of view",
       "range": [
         20.0,
         150.0
       ],
       "type": "number",
-      "unit": "deg",
-      "what": "field of view in degrees"
+      "unit": "deg"
     },
     {
       "default": null,
       "key": "focal",
-      "name": "focal length",
       "range": [
         0.2,
         5.0
       ],
       "type": "number",
-      "unit": "",
-      "what": "focal length over the long side"
+      "unit": ""
     },
     {
       "default": 2.5,
       "key": "warn",
-      "name": "warning distance",
       "range": [
         0.5,
         8.0
       ],
       "type": "number",
-      "unit": "m",
-      "what": "warning distance in metres"
+      "unit": "m"
     },
     {
       "default": 1.0,
       "key": "close",
-      "name": "close-warning distance",
       "range": [
         0.5,
         8.0
       ],
       "type": "number",
-      "unit": "m",
-      "what": "close distance in metres"
+      "unit": "m"
     },
     {
       "default": 4.0,
       "key": "repeat",
-      "name": "repeat interval",
       "range": [
         2.0,
         30.0
       ],
       "type": "number",
-      "unit": "s",
-      "what": "repeat interval in seconds"
+      "unit": "s"
     },
     {
       "choices": [
@@ -161,7 +147,6 @@ export const SCHEMA = Object.freeze({
       ],
       "default": "voice",
       "key": "output",
-      "name": "way warnings reach you",
       "type": "choice"
     },
     {
@@ -171,7 +156,6 @@ export const SCHEMA = Object.freeze({
       ],
       "default": "on",
       "key": "tones",
-      "name": "tones with speech",
       "type": "choice"
     },
     {
@@ -182,26 +166,22 @@ export const SCHEMA = Object.freeze({
       ],
       "default": "numbers",
       "key": "verbosity",
-      "name": "verbosity",
       "type": "choice"
     },
     {
       "default": 1.1,
       "key": "rate",
-      "name": "speech rate",
       "range": [
         0.5,
         2.0
       ],
       "type": "number",
-      "unit": "",
-      "what": "speech rate"
+      "unit": ""
     },
     {
       "default": "",
       "key": "voice",
       "max_chars": 200,
-      "name": "voice",
       "type": "text"
     },
     {
@@ -211,7 +191,6 @@ export const SCHEMA = Object.freeze({
       ],
       "default": "on",
       "key": "haptics",
-      "name": "vibration",
       "type": "choice"
     },
     {
@@ -221,7 +200,6 @@ export const SCHEMA = Object.freeze({
       ],
       "default": "en",
       "key": "language",
-      "name": "language",
       "type": "choice"
     },
     {
@@ -231,7 +209,6 @@ export const SCHEMA = Object.freeze({
       ],
       "default": "sides",
       "key": "directions",
-      "name": "direction style",
       "type": "choice"
     },
     {
@@ -242,20 +219,17 @@ export const SCHEMA = Object.freeze({
       ],
       "default": "metres",
       "key": "units",
-      "name": "units",
       "type": "choice"
     },
     {
       "default": 0.7,
       "key": "step",
-      "name": "step length",
       "range": [
         0.3,
         1.5
       ],
       "type": "number",
-      "unit": "m",
-      "what": "step length in metres"
+      "unit": "m"
     },
     {
       "choices": [
@@ -264,7 +238,6 @@ export const SCHEMA = Object.freeze({
       ],
       "default": "camera",
       "key": "source",
-      "name": "source",
       "type": "choice"
     }
   ],

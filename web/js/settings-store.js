@@ -2,11 +2,11 @@
  * The settings store on the device: `localStorage`, key `STORAGE_KEY`,
  * `{schema: SCHEMA_VERSION, values: {…}}` (the Settings panel, the calibration screen and a
  * confirmed link write it). `readStore` validates it on load: a value that is damaged or out of
- * range is reset to its default (removed from the store) and described in `problems`, for the
- * page to tell the user; an unreadable store is reset whole; schema 1 is migrated. Nothing here
- * throws on what storage holds.
+ * range is reset to its default (removed from the store) and described in `problems` (worded
+ * by `words.js` `problemText`), for the page to tell the user; an unreadable store is reset
+ * whole; schema 1 is migrated. Nothing here throws on what storage holds.
  */
-import { DEFAULTS, RECORDS, SETTING_NAMES, echo, isRecord, parseValue } from './settings.js';
+import { DEFAULTS, RECORDS, echo, isRecord, parseValue } from './settings.js';
 
 /** Where settings are kept on the device (`localStorage`). */
 export const STORAGE_KEY = 'sightline.settings';
@@ -15,54 +15,44 @@ export const SCHEMA_VERSION = 2;
 /** Where schema 1 kept settings (migrated on load). */
 export const LEGACY_KEY = 'sightline.settings.v1';
 
-/** The default as said: "2.5", "metres", or "none" for an unset value. */
-const spokenDefault = (key) => {
-  if (key === 'calibration' || key === 'camera_height' || DEFAULTS[key] === null) return 'none';
-  return DEFAULTS[key] === '' ? "the browser's default" : String(DEFAULTS[key]);
-};
+/** The default of `key`: a value, `null` for none (a record, an unset value), `""` for the browser's. */
+const defaultOf = (key) => (key in DEFAULTS ? DEFAULTS[key] : null);
 
 /**
  * Validates stored values: keeps the good ones, describes each bad one (reset to its default).
  * @param {object} values
- * @returns {{stored: object, problems: string[]}}
+ * @returns {{stored: object, problems: import('./words.js').SettingProblem[]}}
  */
 function validateStored(values) {
   const stored = {};
   const problems = [];
-  const reset = (key, why) => problems.push(`The stored ${SETTING_NAMES[key]} ${why}, so it was reset to its default (${spokenDefault(key)}).`);
+  const reset = (key, message, values = {}) => problems.push({ message, setting: key, values: { ...values, default: defaultOf(key) } });
   for (const [key, value] of Object.entries(values)) {
     if (key === 'source' || value === null || value === undefined) continue; // never kept
     if (RECORDS[key]) {
       if (RECORDS[key](value)) stored[key] = value;
-      else reset(key, 'was damaged');
+      else reset(key, 'storedDamaged');
       continue;
     }
     if (!(key in DEFAULTS)) continue; // from elsewhere: not ours to judge
     const typed = typeof value === 'number' || typeof value === 'string';
     const parsed = typed ? parseValue(key, String(value)) : { error: 'not a value' };
-    if (parsed.error) reset(key, `was not valid (${echo(JSON.stringify(value))})`);
+    if (parsed.error) reset(key, 'storedInvalid', { value: echo(JSON.stringify(value)) });
     else stored[key] = parsed.ok;
   }
   if (stored.close !== undefined && stored.close > (stored.warn ?? DEFAULTS.warn)) {
     delete stored.close;
-    reset('close', 'was beyond the warning distance');
+    reset('close', 'storedBeyondWarn');
   }
   return { stored, problems };
 }
-
-/** Whole-store messages. */
-export const STORE_SAY = Object.freeze({
-  unreadable: 'The stored settings could not be read, so every setting was reset to its default.',
-  newer: 'The stored settings come from a newer version of Sightline, so every setting was reset to its default.',
-  reset: 'Every setting was reset to its default, and the calibration was removed.',
-});
 
 /**
  * Reads and validates the stored settings. Damaged values are removed from the store (so the
  * defaults apply from now on) and described in `problems`; schema 1 is migrated. Never throws:
  * without storage (private browsing) there is nothing stored.
  * @param {Storage|undefined} storage
- * @returns {{stored: object, problems: string[]}}
+ * @returns {{stored: object, problems: import('./words.js').SettingProblem[]}}
  */
 export function readStore(storage) {
   let text;
@@ -89,7 +79,7 @@ export function readStore(storage) {
   else {
     const newer = isRecord(parsed) && Number.isInteger(parsed.schema) && parsed.schema > SCHEMA_VERSION;
     writeStore(storage, {});
-    return { stored: {}, problems: [newer ? STORE_SAY.newer : STORE_SAY.unreadable] };
+    return { stored: {}, problems: [{ message: newer ? 'storeNewer' : 'storeUnreadable' }] };
   }
   const { stored, problems } = validateStored(values);
   if (legacy || problems.length) writeStore(storage, stored);

@@ -35,7 +35,8 @@
  * Settings from a link apply to that visit only (`fromQuery` says which); the page stores them
  * only when the user asks (`link-settings.js`). The store itself is `settings-store.js`.
  *
- * Every range, default, choice and name comes from the core's schema (`src/settings.rs`): the page
+ * Every range, default and choice comes from the core's schema (`src/settings.rs`), and every
+ * name and problem's words from its message table (`words.js`): the page
  * reads it from `settings-schema.js`, generated from it and checked against it by
  * `tests/page_tables.rs`.
  *
@@ -50,8 +51,8 @@ const ofType = (type) => SETTINGS.filter((s) => s.type === type);
 /** Defaults: the core's `EngineConfig` defaults (and `VoiceChannel`'s rate), from the schema. */
 export const DEFAULTS = Object.freeze(Object.fromEntries(SETTINGS.map((s) => [s.key, s.default])));
 
-/** Numeric parameters: [min, max, what it is (for messages)]. */
-const RANGES = Object.fromEntries(ofType('number').map((s) => [s.key, [...s.range, s.what]]));
+/** Numeric parameters: [min, max]. */
+const RANGES = Object.fromEntries(ofType('number').map((s) => [s.key, s.range]));
 
 /** Parameters with a fixed set of values. */
 export const CHOICES = Object.freeze(Object.fromEntries(ofType('choice').map((s) => [s.key, s.choices])));
@@ -72,7 +73,7 @@ const INPUT_RANGES = Object.fromEntries(SCHEMA.inputs);
  * (`object_distance_m`, `body_height_m`, `floor_mark_m`), in its unit.
  */
 export function rangeOf(key) {
-  const range = RANGES[key]?.slice(0, 2) ?? INPUT_RANGES[key];
+  const range = RANGES[key] ?? INPUT_RANGES[key];
   if (!range) throw new Error(`no range for ${key}`);
   return range;
 }
@@ -103,11 +104,12 @@ export function applyRanges(root) {
 
 /**
  * Merges stored settings and the query string (the query wins), validating each value.
- * Invalid values are dropped with a message; the rest still apply. The device records
+ * Invalid values are dropped, each described as a problem (`words.js` `problemText` words it,
+ * with its `origin`: `link` or `stored`); the rest still apply. The device records
  * (`calibration`, `camera_height`) come from `stored` only.
  * @param {string|URLSearchParams} query e.g. `location.search`
  * @param {object} [stored] previously saved settings (same keys), e.g. `readStore(…).stored`
- * @returns {{settings: object, errors: string[], fromQuery: string[]}}
+ * @returns {{settings: object, errors: import('./words.js').SettingProblem[], fromQuery: string[]}}
  */
 export function resolveSettings(query, stored = {}) {
   const params = typeof query === 'string' ? new URLSearchParams(query) : query;
@@ -117,7 +119,7 @@ export function resolveSettings(query, stored = {}) {
   const apply = (key, raw, origin) => {
     const value = parseValue(key, raw);
     if (value.error) {
-      errors.push(`${origin} ${key}: ${value.error}`);
+      errors.push({ ...value.error, origin });
       return;
     }
     settings[key] = value.ok;
@@ -132,14 +134,14 @@ export function resolveSettings(query, stored = {}) {
   for (const [key, check] of Object.entries(RECORDS)) {
     if (stored?.[key] === undefined || stored[key] === null) continue;
     if (check(stored[key])) settings[key] = stored[key];
-    else errors.push(`stored ${key}: not a valid record`);
+    else errors.push({ message: 'settingBadRecord', setting: key, origin: 'stored' });
   }
   if (settings.close > settings.warn) {
-    errors.push(`close distance ${settings.close} m is beyond the warning distance ${settings.warn} m: using ${settings.warn} m`);
+    errors.push({ message: 'settingCloseBeyond', values: { close: settings.close, warn: settings.warn } });
     settings.close = settings.warn;
   }
   if (settings.hfov !== null && settings.focal !== null) {
-    errors.push('both hfov and focal given: using focal');
+    errors.push({ message: 'settingBothFocal' });
     settings.hfov = null;
   }
   return { settings, errors, fromQuery };
@@ -158,21 +160,21 @@ export function echo(raw) {
   return text.length > ECHO_MAX ? `${text.slice(0, ECHO_MAX)}…` : text;
 }
 
-/** Parses one parameter: `{ok: value}` or `{error: text}` (any value echoed cut short). */
+/** Parses one parameter: `{ok: value}` or `{error: problem}` (any value echoed cut short). */
 export function parseValue(key, raw) {
   if (key === 'voice') {
     const name = String(raw);
-    return name.length <= MAX_VOICE_NAME ? { ok: name } : { error: `a voice name longer than ${MAX_VOICE_NAME} characters` };
+    return name.length <= MAX_VOICE_NAME ? { ok: name } : { error: { message: 'settingVoiceLong', setting: key, values: { n: MAX_VOICE_NAME } } };
   }
   const choices = CHOICES[key];
   if (choices) {
-    return choices.includes(raw) ? { ok: raw } : { error: `"${echo(raw)}" is not one of ${choices.join(', ')}` };
+    return choices.includes(raw) ? { ok: raw } : { error: { message: 'settingNotChoice', setting: key, values: { value: echo(raw), choices: choices.join(', ') } } };
   }
-  const [min, max, what] = RANGES[key];
+  const [min, max] = RANGES[key];
   const text = String(raw).trim();
   const value = text === '' ? NaN : Number(text);
   if (!Number.isFinite(value) || value < min || value > max) {
-    return { error: `"${echo(raw)}" is not a ${what} in ${min}–${max}` };
+    return { error: { message: 'settingNotNumber', setting: key, values: { value: echo(raw), min, max } } };
   }
   return { ok: value };
 }
@@ -200,8 +202,6 @@ export const RECORDS = {
     ['entered', 'body_height', 'floor_aims'].includes(h.source),
 };
 
-/** How each setting and record is named when the user is told it was reset. */
-export const SETTING_NAMES = Object.freeze(Object.fromEntries([...SETTINGS, ...SCHEMA.records].map((s) => [s.key, s.name])));
 
 /**
  * The working size for a video of `width × height`: the long side the core's (320 px), the aspect kept,

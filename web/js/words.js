@@ -176,3 +176,31 @@ export const CALIBRATION_SAY = table(
 
 /** The answers to "what's ahead?" that are not the core's phrases. */
 export const AHEAD_SAY = table({ notRunning: 'aheadNotRunning', noView: 'aheadNoView', noPose: 'aheadNoPose', nothing: 'aheadNothing' });
+
+/** What a setting is called ("warning distance"), from its key in links and the store. */
+export const settingName = (key) => say(`setting.${key}`);
+
+/** What the page says of the settings store as a whole. */
+export const STORE_SAY = table({ unreadable: 'storeUnreadable', newer: 'storeNewer', reset: 'storeReset', resetVisit: 'storeResetVisit' });
+
+/**
+ * A problem with a setting or the store, as `settings.js` and `settings-store.js` report it: a
+ * message key, the setting it is about (if any, named in `{name}`) and the values its text
+ * needs. Worded when told, so in the language the settings chose.
+ * @typedef {{message: string, setting?: string|null, values?: object, origin?: 'link'|'stored'}} SettingProblem
+ */
+
+/**
+ * A problem in words, in the current language: numbers with the locale's decimal point, and a
+ * `default` of `null` as "none", of `""` as the browser's default.
+ * @param {SettingProblem} problem
+ */
+export function problemText({ message, setting, values = {} }) {
+  const word = (name, v) => {
+    if (name === 'default' && v === null) return say('defaultNone');
+    if (name === 'default' && v === '') return say('defaultBrowser');
+    return typeof v === 'number' ? decimal(v) : String(v);
+  };
+  const worded = Object.fromEntries(Object.entries(values).map(([name, v]) => [name, word(name, v)]));
+  return say(message, setting ? { ...worded, name: settingName(setting) } : worded);
+}

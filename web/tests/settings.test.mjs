@@ -10,6 +10,7 @@ import { readStore, STORAGE_KEY } from '../js/settings-store.js';
 import { linkChanges, describeChanges } from '../js/link-settings.js';
 import { markWalking, markEnded, endedUncleanly } from '../js/walk-flag.js';
 import { random, memoryStorage } from './support.mjs';
+import { problemText } from '../js/words.js';
 
 /** The numeric settings' ranges, from the core's schema. */
 const RANGES = Object.fromEntries(SCHEMA.settings.filter((s) => s.type === 'number').map((s) => [s.key, s.range]));
@@ -19,7 +20,8 @@ test("the schema's ranges reach the checks and the form", () => {
   for (const [key, [min, max]] of Object.entries(RANGES)) {
     const bad = resolveSettings(`?${key}=${max + 0.01}`);
     assert.equal(bad.settings[key], DEFAULTS[key], key);
-    assert.match(bad.errors[0], new RegExp(`${key}: .* in ${min}–${max}$`));
+    assert.equal(bad.errors[0].setting, key);
+    assert.match(problemText(bad.errors[0]), new RegExp(`: ".*" is not a number from ${min} to ${max}$`));
     assert.equal(resolveSettings(`?${key}=${min}`).settings[key], min, key);
   }
   // A form's input and its label's text, as the page marks them.
@@ -57,7 +59,7 @@ test('settings parsing on seeded random links: never throws; every value in rang
     assert.ok(settings.close <= settings.warn, `seed ${seed}: close beyond warn`);
     assert.ok(settings.hfov === null || settings.focal === null, `seed ${seed}: both hfov and focal`);
     assert.ok(fromQuery.every((key) => key in DEFAULTS), `seed ${seed}: ${fromQuery}`);
-    for (const error of errors) assert.ok(error.length <= 120, `seed ${seed}: an error of ${error.length} characters`);
+    for (const text of errors.map(problemText)) assert.ok(text.length <= 120, `seed ${seed}: an error of ${text.length} characters`);
   }
   console.log(`settings parsing: ${runs} seeded random links`);
 });
@@ -68,7 +70,7 @@ test('an echoed value is cut short and stripped of control and direction charact
   assert.equal(echo('\u202emetres\u0000'), 'metres');
   const { errors } = resolveSettings(`?output=${'reader'.repeat(1000)}`);
   assert.equal(errors.length, 1);
-  assert.ok(errors[0].length < 100, errors[0]);
+  assert.ok(problemText(errors[0]).length < 100, problemText(errors[0]));
 });
 
 test('a link changes the settings of this visit only; the store is not touched', () => {
