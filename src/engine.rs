@@ -15,7 +15,7 @@ use crate::methods::optical::FocusReading;
 use crate::methods::tilt::TiltNoise;
 use crate::observe::{merge_detections, merge_focus, Detections, Focus, FrameSetup};
 use crate::phrase::{Locale, Phrase, Wording};
-use crate::pose::{FloorView, OrientationSample, PoseTrack, SampleOutcome};
+use crate::pose::{FloorView, OrientationSample, Pose, PoseTrack, SampleOutcome};
 use crate::priors::SizeTable;
 use crate::track::{Track, TrackParams, Tracker, MAX_TRACKS};
 use crate::vision::check_len;
@@ -203,6 +203,15 @@ pub struct FrameReport {
 }
 
 impl FrameReport {
+    /// Clears the report for the frame at `t_ms` (keeping its memory).
+    fn begin(&mut self, t_ms: f64) {
+        self.t_ms = t_ms;
+        self.obstacles.clear();
+        self.has_warning = false;
+        self.pose = None;
+        self.observed = 0;
+    }
+
     /// The warning to give now, if any.
     #[must_use]
     pub fn warning(&self) -> Option<&Warning> {
@@ -353,7 +362,9 @@ impl Engine {
         self.poses.push(sample)
     }
 
-    /// Analyses the frame in the input buffer, taken at `t_ms`.
+    /// Analyses the frame in the input buffer, taken at `t_ms`: (1) the pose at that time, (2)
+    /// the learned detector's latest boxes measured, (3) the ground-plane detector's obstacles
+    /// merged with them, (4) the tracks updated, (5) what to say.
     ///
     /// # Errors
     /// [`SightlineError::InvalidTime`] when `t_ms` is not finite.
@@ -361,27 +372,47 @@ impl Engine {
         if !t_ms.is_finite() {
             return Err(SightlineError::InvalidTime { t_ms });
         }
-        let report = &mut self.report;
-        report.t_ms = t_ms;
-        report.obstacles.clear();
-        report.has_warning = false;
+        self.report.begin(t_ms);
+        // 1. Without a pose nothing can be measured.
         let Some(pose) = self.poses.pose_at(t_ms) else {
-            report.status = FrameStatus::NoPose;
-            report.pose = None;
+            self.report.status = FrameStatus::NoPose;
             return Ok(&self.report);
         };
-        report.status = FrameStatus::Ok;
-        report.pose = Some(PoseSummary {
+        self.report.status = FrameStatus::Ok;
+        self.report.pose = Some(self.pose_summary(&pose));
+        // 2–3.
+        let learned = self.observe(t_ms, &pose)?;
+        // 4.
+        let looked = Sources {
+            ground: true,
+            learned,
+        };
+        self.tracker.update(t_ms, &self.observations, looked);
+        // 5.
+        self.speak(t_ms);
+        Ok(&self.report)
+    }
+
+    /// The pose as a report gives it: angles in degrees, the horizon's row (working pixels) and
+    /// the floor in view.
+    fn pose_summary(&self, pose: &Pose) -> PoseSummary {
+        PoseSummary {
             pitch_deg: pose.pitch_rad().to_degrees(),
             roll_deg: pose.roll_rad().to_degrees(),
             horizon_row: pose
                 .horizon_row(&self.camera, self.camera.cx_px)
                 .filter(|r| r.is_finite()),
             floor: pose.floor_in_view(&self.camera, self.camera.cx_px, self.config.camera_height_m),
-        });
+        }
+    }
+
+    /// Steps 2–3: the learned detector's boxes measured; the ground-plane detector's obstacles,
+    /// the floor not learnt under the boxes believed; the two merged, and the focus distance
+    /// fused in. Returns true when the learned detector looked at this frame (fresh boxes).
+    fn observe(&mut self, t_ms: f64, pose: &Pose) -> Result<bool, SightlineError> {
         let scene = Scene {
             camera: &self.camera,
-            pose: &pose,
+            pose,
             camera_height_m: self.config.camera_height_m,
             noise: &self.noise,
         };
@@ -405,12 +436,14 @@ impl Engine {
             t_ms,
             &self.camera,
         );
-        report.observed = self.observations.len();
-        let looked = Sources {
-            ground: true,
-            learned,
-        };
-        self.tracker.update(t_ms, &self.observations, looked);
+        self.report.observed = self.observations.len();
+        Ok(learned)
+    }
+
+    /// Step 5: every confirmed track with its phrase, at most one warning from the policy, the
+    /// most urgent obstacle first and the rest by distance.
+    fn speak(&mut self, t_ms: f64) {
+        let report = &mut self.report;
         for track in self.tracker.confirmed() {
             let mut phrase = Phrase::default();
             self.wording.write_phrase(
@@ -429,7 +462,6 @@ impl Engine {
         report.has_warning = self
             .policy
             .decide(t_ms, urgent.as_ref(), &mut report.warning_slot);
-        // The most urgent first, then by distance.
         report
             .obstacles
             .sort_unstable_by(|a, b| a.track.distance_m.total_cmp(&b.track.distance_m));
@@ -438,6 +470,5 @@ impl Engine {
         if let Some(i) = position {
             report.obstacles[..=i].rotate_right(1);
         }
-        Ok(&self.report)
     }
 }
