@@ -8,6 +8,8 @@ use crate::detect::{Obstacle, Sources};
 use crate::estimate::{estimate_box, MonoSetup, SizeAxis};
 use crate::methods::disnet::DisNet;
 use crate::methods::Estimate;
+use crate::pose::angle_below_horizontal;
+use crate::priors::SizePrior;
 
 /// Most detections kept from one run of the learned detector.
 pub const MAX_DETECTIONS: usize = 64;
@@ -156,6 +158,36 @@ fn too_big_for_its_class(pinhole: &Estimate, tilt: &Estimate) -> bool {
     pinhole.distance_m + 3.0 * sigma < tilt.distance_m
 }
 
+/// True when a box cut off at the bottom reaches higher than its class can: its object is
+/// nearer than the bottom row's floor distance `bound`, and at that distance (nearer, higher
+/// still) the ray of the box's top row is further above the floor than the class's height, by
+/// more than three combined SDs (the class's height; the camera's height and pitch at the
+/// bound). The network's box of its whole input tile as a "Laptop" (0.24 m tall) over the
+/// sample walk's floor and wall reaches 1.1 m up at its 0.8 m bound; a person or a car cut by
+/// the frame's bottom, whose top lies near or above the camera's height, never is.
+fn too_tall_for_its_class(
+    box_px: &[f64; 4],
+    bound: &Estimate,
+    prior: &SizePrior,
+    setup: &FrameSetup<'_>,
+) -> bool {
+    let scene = &setup.scene;
+    let top = scene.camera.ray((box_px[0] + box_px[2]) / 2.0, box_px[1]);
+    let below = angle_below_horizontal(scene.pose.to_world(top));
+    if !(below.is_finite() && below > 0.0) {
+        // Level or rising: the top is at least the camera's height above the floor.
+        return scene.camera_height_m > prior.height_m + 3.0 * prior.height_sigma_m;
+    }
+    let d = bound.distance_m;
+    let top_height_m = scene.camera_height_m - d * below.tan();
+    let slope_sigma = d * scene.noise.pitch_sigma_rad / below.cos().powi(2);
+    let sigma = prior
+        .height_sigma_m
+        .hypot(scene.noise.height_sigma_m)
+        .hypot(slope_sigma);
+    top_height_m > prior.height_m + 3.0 * sigma
+}
+
 /// One detection, measured.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Measured {
@@ -184,8 +216,9 @@ pub(super) struct Measured {
 /// tilt distance is used (for a cut bottom, the bottom row's floor distance, an upper bound).
 /// It is named only when its size can be checked against its class and fits: a whole box whose
 /// methods agree, or a box cut at the top that is not already too big for its class. A box cut
-/// at the bottom keeps its name as scored: nothing in view can contradict it, and it stands
-/// alone, since what is that near must be warned about. A box cut at the top can only be shown
+/// at the bottom keeps its name as scored, and stands alone, since what is that near must be
+/// warned about — unless its top reaches higher than its class can, when it is `None`
+/// ([`too_tall_for_its_class`]). A box cut at the top can only be shown
 /// too big, never too small, for its class (the SSD's false boxes over the floor's edge in the
 /// e2e clip were such), so it needs a ground obstacle to vouch for it.
 fn obstacle_of_detection(
@@ -213,7 +246,11 @@ fn obstacle_of_detection(
     let disnet = disnet.filter(|_| !(cut.top || cut.bottom));
     let estimates = estimate_box(&mono, &d.box_px, Some(&prior), disnet);
     let (estimate, pinhole, disagree) = if cut.bottom {
-        (estimates.tilt.ok()?, None, false)
+        let bound = estimates.tilt.ok()?;
+        if too_tall_for_its_class(&d.box_px, &bound, &prior, setup) {
+            return None;
+        }
+        (bound, None, false)
     } else if cut.top {
         let tilt = estimates.tilt.ok()?;
         let too_big = estimates

@@ -332,6 +332,16 @@ fn a_box_cut_off_by_the_frame_keeps_only_the_bottom_row_bound() {
         "{}",
         seen[0].estimate.distance_m
     );
+    // A "Laptop" cut at the bottom whose top, 10 rows below the horizon, would be 1.3 m above
+    // the floor at its 3.5 m bound (the class is 0.24 m tall): not measured, believed nor bound.
+    let tall = [100.0, cam.cy_px + 10.0, 220.0, 240.0];
+    let mut laptop = class_detections(Class::Laptop, 0.6, tall, 0.0);
+    assert!(alone(&laptop, &setup).is_empty());
+    let far = person_box(&cam, 5.0);
+    let mut seen = vec![ground_obstacle(&cam, &pose, far)];
+    let before = seen[0].estimate;
+    measure_and_merge(&mut seen, &mut laptop, 0.0, &setup, None);
+    assert_eq!((seen[0].label, seen[0].estimate), (None, before));
     // Cut at the top as well, it has neither a foot nor a height: the sample walk's whole
     // tile boxed as a "Laptop" over the box 3.7 m ahead neither bounds nor names it.
     let far = person_box(&cam, 3.7);

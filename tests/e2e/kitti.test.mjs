@@ -112,7 +112,7 @@ async function cropPixels(browser, file, rect) {
   }
 }
 
-/** Share of the narrower of two boxes' columns that they share (observe.rs `column_overlap`). */
+/** Share of the narrower of two boxes' columns that they share (`observe::column_overlap`). */
 function columnOverlap(a, b) {
   const shared = Math.max(0, Math.min(a[2], b[2]) - Math.max(a[0], b[0]));
   const narrower = Math.min(a[2] - a[0], b[2] - b[0]);
@@ -252,7 +252,7 @@ test('three KITTI frames as the camera: the page reports what the CLI reports, w
     // so go stale (1.2 s) as they did.
     // The page times a whole frame, as many tiles as its plan had (a level 640 × 480 frame: two
     // 480-px squares and a row of four 240-px tiles on the horizon, `TilePlan::new` in
-    // src/detect/ssd.rs); the CLI models a tile.
+    // src/detect/ssd/tiles.rs); the CLI models a tile.
     const perTile = median(lagMs) / median(tiles);
     console.log(`[kitti] ${frame}: the page's detector took ${median(detectMs).toFixed(0)} ms a frame of ${median(tiles)} tiles, its answers came ${median(lagMs).toFixed(0)} ms after their frame (medians of ${detectMs.length}): ${perTile.toFixed(0)} ms a tile`);
     const fromCli = throughApp([frame], perTile);

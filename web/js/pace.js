@@ -20,7 +20,7 @@ export const NEAR_FACTOR = 1.5;
 export const SLOW_DOWN_AFTER_MS = 2000;
 /**
  * How long the engine uses a learned-detector answer (ms), as `DETECTIONS_STALE_MS` in
- * src/observe.rs. While nothing is near, the detector starts a frame no sooner than this less
+ * src/observe/detections.rs. While nothing is near, the detector starts a frame no sooner than this less
  * twice its last frame's time after the last: it is most of the app's CPU, and answers that
  * never lapse keep far tracks confirmed as if it ran all the time (a lapse each second lost
  * 3 of 110 KITTI objects at 10–30 m).
