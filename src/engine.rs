@@ -5,15 +5,17 @@
 
 use serde::{Deserialize, Serialize, Serializer};
 
+use crate::box_px::BoxPx;
 use crate::camera::{CameraIntrinsics, CameraModel, StatedFocal};
-use crate::detect::ground::{GroundParams, GroundPlaneDetector, Scene};
+use crate::context::FrameContext;
+use crate::detect::ground::{GroundParams, GroundPlaneDetector};
 use crate::detect::ssd::Detection;
 use crate::detect::{Obstacle, Sources, MAX_OBSTACLES};
 use crate::error::{check_range, SightlineError};
 use crate::methods::disnet::{DisNet, DisNetModel};
 use crate::methods::optical::FocusReading;
 use crate::methods::tilt::TiltNoise;
-use crate::observe::{merge_detections, merge_focus, Detections, Focus, FrameSetup};
+use crate::observe::{merge_detections, merge_focus, Detections, Focus};
 use crate::phrase::{Locale, Phrase, Wording};
 use crate::pose::{FloorView, OrientationSample, Pose, PoseTrack, SampleOutcome};
 use crate::priors::SizeTable;
@@ -257,7 +259,7 @@ pub struct Engine {
     detections: Detections,
     /// The boxes of the latest detections whose size fits their class, where the floor is not
     /// learnt (scratch; [`Detections::believed_boxes`]).
-    known_boxes: Vec<[f64; 4]>,
+    known_boxes: Vec<BoxPx>,
     disnet: Option<DisNet>,
     focus: Option<Focus>,
     tracker: Tracker,
@@ -410,26 +412,19 @@ impl Engine {
     /// the floor not learnt under the boxes believed; the two merged, and the focus distance
     /// fused in. Returns true when the learned detector looked at this frame (fresh boxes).
     fn observe(&mut self, t_ms: f64, pose: &Pose) -> Result<bool, SightlineError> {
-        let scene = Scene {
-            camera: &self.camera,
-            pose,
+        let ctx = FrameContext {
+            camera: self.camera,
+            pose: Some(*pose),
             camera_height_m: self.config.camera_height_m,
-            noise: &self.noise,
-        };
-        let setup = FrameSetup {
-            scene,
+            tilt_noise: self.noise,
             sizes: &self.config.size_priors,
         };
-        self.detections.measure(t_ms, &setup, self.disnet.as_mut());
+        self.detections.measure(t_ms, &ctx, self.disnet.as_mut());
         self.known_boxes.clear();
         self.known_boxes.extend(self.detections.believed_boxes());
-        self.detector.detect(
-            &self.input,
-            &scene,
-            &self.known_boxes,
-            &mut self.observations,
-        )?;
-        let learned = merge_detections(&mut self.observations, &mut self.detections, t_ms, &setup);
+        self.detector
+            .detect(&self.input, &ctx, &self.known_boxes, &mut self.observations)?;
+        let learned = merge_detections(&mut self.observations, &mut self.detections, t_ms, &ctx);
         merge_focus(
             &mut self.observations,
             self.focus.as_ref(),

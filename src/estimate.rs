@@ -11,12 +11,13 @@
 //! 0.1 % for boxes of a few degrees), and counting it again would halve the apparent variance of
 //! one measurement.
 
+use crate::box_px::BoxPx;
 use crate::camera::CameraModel;
+use crate::context::FrameContext;
 use crate::fuse::{fuse, methods_disagree};
 use crate::methods::disnet::{features, DisNet};
-use crate::methods::tilt::{estimate_at_pixel, TiltNoise};
+use crate::methods::tilt::estimate_at_pixel;
 use crate::methods::{pinhole, rule57, Estimate, Method, MethodResult, NotApplicable};
-use crate::pose::Pose;
 use crate::priors::SizePrior;
 
 /// Which side of the object the size prior and the box extent measure.
@@ -28,22 +29,14 @@ pub enum SizeAxis {
     Width,
 }
 
-/// The camera and pose the boxes were seen with, and the noise of the inputs.
+/// How a box is read: which of its extents the class size applies to, and how sharp its edges
+/// are.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct MonoSetup {
-    /// The camera model at the boxes' resolution.
-    pub camera: CameraModel,
-    /// The camera's orientation, or `None` when unknown (tilt does not apply, and the other
-    /// methods report depths along the optical axis).
-    pub pose: Option<Pose>,
-    /// Camera height above the floor the objects stand on (metres).
-    pub camera_height_m: f64,
-    /// Noise of the tilt method's inputs.
-    pub tilt_noise: TiltNoise,
-    /// SD of a box edge (pixels); an extent has `√2` times it.
-    pub box_sigma_px: f64,
+pub struct BoxReading {
     /// Which extent the size prior applies to.
     pub axis: SizeAxis,
+    /// SD of a box edge (pixels); an extent has `√2` times it.
+    pub edge_sigma_px: f64,
 }
 
 /// Every method's answer for one box.
@@ -101,18 +94,15 @@ impl BoxEstimates {
     }
 }
 
-/// A box `[x1, y1, x2, y2]` (pixels, `y2` the foot row).
-pub type BoxPx = [f64; 4];
-
 /// The horizontal distance of the point at depth `depth_m` on the ray through pixel
 /// `(u_px, v_px)`, the uncertainty scaled alike. Without a pose the horizontal is unknown and
 /// the depth is returned as it is.
-fn horizontal(setup: &MonoSetup, e: Estimate, u_px: f64, v_px: f64) -> MethodResult {
-    let Some(pose) = setup.pose else {
+fn horizontal(ctx: &FrameContext<'_>, e: Estimate, u_px: f64, v_px: f64) -> MethodResult {
+    let Some(pose) = ctx.pose else {
         return Ok(e);
     };
     let factor = pose
-        .to_world(setup.camera.ray(u_px, v_px))
+        .to_world(ctx.camera.ray(u_px, v_px))
         .truncate()
         .length();
     crate::methods::estimate(e.distance_m * factor, e.sigma_m * factor, e.method)
@@ -128,18 +118,18 @@ const PLACEHOLDER: Estimate = Estimate {
 };
 
 /// The box's extent along the prior's axis (pixels) and the prior's size and SD (metres).
-fn extent_and_size(setup: &MonoSetup, b: &BoxPx, prior: &SizePrior) -> (f64, f64, f64) {
-    match setup.axis {
-        SizeAxis::Height => (b[3] - b[1], prior.height_m, prior.height_sigma_m),
-        SizeAxis::Width => (b[2] - b[0], prior.width_m, prior.width_sigma_m),
+fn extent_and_size(axis: SizeAxis, b: &BoxPx, prior: &SizePrior) -> (f64, f64, f64) {
+    match axis {
+        SizeAxis::Height => (b.height(), prior.height_m, prior.height_sigma_m),
+        SizeAxis::Width => (b.width(), prior.width_m, prior.width_sigma_m),
     }
 }
 
 /// DisNet's estimate with its uncertainty widened to at least the class's size spread: it sees
 /// the class's mean size only, so it cannot know one object's distance better than the spread
 /// of that class's sizes allows (`σ = D·√(σ_model² + (σ_S/S)²)`, relative SDs).
-fn with_class_spread(setup: &MonoSetup, prior: &SizePrior, e: Estimate) -> Estimate {
-    let (size, size_sigma) = match setup.axis {
+fn with_class_spread(axis: SizeAxis, prior: &SizePrior, e: Estimate) -> Estimate {
+    let (size, size_sigma) = match axis {
         SizeAxis::Height => (prior.height_m, prior.height_sigma_m),
         SizeAxis::Width => (prior.width_m, prior.width_sigma_m),
     };
@@ -151,34 +141,41 @@ fn with_class_spread(setup: &MonoSetup, prior: &SizePrior, e: Estimate) -> Estim
 }
 
 /// Rule of 57 on the box's angular extent.
-fn rule57_of_box(setup: &MonoSetup, b: &BoxPx, prior: &SizePrior) -> MethodResult {
-    let (_, size, size_sigma) = extent_and_size(setup, b, prior);
-    let angle = match setup.axis {
-        SizeAxis::Height => rule57::angle_from_rows(&setup.camera, b[1], b[3]),
-        SizeAxis::Width => rule57::angle_from_columns(&setup.camera, b[0], b[2]),
+fn rule57_of_box(
+    camera: &CameraModel,
+    reading: &BoxReading,
+    b: &BoxPx,
+    prior: &SizePrior,
+) -> MethodResult {
+    let (_, size, size_sigma) = extent_and_size(reading.axis, b, prior);
+    let angle = match reading.axis {
+        SizeAxis::Height => rule57::angle_from_rows(camera, b.top, b.bottom),
+        SizeAxis::Width => rule57::angle_from_columns(camera, b.left, b.right),
     };
-    let angle_sigma = std::f64::consts::SQRT_2 * setup.box_sigma_px / setup.camera.focal_px;
+    let angle_sigma = std::f64::consts::SQRT_2 * reading.edge_sigma_px / camera.focal_px;
     rule57::estimate_exact(size, size_sigma, angle, angle_sigma)
 }
 
-/// Every method on box `b` of a class of size `prior` (`None`: a class without a prior, so only
-/// tilt applies), with `disnet` where a model is loaded.
+/// Every method on box `b` of the frame `ctx`, read as `reading`, of a class of size `prior`
+/// (`None`: a class without a prior, so only tilt applies), with `disnet` where a model is
+/// loaded.
 pub fn estimate_box(
-    setup: &MonoSetup,
+    ctx: &FrameContext<'_>,
+    reading: &BoxReading,
     b: &BoxPx,
     prior: Option<&SizePrior>,
     disnet: Option<&mut DisNet>,
 ) -> BoxEstimates {
-    let (u_foot, v_foot) = ((b[0] + b[2]) / 2.0, b[3]);
-    let tilt = setup
+    let (u_foot, v_foot) = (b.centre_x(), b.bottom);
+    let tilt = ctx
         .pose
         .as_ref()
         .map_or(Err(NotApplicable::NoPose), |pose| {
             estimate_at_pixel(
-                &setup.camera,
+                &ctx.camera,
                 pose,
-                setup.camera_height_m,
-                &setup.tilt_noise,
+                ctx.camera_height_m,
+                &ctx.tilt_noise,
                 u_foot,
                 v_foot,
             )
@@ -186,17 +183,19 @@ pub fn estimate_box(
     let sized =
         |f: &dyn Fn(&SizePrior) -> MethodResult| prior.map_or(Err(NotApplicable::NoKnownSize), f);
     let pinhole = sized(&|p| {
-        let (extent, size, size_sigma) = extent_and_size(setup, b, p);
-        let sigma_px = std::f64::consts::SQRT_2 * setup.box_sigma_px;
-        let depth =
-            pinhole::estimate_known_size(&setup.camera, size, size_sigma, extent, sigma_px)?;
-        horizontal(setup, depth, u_foot, v_foot)
+        let (extent, size, size_sigma) = extent_and_size(reading.axis, b, p);
+        let sigma_px = std::f64::consts::SQRT_2 * reading.edge_sigma_px;
+        let depth = pinhole::estimate_known_size(&ctx.camera, size, size_sigma, extent, sigma_px)?;
+        horizontal(ctx, depth, u_foot, v_foot)
     });
-    let rule57 = sized(&|p| horizontal(setup, rule57_of_box(setup, b, p)?, u_foot, v_foot));
+    let rule57 = sized(&|p| {
+        let depth = rule57_of_box(&ctx.camera, reading, b, p)?;
+        horizontal(ctx, depth, u_foot, v_foot)
+    });
     let disnet = match (prior, disnet) {
-        (Some(p), Some(net)) => features(b[2] - b[0], b[3] - b[1], setup.camera.focal_px, p)
+        (Some(p), Some(net)) => features(b.width(), b.height(), ctx.camera.focal_px, p)
             .and_then(|v| net.estimate(&v))
-            .map(|e| with_class_spread(setup, p, e)),
+            .map(|e| with_class_spread(reading.axis, p, e)),
         (None, _) => Err(NotApplicable::NoKnownSize),
         (Some(_), None) => Err(NotApplicable::Unsupported),
     };
@@ -219,16 +218,23 @@ pub fn estimate_box(
 mod tests {
     use super::*;
     use crate::camera::CameraIntrinsics;
-    use crate::priors::built_in;
+    use crate::methods::tilt::TiltNoise;
+    use crate::pose::Pose;
+    use crate::priors::{built_in, BUILT_IN_SIZES};
 
-    fn setup(pose: Option<Pose>) -> MonoSetup {
+    const READING: BoxReading = BoxReading {
+        axis: SizeAxis::Height,
+        edge_sigma_px: 1.0,
+    };
+
+    fn setup(pose: Option<Pose>) -> FrameContext<'static> {
         let camera = CameraModel::new(
             &CameraIntrinsics::from_focal_px(720.0, 1240, 376, true).unwrap(),
             1240,
             376,
         )
         .unwrap();
-        MonoSetup {
+        FrameContext {
             camera,
             pose,
             camera_height_m: 1.65,
@@ -237,18 +243,17 @@ mod tests {
                 height_sigma_m: 0.1,
                 row_sigma_px: 1.0,
             },
-            box_sigma_px: 1.0,
-            axis: SizeAxis::Height,
+            sizes: &BUILT_IN_SIZES,
         }
     }
 
     /// The box of a person of the prior's height standing `z` m ahead and `x` m right.
-    fn person_box(s: &MonoSetup, x: f64, z: f64) -> BoxPx {
+    fn person_box(s: &FrameContext<'_>, x: f64, z: f64) -> BoxPx {
         let c = &s.camera;
         let u = c.cx_px + c.focal_px * x / z;
         let foot = c.cy_px + c.focal_px * 1.65 / z;
         let head = c.cy_px + c.focal_px * (1.65 - 1.70) / z;
-        [u - 20.0, head, u + 20.0, foot]
+        BoxPx::new(u - 20.0, head, u + 20.0, foot)
     }
 
     #[test]
@@ -256,7 +261,13 @@ mod tests {
         let s = setup(Some(Pose::from_pitch_roll(0.0, 0.0)));
         let person = built_in("Person").unwrap();
         let truth = 12f64.hypot(3.0);
-        let e = estimate_box(&s, &person_box(&s, 3.0, 12.0), Some(&person), None);
+        let e = estimate_box(
+            &s,
+            &READING,
+            &person_box(&s, 3.0, 12.0),
+            Some(&person),
+            None,
+        );
         for r in [e.tilt, e.pinhole] {
             let d = r.unwrap().distance_m;
             assert!((d - truth).abs() / truth < 1e-9, "{d} vs {truth}");
@@ -276,13 +287,13 @@ mod tests {
     fn without_pose_or_prior_the_methods_say_why() {
         let s = setup(None);
         let b = person_box(&setup(None), 0.0, 8.0);
-        let e = estimate_box(&s, &b, None, None);
+        let e = estimate_box(&s, &READING, &b, None, None);
         assert_eq!(e.tilt, Err(NotApplicable::NoPose));
         assert_eq!(e.pinhole, Err(NotApplicable::NoKnownSize));
         assert!(e.fused.is_none());
         // No pose: the depth along the optical axis.
         let person = built_in("Person").unwrap();
-        let d = estimate_box(&s, &b, Some(&person), None)
+        let d = estimate_box(&s, &READING, &b, Some(&person), None)
             .pinhole
             .unwrap()
             .distance_m;

@@ -16,7 +16,7 @@
 //! with the ground obstacles), which measures with [`estimate`] over the distance [`methods`]
 //! and [`fuse`]s them → [`track`] (obstacles followed across frames, confirmed) → [`warn`] (at
 //! most one warning, never repeated), worded by [`phrase`]. Under every stage lie the
-//! geometry of [`camera`] and [`pose`] and the class sizes of [`priors`]; beside them,
+//! geometry of [`camera`], [`pose`] and [`box_px`] (the boxes every stage passes on) and the class sizes of [`priors`]; beside them,
 //! [`calibrate`] (the user's calibrations), [`settings`] and [`messages`] (what the page checks
 //! and says), [`record`] (recordings to replay) and [`error`].
 #![deny(missing_docs)]
@@ -33,7 +33,9 @@ pub mod track;
 pub mod warn;
 pub mod phrase;
 // What every stage stands on.
+pub mod box_px;
 pub mod camera;
+pub mod context;
 pub mod pose;
 pub mod priors;
 // Beside the walk: calibration, the page's settings and words, recordings, errors.

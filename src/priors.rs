@@ -150,6 +150,12 @@ pub struct SizeTable {
     pub overrides: Vec<(String, SizePrior)>,
 }
 
+/// The built-in class sizes with no user changes, for what has no settings (the data sets'
+/// evaluations).
+pub static BUILT_IN_SIZES: SizeTable = SizeTable {
+    overrides: Vec::new(),
+};
+
 impl SizeTable {
     /// The prior of class `label`: a user entry if there is one, else the built-in one.
     #[must_use]

@@ -17,7 +17,7 @@
 
 use serde::Serialize;
 
-use crate::detect::ssd::iou;
+use crate::box_px::BoxPx;
 use crate::detect::{Obstacle, Sources};
 use crate::methods::Method;
 use crate::warn::Hazard;
@@ -80,7 +80,7 @@ pub struct Track {
     pub bearing_deg: f64,
     /// Its last box (pixels).
     #[serde(rename = "box")]
-    pub box_px: [f64; 4],
+    pub box_px: BoxPx,
     /// The method of its last observation.
     pub method: Method,
     /// Sideways offsets of its edges from the walker's heading at its last observation (metres).
@@ -196,7 +196,7 @@ impl Track {
         let (d, cov) = self.predicted(t_ms, params.accel_sigma_mps2.powi(2));
         let sigma = (cov[0][0] + o.estimate.sigma_m.powi(2)).sqrt();
         let gap = (o.estimate.distance_m - d).abs();
-        let overlap = iou(&self.box_px, &o.box_px);
+        let overlap = self.box_px.iou(&o.box_px);
         let bearing_gap = (o.bearing_deg - self.bearing_deg).abs();
         let near = overlap > 0.1 || bearing_gap <= params.max_bearing_gap_deg;
         (gap <= 3.0 * sigma + params.min_gate_m && near)
@@ -313,7 +313,7 @@ mod tests {
             },
             bearing_deg,
             lateral_m: [0.0; 2],
-            box_px: [x, 100.0, x + 40.0, 200.0],
+            box_px: BoxPx::new(x, 100.0, x + 40.0, 200.0),
             label: None,
             methods_disagree: false,
             sources: Sources::GROUND,

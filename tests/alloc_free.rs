@@ -5,6 +5,7 @@
 mod common;
 
 use common::{BoxObstacle, Scene};
+use sightline::box_px::BoxPx;
 use sightline::camera::{CameraIntrinsics, CameraModel};
 use sightline::detect::ssd::{Class, Detection};
 use sightline::engine::{Engine, EngineConfig};
@@ -59,7 +60,7 @@ fn process_frame_allocates_nothing_after_warm_up() {
         };
         let _ = engine.push_orientation(&sample);
         // A person seen by the learned detector: the detection path, DisNet included, runs too.
-        let person = Detection::of(Class::Person, 0.9, [40.0, 20.0, 60.0, 80.0]).unwrap();
+        let person = Detection::of(Class::Person, 0.9, BoxPx::new(40.0, 20.0, 60.0, 80.0)).unwrap();
         engine.push_detections(t, &[person]);
         engine
             .input_rgba_mut()

@@ -1,6 +1,6 @@
 //! The page's copies of the core's tables: `web/js/settings-schema.js` is
 //! [`sightline::settings::schema`] (and every range in it one the engine accepts), and
-//! `web/js/messages.js` is [`sightline::messages::MESSAGES`].
+//! `web/js/messages.js` is [`sightline::messages::all`] (the page's messages and labels).
 //!
 //! `REGENERATE=1 cargo test --test page_tables` rewrites the page's files.
 #![allow(clippy::expect_used, reason = "tests fail loudly")]
@@ -9,7 +9,7 @@ use std::path::Path;
 
 use sightline::camera::StatedFocal;
 use sightline::engine::EngineConfig;
-use sightline::messages::{self, MESSAGES};
+use sightline::messages;
 use sightline::phrase::{DirectionStyle, Units, LOCALES};
 use sightline::settings::{schema, Values};
 
@@ -51,8 +51,7 @@ fn the_page_reads_the_cores_messages() {
     // `{"en": {key: text, …}, "de": {…}}` (keys sorted).
     let mut by_locale = serde_json::Map::new();
     for locale in LOCALES {
-        let texts = MESSAGES
-            .iter()
+        let texts = messages::all()
             .map(|m| {
                 let text = messages::text(m.key, locale.tag).expect("every locale has every text");
                 (m.key.to_owned(), serde_json::Value::from(text))
@@ -61,7 +60,7 @@ fn the_page_reads_the_cores_messages() {
         by_locale.insert(locale.tag.to_owned(), serde_json::Value::Object(texts));
     }
     let module = page_module(
-        "messages (src/messages.rs)",
+        "messages and labels (src/messages/)",
         "MESSAGES",
         &serde_json::Value::Object(by_locale),
     );

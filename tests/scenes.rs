@@ -8,11 +8,14 @@
 mod common;
 
 use common::{BoxObstacle, Scene};
+use sightline::box_px::BoxPx;
 use sightline::camera::{CameraIntrinsics, CameraModel};
-use sightline::detect::ground::{GroundParams, GroundPlaneDetector, Scene as GroundScene};
+use sightline::context::FrameContext;
+use sightline::detect::ground::{GroundParams, GroundPlaneDetector};
 use sightline::engine::{Engine, EngineConfig};
 use sightline::phrase::Direction;
 use sightline::pose::{OrientationSample, Pose};
+use sightline::priors::BUILT_IN_SIZES;
 use sightline::warn::WarnSettings;
 
 const W: u32 = 320;
@@ -109,7 +112,7 @@ fn no_pose_means_no_obstacles_and_silence() {
 }
 
 /// The pixel box of `b` seen by `camera` at `pose` (its eight corners' bounding rectangle).
-fn box_in_image(b: &BoxObstacle, camera: &CameraModel, pose: &Pose, height_m: f64) -> [f64; 4] {
+fn box_in_image(b: &BoxObstacle, camera: &CameraModel, pose: &Pose, height_m: f64) -> BoxPx {
     let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
     for x in [
         b.centre_x_m - b.width_m / 2.0,
@@ -137,28 +140,24 @@ fn box_in_image(b: &BoxObstacle, camera: &CameraModel, pose: &Pose, height_m: f6
         }
     }
     let (w, h) = (f64::from(camera.width_px), f64::from(camera.height_px));
-    [lo[0].max(0.0), lo[1].max(0.0), hi[0].min(w), hi[1].min(h)]
+    BoxPx::new(lo[0].max(0.0), lo[1].max(0.0), hi[0].min(w), hi[1].min(h))
 }
 
 /// The ground-plane detector alone on `frame`, run five times so that its floor model settles:
 /// the distances (metres) of the obstacles it reports, in its order. `known` are boxes (pixels)
 /// of the learned detector.
-fn ground_distances(
-    frame: &[u8],
-    camera: &CameraModel,
-    pose: &Pose,
-    known: &[[f64; 4]],
-) -> Vec<f64> {
+fn ground_distances(frame: &[u8], camera: &CameraModel, pose: &Pose, known: &[BoxPx]) -> Vec<f64> {
     let noise = sightline::methods::tilt::TiltNoise {
         pitch_sigma_rad: 0.017,
         height_sigma_m: 0.05,
         row_sigma_px: 1.5,
     };
-    let ground = GroundScene {
-        camera,
-        pose,
+    let ground = FrameContext {
+        camera: *camera,
+        pose: Some(*pose),
         camera_height_m: config().camera_height_m,
-        noise: &noise,
+        tilt_noise: noise,
+        sizes: &BUILT_IN_SIZES,
     };
     let mut detector = GroundPlaneDetector::new(W as usize, H as usize, GroundParams::default());
     let mut out = Vec::new();
@@ -185,7 +184,7 @@ fn a_box_in_the_floor_band_from_the_first_frame_is_seen_once_the_learned_detecto
     };
     let frame = scene.render(&camera, &pose);
     let boxed = box_in_image(&b, &camera, &pose, cfg.camera_height_m);
-    let nearest = |known: &[[f64; 4]]| {
+    let nearest = |known: &[BoxPx]| {
         ground_distances(&frame, &camera, &pose, known)
             .first()
             .copied()

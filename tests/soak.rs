@@ -10,6 +10,7 @@
 mod common;
 
 use common::{BoxObstacle, Scene};
+use sightline::box_px::BoxPx;
 use sightline::camera::{CameraIntrinsics, CameraModel};
 use sightline::detect::ssd::{Class, Detection};
 use sightline::engine::{Engine, EngineConfig};
@@ -74,7 +75,7 @@ fn memory_stays_flat_over_a_long_walk() {
         })
         .collect();
     let mut engine = Engine::new(config).unwrap();
-    let person = Detection::of(Class::Person, 0.9, [40.0, 20.0, 60.0, 80.0]).unwrap();
+    let person = Detection::of(Class::Person, 0.9, BoxPx::new(40.0, 20.0, 60.0, 80.0)).unwrap();
     let mut warnings = 0usize;
     let mut step = |engine: &mut Engine, i: usize| {
         let t_ms = i as f64 * 100.0;

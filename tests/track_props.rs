@@ -8,6 +8,7 @@ use std::collections::HashSet;
 
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
+use sightline::box_px::BoxPx;
 use sightline::detect::{Obstacle, Sources};
 use sightline::methods::{Estimate, Method};
 use sightline::track::{TrackParams, Tracker, MAX_TRACKS};
@@ -26,7 +27,7 @@ fn observation(distance_m: f64, bearing_deg: f64, rel_sigma: f64) -> Obstacle {
         },
         bearing_deg,
         lateral_m: [lateral - 0.3, lateral + 0.3],
-        box_px: [x - half, 120.0 - half, x + half, 120.0 + half],
+        box_px: BoxPx::new(x - half, 120.0 - half, x + half, 120.0 + half),
         label: None,
         methods_disagree: false,
         sources: Sources::GROUND,

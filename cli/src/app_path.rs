@@ -298,7 +298,7 @@ impl AppPath {
                     .detections
                     .iter()
                     .map(|d| Detection {
-                        box_px: d.box_px.map(|v| v * scale),
+                        box_px: d.box_px.scaled(scale),
                         ..*d
                     })
                     .collect();
@@ -324,7 +324,7 @@ fn trace_report(report: &FrameReport) {
         .iter()
         .map(|o| {
             let t = &o.track;
-            let [x1, y1, x2, y2] = t.box_px;
+            let [x1, y1, x2, y2] = t.box_px.to_array();
             let label = t.label.unwrap_or("Obstacle");
             format!(
                 "#{} {label} {:.2} m [{x1:.0},{y1:.0},{x2:.0},{y2:.0}]",
@@ -345,7 +345,7 @@ fn trace_delivery(frame_ms: f64, t_ms: f64, detections: &[Detection]) {
     let found: Vec<String> = detections
         .iter()
         .map(|d| {
-            let [x1, y1, x2, y2] = d.box_px;
+            let [x1, y1, x2, y2] = d.box_px.to_array();
             format!(
                 "{} {:.2} [{x1:.0},{y1:.0},{x2:.0},{y2:.0}]",
                 d.label(),

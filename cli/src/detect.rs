@@ -4,7 +4,8 @@
 use std::path::{Path, PathBuf};
 
 use serde::Serialize;
-use sightline::detect::ssd::{iou, Detection, TilePlan};
+use sightline::box_px::BoxPx;
+use sightline::detect::ssd::{Detection, TilePlan};
 use sightline_lab::eval::kitti::KittiObject;
 use sightline_ssd::SsdDetector;
 
@@ -98,14 +99,14 @@ pub fn matching_labels(kitti_class: &str) -> Option<&'static [&'static str]> {
 pub fn best_match<'a>(
     detections: &'a [Detection],
     kitti_class: &str,
-    box_px: &[f64; 4],
+    box_px: &BoxPx,
     min_iou: f64,
 ) -> Option<&'a Detection> {
     let accepted = matching_labels(kitti_class)?;
     detections
         .iter()
         .filter(|d| accepted.contains(&d.label()))
-        .map(|d| (iou(&d.box_px, box_px), d))
+        .map(|d| (d.box_px.iou(box_px), d))
         .filter(|(overlap, _)| *overlap >= min_iou)
         .max_by(|a, b| a.0.total_cmp(&b.0))
         .map(|(_, d)| d)
@@ -122,12 +123,43 @@ pub fn frames_of(objects: &[KittiObject]) -> Vec<(String, f64)> {
 
 /// The detections of every KITTI frame named in `frames` (`000042`…), from `image_2/` under
 /// `kitti_dir`, zoomed along the horizon row `cy` of each frame; frames in the order given.
+/// The frames are shared out over the machine's cores,
+/// each with its own detector loaded from `model` (a frame's detections do not depend on the
+/// others': the same as one detector in turn, in half the time on two cores).
 pub fn detect_kitti_frames(
-    detector: &mut SsdDetector,
+    model: &Path,
     kitti_dir: &Path,
     frames: &[(String, f64)],
     min_score: f32,
 ) -> Result<Vec<(String, Vec<Detection>)>, String> {
+    let workers = std::thread::available_parallelism()
+        .map_or(1, usize::from)
+        .clamp(1, frames.len().max(1));
+    let share = frames.len().div_ceil(workers).max(1);
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = frames
+            .chunks(share)
+            .map(|chunk| scope.spawn(move || detect_in_turn(model, kitti_dir, chunk, min_score)))
+            .collect();
+        let mut all = Vec::with_capacity(frames.len());
+        for handle in handles {
+            let found = handle
+                .join()
+                .map_err(|_| "a detector thread panicked".to_string())??;
+            all.extend(found);
+        }
+        Ok(all)
+    })
+}
+
+/// [`detect_kitti_frames`] for `frames`, one after another, with one detector.
+fn detect_in_turn(
+    model: &Path,
+    kitti_dir: &Path,
+    frames: &[(String, f64)],
+    min_score: f32,
+) -> Result<Vec<(String, Vec<Detection>)>, String> {
+    let mut detector = load_detector(model)?;
     frames
         .iter()
         .map(|(frame, cy)| {
@@ -136,7 +168,7 @@ pub fn detect_kitti_frames(
                 .map_err(|e| format!("{}: {e}", path.display()))?
                 .into_rgba8();
             let (w, h) = rgba.dimensions();
-            let found = detect_rgba(detector, rgba.as_raw(), w, h, Some(*cy), min_score)?;
+            let found = detect_rgba(&mut detector, rgba.as_raw(), w, h, Some(*cy), min_score)?;
             eprintln!("{frame}: {} detections", found.len());
             Ok((frame.clone(), found))
         })

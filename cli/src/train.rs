@@ -93,7 +93,7 @@ fn examples(data: &Path, fold: u64) -> Result<(Vec<Example>, Vec<Example>), Stri
         .filter_map(|o| {
             let prior = built_in(matching_labels(&o.class)?.first()?)?;
             let b = o.box_px;
-            let v = features(b[2] - b[0], b[3] - b[1], o.fx_px, &prior).ok()?;
+            let v = features(b.width(), b.height(), o.fx_px, &prior).ok()?;
             Some(example(v, o.nearest_m()))
         })
         .collect();
@@ -103,7 +103,7 @@ fn examples(data: &Path, fold: u64) -> Result<(Vec<Example>, Vec<Example>), Stri
         .filter(|p| !p.held_out())
         .filter_map(|p| {
             let b = p.box_px;
-            features(b[2] - b[0], b[3] - b[1], p.f_px, &sign)
+            features(b.width(), b.height(), p.f_px, &sign)
                 .ok()
                 .map(|v| example(v, p.nominal_m))
         })

@@ -21,10 +21,12 @@
 //! misses. It assumes the band at the bottom of the frame is floor: an obstacle filling it from
 //! the first frame is not seen until the model has learnt the floor elsewhere.
 
+use crate::box_px::BoxPx;
 use crate::camera::CameraModel;
+use crate::context::FrameContext;
 use crate::detect::{Obstacle, MAX_OBSTACLES};
 use crate::error::SightlineError;
-use crate::methods::tilt::{estimate_at_pixel, TiltNoise};
+use crate::methods::tilt::estimate_at_pixel;
 use crate::pose::Pose;
 use crate::vision::{blur::gaussian_blur5, color::ycbcr_from_rgba, Plane};
 
@@ -181,19 +183,6 @@ impl FloorModel {
     }
 }
 
-/// The camera, pose and tilt set-up a detection needs.
-#[derive(Debug, Clone, Copy)]
-pub struct Scene<'a> {
-    /// The camera at the frame's resolution.
-    pub camera: &'a CameraModel,
-    /// The camera's rotation at the frame's time.
-    pub pose: &'a Pose,
-    /// Camera height above the floor (metres).
-    pub camera_height_m: f64,
-    /// Uncertainties of the tilt method's inputs.
-    pub noise: &'a TiltNoise,
-}
-
 /// The ground-plane boundary detector with every buffer it needs, allocated once for one frame size.
 #[derive(Debug, Clone)]
 pub struct GroundPlaneDetector {
@@ -236,32 +225,40 @@ impl GroundPlaneDetector {
 
     /// Finds the obstacles in an RGBA frame, nearest first, into `out` (cleared first, at most
     /// [`MAX_OBSTACLES`]; `out` should have that capacity so that nothing is allocated).
-    /// `known` are boxes `[x1, y1, x2, y2]` (pixels) where other detectors see objects: the
-    /// floor is not learnt there.
+    /// `known` are boxes (pixels) where other detectors see objects: the floor is not learnt
+    /// there. Without a pose in `ctx` the floor cannot be placed, and nothing is found.
     ///
     /// # Errors
     /// [`SightlineError::FrameSizeMismatch`] when `rgba` is not the detector's frame size.
     pub fn detect(
         &mut self,
         rgba: &[u8],
-        scene: &Scene<'_>,
-        known: &[[f64; 4]],
+        ctx: &FrameContext<'_>,
+        known: &[BoxPx],
         out: &mut Vec<Obstacle>,
     ) -> Result<(), SightlineError> {
         out.clear();
         let [y, cb, cr] = &mut self.raw;
         ycbcr_from_rgba(rgba, y, cb, cr)?;
+        let Some(pose) = ctx.pose.as_ref() else {
+            return Ok(());
+        };
         for (raw, smooth) in self.raw.iter().zip(self.smooth.iter_mut()) {
             gaussian_blur5(raw, smooth, &mut self.scratch)?;
         }
-        let horizons = Horizons::new(scene, self.smooth[0].width(), self.smooth[0].height());
+        let horizons = Horizons::new(
+            &ctx.camera,
+            pose,
+            self.smooth[0].width(),
+            self.smooth[0].height(),
+        );
         self.learn_floor(&horizons, known);
         self.classify_pixels(&horizons);
         for x in 0..self.columns.len() {
-            self.columns[x] = self.scan_column(x, &horizons, scene);
+            self.columns[x] = self.scan_column(x, &horizons, ctx, pose);
             self.previous_foot[x] = self.columns[x].map(|c| c.foot_row);
         }
-        self.group_columns(scene, out);
+        self.group_columns(ctx, pose, out);
         out.sort_unstable_by(|a, b| a.estimate.distance_m.total_cmp(&b.estimate.distance_m));
         Ok(())
     }
@@ -269,7 +266,7 @@ impl GroundPlaneDetector {
     /// Step 2: feeds the reference band to the model: rows below the horizon, and below the
     /// lowest foot point of last frame near the column (obstacles widen as they come closer),
     /// or the bottom of a `known` box over it, by more than the margin.
-    fn learn_floor(&mut self, horizons: &Horizons, known: &[[f64; 4]]) {
+    fn learn_floor(&mut self, horizons: &Horizons, known: &[BoxPx]) {
         let [y, cb, cr] = &self.smooth;
         let (w, h) = (y.width(), y.height());
         let band = ((h as f64 * self.params.reference_band).ceil() as usize).clamp(1, h);
@@ -282,8 +279,8 @@ impl GroundPlaneDetector {
             let centre = x as f64 + 0.5;
             let below_known = known
                 .iter()
-                .filter(|b| b[0] - reach as f64 <= centre && centre < b[2] + reach as f64)
-                .map(|b| b[3].max(0.0).ceil() as usize + margin)
+                .filter(|b| b.left - reach as f64 <= centre && centre < b.right + reach as f64)
+                .map(|b| b.bottom.max(0.0).ceil() as usize + margin)
                 .max()
                 .unwrap_or(0);
             let floor_from = horizons.first_floor_row(x).max(below_foot).max(below_known);
@@ -321,7 +318,13 @@ impl GroundPlaneDetector {
     }
 
     /// Step 3–4 for one column.
-    fn scan_column(&self, x: usize, horizons: &Horizons, scene: &Scene<'_>) -> Option<Column> {
+    fn scan_column(
+        &self,
+        x: usize,
+        horizons: &Horizons,
+        ctx: &FrameContext<'_>,
+        pose: &Pose,
+    ) -> Option<Column> {
         let y = &self.smooth[0];
         let h = y.height();
         let min_run = ((h as f64 * self.params.min_run).round() as usize).max(2);
@@ -346,10 +349,10 @@ impl GroundPlaneDetector {
         let (foot_row, top_row) = foot?;
         let foot_row = strongest_step(y, x, foot_row);
         let e = estimate_at_pixel(
-            scene.camera,
-            scene.pose,
-            scene.camera_height_m,
-            scene.noise,
+            &ctx.camera,
+            pose,
+            ctx.camera_height_m,
+            &ctx.tilt_noise,
             x as f64 + 0.5,
             foot_row as f64 + 1.0,
         )
@@ -398,7 +401,7 @@ impl GroundPlaneDetector {
     }
 
     /// Step 5: neighbouring columns at similar distances → obstacles.
-    fn group_columns(&mut self, scene: &Scene<'_>, out: &mut Vec<Obstacle>) {
+    fn group_columns(&mut self, ctx: &FrameContext<'_>, pose: &Pose, out: &mut Vec<Obstacle>) {
         let w = self.columns.len();
         let min_width = ((w as f64 * self.params.min_width).round() as usize).max(2);
         let mut start = 0;
@@ -417,7 +420,7 @@ impl GroundPlaneDetector {
                 end += 1;
             }
             if end - start >= min_width {
-                if let Some(obstacle) = self.obstacle_of(start, end, scene) {
+                if let Some(obstacle) = self.obstacle_of(start, end, ctx, pose) {
                     push_keeping_nearest(out, obstacle);
                 }
             }
@@ -426,7 +429,13 @@ impl GroundPlaneDetector {
     }
 
     /// The obstacle made of columns `start..end` (all `Some`).
-    fn obstacle_of(&mut self, start: usize, end: usize, scene: &Scene<'_>) -> Option<Obstacle> {
+    fn obstacle_of(
+        &mut self,
+        start: usize,
+        end: usize,
+        ctx: &FrameContext<'_>,
+        pose: &Pose,
+    ) -> Option<Obstacle> {
         self.distances.clear();
         let (mut top, mut foot) = (usize::MAX, 0);
         let mut sigma = 0.0;
@@ -446,8 +455,8 @@ impl GroundPlaneDetector {
             method: crate::methods::Method::Tilt,
             size_prior_share: 0.0,
         };
-        let box_px = [start as f64, top as f64, end as f64, foot as f64 + 1.0];
-        Obstacle::from_box(estimate, box_px, scene.camera, scene.pose, None)
+        let box_px = BoxPx::new(start as f64, top as f64, end as f64, foot as f64 + 1.0);
+        Obstacle::from_box(estimate, box_px, &ctx.camera, pose, None)
     }
 }
 
@@ -485,8 +494,8 @@ struct Horizons {
 }
 
 impl Horizons {
-    fn new(scene: &Scene<'_>, width: usize, height: usize) -> Self {
-        let at = |u: f64| scene.pose.horizon_row(scene.camera, u);
+    fn new(camera: &CameraModel, pose: &Pose, width: usize, height: usize) -> Self {
+        let at = |u: f64| pose.horizon_row(camera, u);
         match (at(0.0), at(width as f64)) {
             (Some(a), Some(b)) if a.is_finite() && b.is_finite() => Self {
                 left: a,

@@ -2,6 +2,7 @@
 
 use serde::Serialize;
 
+use crate::box_px::BoxPx;
 use crate::camera::CameraModel;
 use crate::methods::Estimate;
 use crate::pose::Pose;
@@ -66,9 +67,9 @@ pub struct Obstacle {
     /// Sideways offsets of its left and right edges from the line the camera faces along, at
     /// its distance (metres, positive right): what says whether it is in the walker's path.
     pub lateral_m: [f64; 2],
-    /// Its box in the frame, `[x1, y1, x2, y2]` (pixels of the working frame, `y2` the foot).
+    /// Its box in the frame (pixels of the working frame; its bottom is the foot).
     #[serde(rename = "box")]
-    pub box_px: [f64; 4],
+    pub box_px: BoxPx,
     /// The detector's class label, when a learned detector saw it.
     pub label: Option<&'static str>,
     /// True when the methods behind its distance contradict each other (see
@@ -87,14 +88,14 @@ impl Obstacle {
     #[must_use]
     pub fn from_box(
         estimate: Estimate,
-        box_px: [f64; 4],
+        box_px: BoxPx,
         camera: &CameraModel,
         pose: &Pose,
         label: Option<&'static str>,
     ) -> Option<Self> {
-        let bearing_at = |x: f64| pose.bearing_rad(camera.ray(x, box_px[3]));
-        let centre = bearing_at((box_px[0] + box_px[2]) / 2.0);
-        let (left, right) = (bearing_at(box_px[0]), bearing_at(box_px[2]));
+        let bearing_at = |x: f64| pose.bearing_rad(camera.ray(x, box_px.bottom));
+        let centre = bearing_at(box_px.centre_x());
+        let (left, right) = (bearing_at(box_px.left), bearing_at(box_px.right));
         let d = estimate.distance_m;
         let lateral_m = [d * left.sin(), d * right.sin()];
         (centre.is_finite() && lateral_m.iter().all(|l| l.is_finite())).then_some(Self {

@@ -2,13 +2,14 @@
 
 use serde::Serialize;
 
-use super::FrameSetup;
-use crate::detect::ssd::{area, Class, Detection};
+use crate::box_px::BoxPx;
+use crate::context::FrameContext;
+use crate::detect::ssd::{Class, Detection};
 use crate::detect::{Obstacle, Sources};
-use crate::estimate::{estimate_box, MonoSetup, SizeAxis};
+use crate::estimate::{estimate_box, BoxReading, SizeAxis};
 use crate::methods::disnet::DisNet;
 use crate::methods::Estimate;
-use crate::pose::angle_below_horizontal;
+use crate::pose::{angle_below_horizontal, Pose};
 use crate::priors::SizePrior;
 
 /// Most detections kept from one run of the learned detector.
@@ -19,8 +20,12 @@ pub const MAX_DETECTIONS: usize = 64;
 /// still serve the frames until the next ones arrive. Within this time the tracker, and the
 /// distance and overlap checks of every merge, keep an old box from naming what has moved.
 pub const DETECTIONS_STALE_MS: f64 = 1200.0;
-/// SD of a detected box edge (pixels of the working frame).
-const BOX_EDGE_SIGMA_PX: f64 = 2.0;
+/// How a detected box is read: its height against the class's, its edges with an SD of 2 pixels
+/// of the working frame.
+const READING: BoxReading = BoxReading {
+    axis: SizeAxis::Height,
+    edge_sigma_px: 2.0,
+};
 
 /// The latest detections of the learned detector, in working-frame pixels. They are evidence
 /// once: the first frame analysed after they arrive uses them, later frames do not (else one
@@ -57,7 +62,7 @@ impl Detections {
         self.fresh = true;
         self.items.clear();
         let valid = |d: &&Detection| {
-            let [x1, y1, x2, y2] = d.box_px;
+            let [x1, y1, x2, y2] = d.box_px.to_array();
             d.score.is_finite()
                 && x1.is_finite()
                 && y1.is_finite()
@@ -71,9 +76,14 @@ impl Detections {
                 && y1 < height
         };
         for d in detections.iter().filter(valid).take(MAX_DETECTIONS) {
-            let [x1, y1, x2, y2] = d.box_px;
+            let b = d.box_px;
             self.items.push(Detection {
-                box_px: [x1.max(0.0), y1.max(0.0), x2.min(width), y2.min(height)],
+                box_px: BoxPx::new(
+                    b.left.max(0.0),
+                    b.top.max(0.0),
+                    b.right.min(width),
+                    b.bottom.min(height),
+                ),
                 ..*d
             });
         }
@@ -84,7 +94,7 @@ impl Detections {
     /// is made less certain by how far the walker may have moved since the detection's frame
     /// ([`WALKER_SPEED_MPS`]). Call before the ground detector, which is told
     /// [`Detections::believed_boxes`], and before [`merge_detections`].
-    pub fn measure(&mut self, t_ms: f64, setup: &FrameSetup<'_>, mut disnet: Option<&mut DisNet>) {
+    pub fn measure(&mut self, t_ms: f64, ctx: &FrameContext<'_>, mut disnet: Option<&mut DisNet>) {
         let Self {
             items, measured, ..
         } = self;
@@ -94,7 +104,7 @@ impl Detections {
         }
         let age_s = ((t_ms - self.t_ms) / 1000.0).max(0.0);
         for d in items.iter() {
-            if let Some(mut m) = obstacle_of_detection(d, setup, disnet.as_deref_mut()) {
+            if let Some(mut m) = obstacle_of_detection(d, ctx, disnet.as_deref_mut()) {
                 if let Some(p) = m.pinhole.as_mut() {
                     p.sigma_m = p.sigma_m.hypot(WALKER_SPEED_MPS * age_s);
                 }
@@ -103,7 +113,7 @@ impl Detections {
         }
         // Named (whole, size-checked) objects first, largest first; then the rest by score.
         let rank = |m: &Measured| match m.obstacle.label {
-            Some(_) => (0, -area(&m.obstacle.box_px)),
+            Some(_) => (0, -m.obstacle.box_px.area()),
             None => (1, -f64::from(m.score)),
         };
         measured.sort_unstable_by(|a, b| {
@@ -118,7 +128,7 @@ impl Detections {
     /// whole as a "Laptop" (0.42–0.66) by the full-frame tile, had kept the floor from being
     /// learnt over three quarters of the frame, and the floor tiles at its right edge were
     /// warned of as an obstacle 1.7 m away.
-    pub fn believed_boxes(&self) -> impl Iterator<Item = [f64; 4]> + '_ {
+    pub fn believed_boxes(&self) -> impl Iterator<Item = BoxPx> + '_ {
         self.measured
             .iter()
             .filter(|m| !m.obstacle.methods_disagree)
@@ -141,10 +151,10 @@ struct FrameCut {
 
 impl FrameCut {
     /// The cut of `box_px` in a frame `height_px` tall.
-    fn of(box_px: &[f64; 4], height_px: u32) -> Self {
+    fn of(box_px: &BoxPx, height_px: u32) -> Self {
         Self {
-            top: box_px[1] <= FRAME_EDGE_MARGIN_PX,
-            bottom: box_px[3] >= f64::from(height_px) - FRAME_EDGE_MARGIN_PX,
+            top: box_px.top <= FRAME_EDGE_MARGIN_PX,
+            bottom: box_px.bottom >= f64::from(height_px) - FRAME_EDGE_MARGIN_PX,
         }
     }
 }
@@ -166,24 +176,24 @@ fn too_big_for_its_class(pinhole: &Estimate, tilt: &Estimate) -> bool {
 /// sample walk's floor and wall reaches 1.1 m up at its 0.8 m bound; a person or a car cut by
 /// the frame's bottom, whose top lies near or above the camera's height, never is.
 fn too_tall_for_its_class(
-    box_px: &[f64; 4],
+    box_px: &BoxPx,
     bound: &Estimate,
     prior: &SizePrior,
-    setup: &FrameSetup<'_>,
+    ctx: &FrameContext<'_>,
+    pose: &Pose,
 ) -> bool {
-    let scene = &setup.scene;
-    let top = scene.camera.ray((box_px[0] + box_px[2]) / 2.0, box_px[1]);
-    let below = angle_below_horizontal(scene.pose.to_world(top));
+    let top = ctx.camera.ray(box_px.centre_x(), box_px.top);
+    let below = angle_below_horizontal(pose.to_world(top));
     if !(below.is_finite() && below > 0.0) {
         // Level or rising: the top is at least the camera's height above the floor.
-        return scene.camera_height_m > prior.height_m + 3.0 * prior.height_sigma_m;
+        return ctx.camera_height_m > prior.height_m + 3.0 * prior.height_sigma_m;
     }
     let d = bound.distance_m;
-    let top_height_m = scene.camera_height_m - d * below.tan();
-    let slope_sigma = d * scene.noise.pitch_sigma_rad / below.cos().powi(2);
+    let top_height_m = ctx.camera_height_m - d * below.tan();
+    let slope_sigma = d * ctx.tilt_noise.pitch_sigma_rad / below.cos().powi(2);
     let sigma = prior
         .height_sigma_m
-        .hypot(scene.noise.height_sigma_m)
+        .hypot(ctx.tilt_noise.height_sigma_m)
         .hypot(slope_sigma);
     top_height_m > prior.height_m + 3.0 * sigma
 }
@@ -223,31 +233,24 @@ pub(super) struct Measured {
 /// e2e clip were such), so it needs a ground obstacle to vouch for it.
 fn obstacle_of_detection(
     d: &Detection,
-    setup: &FrameSetup<'_>,
+    ctx: &FrameContext<'_>,
     disnet: Option<&mut DisNet>,
 ) -> Option<Measured> {
     if WORN_CLASSES.contains(&d.class) {
         return None;
     }
-    let prior = setup.sizes.get(d.label())?;
-    let mono = MonoSetup {
-        camera: *setup.scene.camera,
-        pose: Some(*setup.scene.pose),
-        camera_height_m: setup.scene.camera_height_m,
-        tilt_noise: *setup.scene.noise,
-        box_sigma_px: BOX_EDGE_SIGMA_PX,
-        axis: SizeAxis::Height,
-    };
-    let cut = FrameCut::of(&d.box_px, setup.scene.camera.height_px);
+    let pose = ctx.pose.as_ref()?;
+    let prior = ctx.sizes.get(d.label())?;
+    let cut = FrameCut::of(&d.box_px, ctx.camera.height_px);
     if cut.top && cut.bottom {
         return None;
     }
     // DisNet reads the box's full extent, so a cut box's answer would be thrown away unread.
     let disnet = disnet.filter(|_| !(cut.top || cut.bottom));
-    let estimates = estimate_box(&mono, &d.box_px, Some(&prior), disnet);
+    let estimates = estimate_box(ctx, &READING, &d.box_px, Some(&prior), disnet);
     let (estimate, pinhole, disagree) = if cut.bottom {
         let bound = estimates.tilt.ok()?;
-        if too_tall_for_its_class(&d.box_px, &bound, &prior, setup) {
+        if too_tall_for_its_class(&d.box_px, &bound, &prior, ctx, pose) {
             return None;
         }
         (bound, None, false)
@@ -261,13 +264,7 @@ fn obstacle_of_detection(
         (estimates.fused?, estimates.pinhole.ok(), estimates.disagree)
     };
     let label = (d.score >= NAMING_MIN_SCORE && !disagree).then_some(d.label());
-    let mut obstacle = Obstacle::from_box(
-        estimate,
-        d.box_px,
-        setup.scene.camera,
-        setup.scene.pose,
-        label,
-    )?;
+    let mut obstacle = Obstacle::from_box(estimate, d.box_px, &ctx.camera, pose, label)?;
     obstacle.methods_disagree = disagree;
     obstacle.sources = Sources::LEARNED;
     Some(Measured {

@@ -36,9 +36,7 @@ pub fn merge_focus(
     let (cx, cy) = (camera.cx_px, camera.cy_px);
     let under_focus = observations
         .iter_mut()
-        .filter(|o| {
-            o.box_px[0] <= cx && cx <= o.box_px[2] && o.box_px[1] <= cy && cy <= o.box_px[3]
-        })
+        .filter(|o| o.box_px.contains(cx, cy))
         .min_by(|a, b| a.estimate.distance_m.total_cmp(&b.estimate.distance_m));
     if let Some(o) = under_focus {
         let both = [o.estimate, optical];

@@ -1,26 +1,15 @@
 //! Steps 2–3: the measured detections merged with the ground-plane obstacles.
 
 use super::detections::Measured;
-use super::{Detections, FrameSetup, DETECTIONS_STALE_MS};
-use crate::detect::ssd::coverage;
+use super::{Detections, DETECTIONS_STALE_MS};
+use crate::box_px::BoxPx;
+use crate::context::FrameContext;
 use crate::detect::{Obstacle, Sources, MAX_OBSTACLES};
 use crate::fuse::{fuse, methods_disagree};
 use crate::methods::Estimate;
 
 /// Share of the narrower box's columns two boxes must share to be one object.
 const SAME_OBJECT_OVERLAP: f64 = 0.5;
-
-/// Share of the narrower of two boxes' column ranges that they share (0–1).
-#[must_use]
-pub fn column_overlap(a: &[f64; 4], b: &[f64; 4]) -> f64 {
-    let shared = (a[2].min(b[2]) - a[0].max(b[0])).max(0.0);
-    let narrower = (a[2] - a[0]).min(b[2] - b[0]);
-    if narrower > 0.0 {
-        shared / narrower
-    } else {
-        0.0
-    }
-}
 
 /// Share of a detection's box inside a box already taken that makes it a part of that object:
 /// most of it. Lying mostly where a nearer-checked object is, at its distance, it adds no place
@@ -40,7 +29,7 @@ fn consistent(o: &Estimate, e: &Estimate) -> bool {
 /// "foot" on its body).
 fn same_object(o: &Obstacle, m: &Measured) -> bool {
     let seen = &m.obstacle;
-    column_overlap(&o.box_px, &seen.box_px) >= SAME_OBJECT_OVERLAP
+    o.box_px.column_overlap(&seen.box_px) >= SAME_OBJECT_OVERLAP
         && (consistent(&o.estimate, &seen.estimate)
             || (m.bound && o.estimate.distance_m > seen.estimate.distance_m))
 }
@@ -58,7 +47,7 @@ pub fn merge_detections(
     observations: &mut Vec<Obstacle>,
     detections: &mut Detections,
     t_ms: f64,
-    setup: &FrameSetup<'_>,
+    ctx: &FrameContext<'_>,
 ) -> bool {
     let fresh = std::mem::replace(&mut detections.fresh, false);
     if (t_ms - detections.t_ms).abs() > DETECTIONS_STALE_MS {
@@ -69,7 +58,7 @@ pub fn merge_detections(
     let ground = observations.len().min(MAX_OBSTACLES);
     let mut merged = [false; MAX_OBSTACLES];
     let mut absorbed = [false; MAX_OBSTACLES];
-    let mut taken = [[0.0; 4]; MAX_OBSTACLES];
+    let mut taken = [BoxPx::default(); MAX_OBSTACLES];
     let mut taken_estimates = [None; MAX_OBSTACLES];
     let mut n_taken = 0;
     for m in measured.iter() {
@@ -78,7 +67,7 @@ pub fn merge_detections(
             .iter()
             .zip(&taken_estimates)
             .any(|(whole, e)| {
-                coverage(&seen.box_px, whole) >= PART_COVERAGE
+                seen.box_px.coverage_by(whole) >= PART_COVERAGE
                     && e.is_some_and(|e| consistent(&seen.estimate, &e))
             });
         if part_of_taken {
@@ -90,15 +79,7 @@ pub fn merge_detections(
                 merged[i] = true;
                 merge_into(&mut observations[i], m);
                 if seen.label.is_some() {
-                    absorb_parts(
-                        observations,
-                        i,
-                        ground,
-                        &mut merged,
-                        &mut absorbed,
-                        m,
-                        setup,
-                    );
+                    absorb_parts(observations, i, ground, &mut merged, &mut absorbed, m, ctx);
                 }
                 Some(observations[i])
             }
@@ -148,31 +129,22 @@ fn absorb_parts(
     merged: &mut [bool; MAX_OBSTACLES],
     absorbed: &mut [bool; MAX_OBSTACLES],
     m: &Measured,
-    setup: &FrameSetup<'_>,
+    ctx: &FrameContext<'_>,
 ) {
     let mut span = observations[i].box_px;
     for j in i + 1..ground {
         if !merged[j] && same_object(&observations[j], m) {
             merged[j] = true;
             absorbed[j] = true;
-            let b = observations[j].box_px;
-            span = [
-                span[0].min(b[0]),
-                span[1].min(b[1]),
-                span[2].max(b[2]),
-                span[3].max(b[3]),
-            ];
+            span = span.union_span(&observations[j].box_px);
         }
     }
+    let Some(pose) = ctx.pose.as_ref() else {
+        return;
+    };
     if span != observations[i].box_px {
         let o = observations[i];
-        if let Some(mut whole) = Obstacle::from_box(
-            o.estimate,
-            span,
-            setup.scene.camera,
-            setup.scene.pose,
-            o.label,
-        ) {
+        if let Some(mut whole) = Obstacle::from_box(o.estimate, span, &ctx.camera, pose, o.label) {
             whole.methods_disagree = o.methods_disagree;
             whole.sources = o.sources;
             observations[i] = whole;

@@ -40,16 +40,4 @@ pub use detections::{
     WORN_CLASSES,
 };
 pub use focus::{merge_focus, Focus, FOCUS_STALE_MS};
-pub use merge::{column_overlap, merge_detections};
-
-use crate::detect::ground::Scene;
-use crate::priors::SizeTable;
-
-/// The camera, pose and noise one frame's observations are made with, and the class sizes.
-#[derive(Debug, Clone, Copy)]
-pub struct FrameSetup<'a> {
-    /// The camera, pose, camera height and tilt noise of the frame.
-    pub scene: Scene<'a>,
-    /// Class size priors (built in, with the user's changes).
-    pub sizes: &'a SizeTable,
-}
+pub use merge::merge_detections;

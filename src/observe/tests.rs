@@ -1,21 +1,24 @@
 //! The observation steps' tests.
 
 use super::*;
+use crate::box_px::BoxPx;
 use crate::camera::CameraIntrinsics;
 use crate::camera::CameraModel;
+use crate::context::FrameContext;
 use crate::detect::ssd::{Class, Detection};
 use crate::detect::Obstacle;
 use crate::methods::disnet::DisNet;
 use crate::methods::optical::FocusReading;
 use crate::methods::tilt::{estimate_at_pixel, TiltNoise};
 use crate::pose::Pose;
+use crate::priors::SizeTable;
 
 /// Steps 1–3 on `detections` for a frame at `t_ms`, as the engine takes them.
 fn measure_and_merge(
     observations: &mut Vec<Obstacle>,
     detections: &mut Detections,
     t_ms: f64,
-    setup: &FrameSetup<'_>,
+    setup: &FrameContext<'_>,
     disnet: Option<&mut DisNet>,
 ) -> bool {
     detections.measure(t_ms, setup, disnet);
@@ -47,42 +50,40 @@ fn scene() -> (CameraModel, Pose, SizeTable) {
 }
 
 /// A frame set-up over `scene()`'s parts: camera 1.4 m high, the tests' noise.
-fn setup_of<'a>(cam: &'a CameraModel, pose: &'a Pose, sizes: &'a SizeTable) -> FrameSetup<'a> {
-    FrameSetup {
-        scene: Scene {
-            camera: cam,
-            pose,
-            camera_height_m: 1.4,
-            noise: &NOISE,
-        },
+fn setup_of<'a>(cam: &CameraModel, pose: &Pose, sizes: &'a SizeTable) -> FrameContext<'a> {
+    FrameContext {
+        camera: *cam,
+        pose: Some(*pose),
+        camera_height_m: 1.4,
+        tilt_noise: NOISE,
         sizes,
     }
 }
 
 /// The box of a 1.70 m person standing `d` m straight ahead, seen level from 1.4 m.
-fn person_box(cam: &CameraModel, d: f64) -> [f64; 4] {
+fn person_box(cam: &CameraModel, d: f64) -> BoxPx {
     let foot = cam.cy_px + cam.focal_px * 1.4 / d;
     let head = cam.cy_px - cam.focal_px * 0.3 / d;
     let half = cam.focal_px * 0.25 / d;
-    [cam.cx_px - half, head, cam.cx_px + half, foot]
+    BoxPx::new(cam.cx_px - half, head, cam.cx_px + half, foot)
 }
 
-fn ground_obstacle(cam: &CameraModel, pose: &Pose, b: [f64; 4]) -> Obstacle {
-    let e = estimate_at_pixel(cam, pose, 1.4, &NOISE, (b[0] + b[2]) / 2.0, b[3]).unwrap();
+fn ground_obstacle(cam: &CameraModel, pose: &Pose, b: BoxPx) -> Obstacle {
+    let e = estimate_at_pixel(cam, pose, 1.4, &NOISE, b.centre_x(), b.bottom).unwrap();
     Obstacle::from_box(e, b, cam, pose, None).unwrap()
 }
 
-fn detections(b: [f64; 4], t_ms: f64) -> Detections {
+fn detections(b: BoxPx, t_ms: f64) -> Detections {
     scored_detections(b, t_ms, 0.9)
 }
 
 /// A person detection scoring `score`.
-fn scored_detections(b: [f64; 4], t_ms: f64, score: f32) -> Detections {
+fn scored_detections(b: BoxPx, t_ms: f64, score: f32) -> Detections {
     class_detections(Class::Person, score, b, t_ms)
 }
 
 /// A detection of `class`.
-fn class_detections(class: Class, score: f32, b: [f64; 4], t_ms: f64) -> Detections {
+fn class_detections(class: Class, score: f32, b: BoxPx, t_ms: f64) -> Detections {
     let mut d = Detections::default();
     let one = Detection::of(class, score, b).unwrap();
     d.set(t_ms, &[one], 320.0, 240.0);
@@ -90,7 +91,7 @@ fn class_detections(class: Class, score: f32, b: [f64; 4], t_ms: f64) -> Detecti
 }
 
 /// What `detections` give at 0 ms with no ground obstacle to merge into.
-fn alone(detections: &Detections, setup: &FrameSetup<'_>) -> Vec<Obstacle> {
+fn alone(detections: &Detections, setup: &FrameContext<'_>) -> Vec<Obstacle> {
     let mut seen = vec![];
     measure_and_merge(&mut seen, &mut detections.clone(), 0.0, setup, None);
     seen
@@ -203,7 +204,7 @@ fn a_contradicting_detection_alone_is_not_an_obstacle() {
     let (cam, pose, sizes) = scene();
     let setup = setup_of(&cam, &pose, &sizes);
     let mut b = person_box(&cam, 5.0);
-    b[1] = b[3] - cam.focal_px * 1.7 / 2.5;
+    b.top = b.bottom - cam.focal_px * 1.7 / 2.5;
     let seen = alone(&detections(b, 0.0), &setup);
     assert!(seen.is_empty(), "{seen:?}");
 }
@@ -214,7 +215,7 @@ fn contradicting_methods_are_flagged() {
     let (cam, pose, sizes) = scene();
     let setup = setup_of(&cam, &pose, &sizes);
     let mut b = person_box(&cam, 4.0);
-    b[1] = b[3] - cam.focal_px * 1.7 / 2.5;
+    b.top = b.bottom - cam.focal_px * 1.7 / 2.5;
     let mut seen = vec![ground_obstacle(&cam, &pose, b)];
     measure_and_merge(&mut seen, &mut detections(b, 0.0), 0.0, &setup, None);
     assert!(seen.iter().any(|o| o.methods_disagree), "{seen:?}");
@@ -266,7 +267,7 @@ fn a_person_cut_at_the_top_is_named_and_measured_from_the_foot() {
     let (foot, head) = (pixel(2.0, -1.4), pixel(2.0, 0.3));
     assert!(head.1 < 0.0 && foot.1 < 230.0, "{head:?} {foot:?}");
     let half = cam.focal_px * 0.25 / 2.0;
-    let b = [foot.0 - half, 0.0, foot.0 + half, foot.1];
+    let b = BoxPx::new(foot.0 - half, 0.0, foot.0 + half, foot.1);
     let mut seen = vec![ground_obstacle(&cam, &pose, b)];
     measure_and_merge(&mut seen, &mut detections(b, 0.0), 0.0, &setup, None);
     assert_eq!(seen.len(), 1, "{seen:?}");
@@ -289,7 +290,7 @@ fn a_box_filling_the_view_is_not_named_by_a_class_too_small_for_it() {
     let (cam, pose, sizes) = scene();
     let setup = setup_of(&cam, &pose, &sizes);
     let foot = cam.cy_px + cam.focal_px * 1.4 / 4.0;
-    let b = [10.0, 0.0, 310.0, foot];
+    let b = BoxPx::new(10.0, 0.0, 310.0, foot);
     let laptop = Class::Laptop;
     let laptop_at = |b| class_detections(laptop, 0.9, b, 0.0);
     let mut seen = vec![ground_obstacle(&cam, &pose, b)];
@@ -300,7 +301,7 @@ fn a_box_filling_the_view_is_not_named_by_a_class_too_small_for_it() {
     let unvouched = alone(&laptop_at(b), &setup);
     assert!(unvouched.is_empty(), "{unvouched:?}");
     // The same box uncut, 1.2 m tall in full: still too big, and named neither.
-    let whole = [10.0, foot - cam.focal_px * 1.2 / 4.0, 310.0, foot];
+    let whole = BoxPx::new(10.0, foot - cam.focal_px * 1.2 / 4.0, 310.0, foot);
     let mut seen = vec![ground_obstacle(&cam, &pose, whole)];
     measure_and_merge(&mut seen, &mut laptop_at(whole), 0.0, &setup, None);
     assert_eq!(seen[0].label, None, "{seen:?}");
@@ -322,7 +323,7 @@ fn a_box_cut_off_by_the_frame_keeps_only_the_bottom_row_bound() {
     let (cam, pose, sizes) = scene();
     let setup = setup_of(&cam, &pose, &sizes);
     let mut b = person_box(&cam, 1.5);
-    b[3] = 240.0;
+    b.bottom = 240.0;
     let seen = alone(&detections(b, 0.0), &setup);
     assert_eq!(seen[0].estimate.method, crate::methods::Method::Tilt);
     // The bottom row's floor distance, an upper bound of the truth.
@@ -334,7 +335,7 @@ fn a_box_cut_off_by_the_frame_keeps_only_the_bottom_row_bound() {
     );
     // A "Laptop" cut at the bottom whose top, 10 rows below the horizon, would be 1.3 m above
     // the floor at its 3.5 m bound (the class is 0.24 m tall): not measured, believed nor bound.
-    let tall = [100.0, cam.cy_px + 10.0, 220.0, 240.0];
+    let tall = BoxPx::new(100.0, cam.cy_px + 10.0, 220.0, 240.0);
     let mut laptop = class_detections(Class::Laptop, 0.6, tall, 0.0);
     assert!(alone(&laptop, &setup).is_empty());
     let far = person_box(&cam, 5.0);
@@ -347,7 +348,7 @@ fn a_box_cut_off_by_the_frame_keeps_only_the_bottom_row_bound() {
     let far = person_box(&cam, 3.7);
     let mut seen = vec![ground_obstacle(&cam, &pose, far)];
     let before = seen[0].estimate;
-    let mut tile = class_detections(Class::Laptop, 0.6, [1.0, 0.5, 239.5, 239.5], 0.0);
+    let mut tile = class_detections(Class::Laptop, 0.6, BoxPx::new(1.0, 0.5, 239.5, 239.5), 0.0);
     measure_and_merge(&mut seen, &mut tile, 0.0, &setup, None);
     assert_eq!(
         (seen.len(), seen[0].label, seen[0].estimate),
@@ -357,14 +358,14 @@ fn a_box_cut_off_by_the_frame_keeps_only_the_bottom_row_bound() {
 }
 
 /// The box of a 0.25 m wide leg of `person_box`'s person, at `x0`.
-fn leg_box(cam: &CameraModel, d: f64, x0: f64) -> [f64; 4] {
+fn leg_box(cam: &CameraModel, d: f64, x0: f64) -> BoxPx {
     let b = person_box(cam, d);
-    [
+    BoxPx::new(
         x0,
         cam.cy_px + cam.focal_px * 0.5 / d,
         x0 + cam.focal_px * 0.12 / d,
-        b[3],
-    ]
+        b.bottom,
+    )
 }
 
 #[test]
@@ -375,11 +376,11 @@ fn a_named_person_takes_the_legs_the_ground_detector_sees_apart() {
     let setup = setup_of(&cam, &pose, &sizes);
     let b = person_box(&cam, 5.0);
     let mut seen = vec![
-        ground_obstacle(&cam, &pose, leg_box(&cam, 5.0, b[0] + 2.0)),
+        ground_obstacle(&cam, &pose, leg_box(&cam, 5.0, b.left + 2.0)),
         ground_obstacle(
             &cam,
             &pose,
-            leg_box(&cam, 5.0, b[2] - 2.0 - cam.focal_px * 0.12 / 5.0),
+            leg_box(&cam, 5.0, b.right - 2.0 - cam.focal_px * 0.12 / 5.0),
         ),
     ];
     assert!(measure_and_merge(
@@ -392,7 +393,7 @@ fn a_named_person_takes_the_legs_the_ground_detector_sees_apart() {
     assert_eq!(seen.len(), 1, "{seen:?}");
     assert_eq!(seen[0].label, Some("Person"));
     assert!(
-        seen[0].box_px[0] <= b[0] + 2.0 && seen[0].box_px[2] >= b[2] - 2.0,
+        seen[0].box_px.left <= b.left + 2.0 && seen[0].box_px.right >= b.right - 2.0,
         "{seen:?}"
     );
     assert!((seen[0].estimate.distance_m - 5.0).abs() < 0.25, "{seen:?}");
@@ -406,11 +407,11 @@ fn later_frames_name_join_and_weigh_an_old_detection_less_but_never_count_it_aga
     let b = person_box(&cam, 5.0);
     let legs = || {
         vec![
-            ground_obstacle(&cam, &pose, leg_box(&cam, 5.3, b[0] + 2.0)),
+            ground_obstacle(&cam, &pose, leg_box(&cam, 5.3, b.left + 2.0)),
             ground_obstacle(
                 &cam,
                 &pose,
-                leg_box(&cam, 5.3, b[2] - 2.0 - cam.focal_px * 0.12 / 5.0),
+                leg_box(&cam, 5.3, b.right - 2.0 - cam.focal_px * 0.12 / 5.0),
             ),
         ]
     };
@@ -454,7 +455,7 @@ fn what_people_wear_is_not_an_obstacle_of_its_own() {
     let (cam, pose, sizes) = scene();
     let setup = setup_of(&cam, &pose, &sizes);
     let foot = cam.cy_px + cam.focal_px * 1.4 / 5.0;
-    let shoe = [150.0, foot - 8.0, 165.0, foot];
+    let shoe = BoxPx::new(150.0, foot - 8.0, 165.0, foot);
     for worn in WORN_CLASSES {
         let mut seen = vec![ground_obstacle(&cam, &pose, shoe)];
         measure_and_merge(
@@ -481,7 +482,7 @@ fn a_box_inside_a_named_one_at_its_distance_is_a_part() {
     let b = person_box(&cam, 6.0);
     let bike_class = Class::Bicycle;
     let bike_h = cam.focal_px * 1.05 / 6.0;
-    let bike = [b[0] + 5.0, b[3] - bike_h, b[2] + 5.0, b[3]];
+    let bike = BoxPx::new(b.left + 5.0, b.bottom - bike_h, b.right + 5.0, b.bottom);
     let mut d = Detections::default();
     let items = [
         Detection::of(bike_class, 0.9, bike).unwrap(),
@@ -501,8 +502,8 @@ fn nothing_farther_shows_through_an_object_whose_foot_is_below_the_frame() {
     let (cam, pose, sizes) = scene();
     let setup = setup_of(&cam, &pose, &sizes);
     let car = Class::Car;
-    let b = [40.0, 100.0, 200.0, 240.0];
-    let body = [60.0, 125.0, 120.0, cam.cy_px + cam.focal_px * 1.4 / 9.0];
+    let b = BoxPx::new(40.0, 100.0, 200.0, 240.0);
+    let body = BoxPx::new(60.0, 125.0, 120.0, cam.cy_px + cam.focal_px * 1.4 / 9.0);
     let mut seen = vec![ground_obstacle(&cam, &pose, body)];
     measure_and_merge(
         &mut seen,

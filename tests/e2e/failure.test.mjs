@@ -8,6 +8,7 @@ import assert from 'node:assert/strict';
 import {
   setUp, launch, spiedContext, openPage, spoken, reports, tones, live, waitFor, writeClip, boxAt, parseWarning,
 } from './helpers.mjs';
+import { MESSAGES } from '../../web/js/messages.js';
 
 const CAMERA = { height_m: 1.4, pitch_deg: 35, hfov_deg: 65 };
 const SAY = {
@@ -123,7 +124,7 @@ test('the engine throwing mid-run: said, rebuilt, and reports come back', async 
     await print('engine crash', page);
     assert.ok(said, 'the crash is spoken');
     assert.ok(back, 'the rebuilt engine reports again');
-    assert.match(await page.textContent('#state'), /InvalidTime/, 'the detail is shown, not spoken');
+    assert.ok((await page.textContent('#state')).includes(MESSAGES.en['error.InvalidTime']), 'the detail is shown, in words, not spoken');
     assert.equal(await page.textContent('#start'), 'Stop', 'still running');
   });
 });

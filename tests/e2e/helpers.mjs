@@ -294,25 +294,35 @@ export const directionOf = (bearingDeg) => (bearingDeg < -10 ? 'left' : bearingD
  */
 export function writeClip(name, sceneAt, { width = 640, height = 480, fps = 30, durationMs = 100, stamp = false } = {}) {
   mkdirSync(OUT, { recursive: true });
+  const scenes = [];
+  for (let n = 0; n < MIN_CLIP_FRAMES || (n * 1000) / fps < durationMs; n++) scenes.push(sceneAt(Math.min((n * 1000) / fps, durationMs)));
+  const truthAt = (t_ms) => truthOf(sceneAt(Math.min(t_ms, durationMs)));
+  // A clip this test file already wrote, frame for frame (its noise is seeded), is not
+  // rendered again: the approach of each latency run took 54 s to render.
+  const key = JSON.stringify([width, height, fps, durationMs, stamp, scenes]);
+  const written = writtenClips.get(key);
+  if (written) return { path: written, truth: truthAt(0), truthAt };
   // Each distinct scene is rendered once per size (a still clip, or a clip at the working size).
   const rendered = new Map();
   const render = (scene, w, h) => {
-    const key = `${w}x${h} ${JSON.stringify(scene)}`;
-    if (!rendered.has(key)) rendered.set(key, renderFrame(scene, w, h, 2));
-    return rendered.get(key);
+    const sceneKey = `${w}x${h} ${JSON.stringify(scene)}`;
+    if (!rendered.has(sceneKey)) rendered.set(sceneKey, renderFrame(scene, w, h, 2));
+    return rendered.get(sceneKey);
   };
-  const frames = [];
-  for (let n = 0; n < MIN_CLIP_FRAMES || (n * 1000) / fps < durationMs; n++) {
-    const frame = withSensorNoise(render(sceneAt(Math.min((n * 1000) / fps, durationMs)), width, height), n);
+  const frames = scenes.map((scene, n) => {
+    const frame = withSensorNoise(render(scene, width, height), n);
     if (stamp) stampFrame(frame, width, n);
-    frames.push(frame);
-  }
+    return frame;
+  });
   const path = join(OUT, `${name}.y4m`);
   writeFileSync(path, encodeY4m(width, height, frames, fps));
   writeRecording(join(OUT, name), sceneAt, Math.max(durationMs, 2000), render);
-  const truthAt = (t_ms) => truthOf(sceneAt(Math.min(t_ms, durationMs)));
+  writtenClips.set(key, path);
   return { path, truth: truthAt(0), truthAt };
 }
+
+/** The clips this process wrote, by what is in them (see `writeClip`): their paths. */
+const writtenClips = new Map();
 
 /**
  * Where a stamped frame carries its number: `STAMP.bits` blocks of `STAMP.px` × `STAMP.px`

@@ -217,7 +217,7 @@ test('AR distance without a detected surface: said so on a tap, then anchored by
   await page.evaluate(() => window.__xrSession.dispatchEvent(new Event('select')));
   const placed = 'Anchor placed, 2 metres, give or take 4 centimetres.';
   assert.ok(await waitFor(async () => (await spoken(page)).includes(placed), 10000), `said: ${JSON.stringify(await spoken(page))}`);
-  assert.match(await page.textContent('#ar-status'), /2\.00 m along the floor, straight ahead/);
+  assert.match(await page.textContent('#ar-status'), /2\.00 metres along the floor, straight ahead/);
   // Start again: the AR session ends (its "ended" cut off by "Starting"), the warnings run.
   await page.click('#start');
   await page.waitForFunction(() => window.__xrSession.ended);

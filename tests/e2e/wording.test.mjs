@@ -68,3 +68,47 @@ test('?language=de: everything heard, and everything the live regions get, is Ge
   assert.ok(lines.some((t) => GERMAN_WARNING.test(t)) && lines.includes(MESSAGES.de.running), JSON.stringify(lines));
   for (const text of [...said, ...lines]) assert.ok(german(text), `not German: "${text}"`);
 });
+
+/**
+ * Whether `text` is made of German messages and labels only: each is cut out of it, the
+ * longest first (a message's `{placeholders}` match the values filled in), and what is left
+ * must be spaces and punctuation (the page joins messages: "Bereit. Tippen Sie auf Start.").
+ */
+function madeOfGerman(text) {
+  const escape = (t) => t.replace(/[.*+?^$()|[\]\\]/g, '\\$&');
+  const texts = [...new Set(Object.values(MESSAGES.de))].sort((a, b) => b.length - a.length);
+  let rest = text;
+  for (const t of texts) rest = rest.replace(new RegExp(escape(t).replace(/\\?\{\w+\\?\}/g, '.+?'), 'g'), ' ');
+  return /^[\s.,:;()…–-]*$/.test(rest);
+}
+
+test('?language=de: everything on the screen is German: labels, buttons, choices, the state, the title', async () => {
+  const browser = await launch();
+  try {
+    const context = await spiedContext(browser, { serviceWorkers: 'block' });
+    const { page } = await openPage(context, `${env.server.url}?language=de`);
+    const screen = await page.evaluate(() => {
+      const texts = [];
+      const walker = document.createTreeWalker(document.body, NodeFilter.SHOW_TEXT);
+      for (let node = walker.nextNode(); node; node = walker.nextNode()) {
+        const parent = node.parentElement;
+        // A language's own name ("English") says itself in its language; JavaScript is on.
+        if (parent.closest('noscript, script, [lang]:not(html)') || !node.textContent.trim()) continue;
+        texts.push(node.textContent.trim());
+      }
+      const labels = [...document.querySelectorAll('[aria-label]')].map((e) => e.getAttribute('aria-label'));
+      return { texts, labels, title: document.title, lang: document.documentElement.lang };
+    });
+    assert.equal(screen.lang, 'de');
+    assert.ok(screen.texts.includes(MESSAGES.de['ui.hint']) && screen.texts.includes(MESSAGES.de['ui.start']), JSON.stringify(screen.texts));
+    const english = new Set(Object.entries(MESSAGES.en).filter(([key, t]) => MESSAGES.de[key] !== t).map(([, t]) => t));
+    for (const text of [screen.title, ...screen.labels, ...screen.texts.filter((t) => t !== 'Sightline')]) {
+      assert.ok(madeOfGerman(text) && !english.has(text), `not German: "${text}"`);
+    }
+    // The button's label follows a walk, in the same language.
+    await page.click('#start');
+    await page.waitForFunction((stop) => document.getElementById('start').textContent === stop, MESSAGES.de['ui.stop']);
+  } finally {
+    await browser.close();
+  }
+});

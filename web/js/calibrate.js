@@ -23,7 +23,8 @@ import { openCamera, grabFrame } from './camera.js';
 import { saveSettings } from './settings-store.js';
 import { inRange, rangeOf } from './settings.js';
 import { bindCameraHeight, numberOf } from './camera-height.js';
-import { CALIBRATION_SAY } from './words.js';
+import { CALIBRATION_SAY, errorWords } from './words.js';
+import { setLabel } from './page-words.js';
 
 /** Shots per calibration. */
 export const SHOTS = 5;
@@ -140,7 +141,7 @@ export function bindCalibration({ storage, video, ui, say, unlock, beforeCamera,
     run.camera?.stop();
     run.calibrator?.free();
     run = null;
-    ui.begin.textContent = 'Begin calibration';
+    setLabel(ui.begin, 'ui.calibBegin');
     if (text) tell(text);
   };
 
@@ -195,7 +196,7 @@ export function bindCalibration({ storage, video, ui, say, unlock, beforeCamera,
           }
         } catch (error) {
           if (error?.name?.startsWith('Calibration') || error?.name === 'FrameSizeMismatch') {
-            stop(CALIBRATION_SAY.failed(error.message));
+            stop(CALIBRATION_SAY.failed(errorWords(error)));
             return;
           }
           // No frame yet (the video is still starting): try again.
@@ -205,7 +206,7 @@ export function bindCalibration({ storage, video, ui, say, unlock, beforeCamera,
       step();
     } catch (error) {
       console.error(`Sightline calibration: ${error?.name}: ${error?.message}`);
-      if (run === current) stop(error?.name?.startsWith('Calibration') ? CALIBRATION_SAY.failed(error.message) : CALIBRATION_SAY.cameraFailed);
+      if (run === current) stop(error?.name?.startsWith('Calibration') ? CALIBRATION_SAY.failed(errorWords(error)) : CALIBRATION_SAY.cameraFailed);
     }
   };
 
@@ -224,7 +225,7 @@ export function bindCalibration({ storage, video, ui, say, unlock, beforeCamera,
     beforeCamera();
     unlock(CALIBRATION_SAY.begin);
     ui.status.textContent = CALIBRATION_SAY.begin;
-    ui.begin.textContent = 'Stop calibration';
+    setLabel(ui.begin, 'ui.calibStop');
     capture('calibrate', object, (calibrator) => {
       const n = calibrator.take_shot(distance_m);
       if (n < SHOTS) {

@@ -13,6 +13,7 @@ import { applyRanges, resolveSettings, engineConfig } from './settings.js';
 import { readStore } from './settings-store.js';
 import { linkChanges, bindLinkSettings } from './link-settings.js';
 import { SAY, CHANNEL_SAY, problemText, say } from './words.js';
+import { applyPageWords, setLabel } from './page-words.js';
 import { Feedback } from './feedback.js';
 import { TonePlayer } from './tones.js';
 import { requestOrientationPermission } from './orientation.js';
@@ -57,6 +58,8 @@ const feedback = new Feedback({
   show: (text) => (ui.said.textContent = text),
 });
 player.haptics = settings.haptics === 'on';
+// The page's labels in the language the settings chose (the feedback's).
+applyPageWords(document);
 const watchdog = new Watchdog();
 /** The running walk, or null. */
 let session = null;
@@ -67,12 +70,13 @@ function applySetting(key, value) {
   settings.close = Math.min(settings.close, settings.warn);
   feedback.configure(settings);
   player.haptics = settings.haptics === 'on';
+  if (key === 'language') applyPageWords(document);
 }
 
 /** Shows the state (and the button's label). */
 function setState(text, running) {
   ui.state.textContent = text;
-  ui.start.textContent = running ? 'Stop' : 'Start';
+  setLabel(ui.start, running ? 'ui.stop' : 'ui.start');
   document.body.dataset.state = running ? 'running' : 'idle';
 }
 

@@ -8,7 +8,7 @@
  * tests listen to it) and handed to the feedback. Nothing said comes from a frame analysed
  * before the camera stopped: the engine is rebuilt (its tracks forgotten) when it does.
  */
-import { SAY } from './words.js';
+import { SAY, errorWords, say } from './words.js';
 import { classifyCameraError } from './camera.js';
 import { CameraSource } from './camera-source.js';
 import { SampleSource } from './sample-source.js';
@@ -241,7 +241,7 @@ export class Session {
   onEngineError(error) {
     if (!this.running) return;
     console.error(`Sightline engine: ${error.name}: ${error.message}`);
-    this.page.setState(`Restarting after an engine error (${error.name}: ${error.message}).`, true);
+    this.page.setState(say('restartingAfterError', { error: errorWords(error) }), true);
     this.restart(SAY.crashed);
   }
 
@@ -295,6 +295,6 @@ export class Session {
     this.stop(phrase, 'alert');
     if (!error) return;
     console.error(`Sightline: ${error.name}: ${error.message}`);
-    this.page.ui.state.textContent = `${phrase} (${error.name ?? 'Error'}: ${error.message ?? error})`;
+    this.page.ui.state.textContent = `${phrase} (${errorWords(error)})`;
   }
 }

@@ -86,8 +86,7 @@ export function inRange(key, value) {
 
 /**
  * Gives the page's number inputs their ranges from the schema: each element with
- * `data-range="key"` gets `min` and `max`, each with `data-range-text="key"` the text
- * "min to max".
+ * `data-range="key"` gets `min` and `max` (`page-words.js` words a label's range).
  * @param {ParentNode} root
  */
 export function applyRanges(root) {
@@ -95,10 +94,6 @@ export function applyRanges(root) {
     const [min, max] = rangeOf(input.dataset.range);
     input.min = String(min);
     input.max = String(max);
-  }
-  for (const text of root.querySelectorAll('[data-range-text]')) {
-    const [min, max] = rangeOf(text.dataset.rangeText);
-    text.textContent = `${min} to ${max}`;
   }
 }
 

@@ -7,7 +7,7 @@
  * the focal length of the pictures' EXIF (or the calibration's, or the phone default).
  */
 import { focal35mm } from './stereo-exif.js';
-import { STEREO_SAY } from './words.js';
+import { STEREO_SAY, errorWords } from './words.js';
 
 /** Longest side the pictures are decoded at (pixels): enough disparity, bounded memory. */
 export const MAX_SIDE_PX = 1600;
@@ -44,7 +44,7 @@ export function stereoAnswer(measure, colour, measured) {
     if (error?.name === 'NoMatch') return { text: STEREO_SAY.notFound(colour), level: 'asked' };
     if (error?.name === 'BeyondRange') return { text: STEREO_SAY.swapped, level: 'asked' };
     console.error(`Sightline stereo: ${error?.name}: ${error?.message}`);
-    return { text: STEREO_SAY.failed(error?.name ?? 'Error'), level: 'alert' };
+    return { text: STEREO_SAY.failed(errorWords(error)), level: 'alert' };
   }
 }
 

@@ -1,6 +1,6 @@
 /**
  * Everything the page itself says, looked up by key in the user's language from the core's
- * message table (`src/messages.rs`, generated into `messages.js`): plain words, what happened,
+ * message table (`src/messages/`, generated into `messages.js`): plain words, what happened,
  * and what still works. The warnings and measured lengths are the core's own phrases.
  */
 import { MESSAGES } from './messages.js';
@@ -12,6 +12,9 @@ let language = 'en';
 export function setLanguage(tag) {
   language = MESSAGES[tag] ? tag : 'en';
 }
+
+/** The language the page's words are said in now (`en`, `de`). */
+export const currentLanguage = () => language;
 
 /**
  * The text of `key` in the current language, its placeholders filled: a number `values` is
@@ -25,6 +28,22 @@ export function say(key, values) {
   if (values === undefined) return text;
   const named = typeof values === 'object' ? values : { n: values };
   return text.replace(/\{(\w+)\}/g, (whole, name) => (name in named ? String(named[name]) : whole));
+}
+
+/**
+ * What went wrong, in words, from a thrown error's `name` (the engine's, the tools' or the
+ * browser's): "too few usable shots". Its `message`, the core's English sentence, is for the
+ * console only.
+ */
+export function errorWords(error) {
+  const key = `error.${error?.name}`;
+  return say(MESSAGES.en[key] === undefined ? 'error.other' : key);
+}
+
+/** A bearing in degrees (negative left) in words: "straight ahead", "12° left". */
+export function bearingWords(bearing_deg) {
+  if (Math.abs(bearing_deg) < 0.5) return say('bearingAhead');
+  return say(bearing_deg < 0 ? 'bearingLeft' : 'bearingRight', Math.round(Math.abs(bearing_deg)));
 }
 
 /**

@@ -6,7 +6,8 @@
  * shown every frame and spoken at a calm rate, computed by the core from the XR poses.
  * Feature-detected: elsewhere the button says "AR distance is not supported on this phone".
  */
-import { XR_SAY } from './words.js';
+import { XR_SAY, bearingWords, errorWords, metresExact, say as sayText } from './words.js';
+import { setLabel } from './page-words.js';
 
 /** Fastest the distance is repeated (ms), and the change that is worth saying sooner (metres). */
 export const SPEAK_EVERY_MS = 3000;
@@ -48,10 +49,6 @@ export class SpeakPacer {
     return true;
   }
 }
-
-/** "18° right", "5° left", "straight ahead" (within half a degree). */
-export const bearingText = (bearing_deg) =>
-  Math.abs(bearing_deg) < 0.5 ? 'straight ahead' : `${Math.round(Math.abs(bearing_deg))}° ${bearing_deg < 0 ? 'left' : 'right'}`;
 
 /** An `XRRigidTransform`'s position and orientation as plain arrays. */
 const positionOf = (t) => new Float64Array([t.position.x, t.position.y, t.position.z]);
@@ -95,7 +92,7 @@ export function bindXr({
       console.error(`Sightline AR: ${error?.name}: ${error?.message}`);
       session = null;
       overlay.hidden = true;
-      button.textContent = 'AR distance';
+      setLabel(button, 'ui.arDistance');
       say(error?.name === 'NotSupportedError' ? XR_SAY.unsupported : XR_SAY.failed, 'alert');
     });
   });
@@ -109,7 +106,7 @@ export function bindXr({
       depthSensing: { usagePreference: ['cpu-optimized'], dataFormatPreference: ['luminance-alpha', 'float32'] },
     });
     session = current;
-    button.textContent = 'End AR distance';
+    setLabel(button, 'ui.arEnd');
     overlay.hidden = false;
     try {
       await track(current);
@@ -147,7 +144,7 @@ export function bindXr({
       hits.cancel?.();
       session = null;
       overlay.hidden = true;
-      button.textContent = 'AR distance';
+      setLabel(button, 'ui.arDistance');
       say(XR_SAY.ended, 'asked');
     });
     const onFrame = (_time, frame) => {
@@ -165,13 +162,13 @@ export function bindXr({
       try {
         const r = anchorDistance(positionOf(pose.transform), orientationOf(pose.transform), anchor.point, anchor.fromDepth);
         const words = measurementWords(r.distance_m, r.sigma_m, wording());
-        status.textContent = `Anchor: ${words} (${r.horizontal_m.toFixed(2)} m along the floor, ${bearingText(r.bearing_deg)}).`;
+        status.textContent = sayText('xrStatus', { distance: words, horizontal: metresExact(r.horizontal_m), bearing: bearingWords(r.bearing_deg) });
         if (pacer.due(now(), r.distance_m)) {
           say(anchor.fresh ? XR_SAY.placed(words) : XR_SAY.anchor(words), 'asked');
           anchor.fresh = false;
         }
       } catch (error) {
-        status.textContent = `No distance now (${error?.name}).`;
+        status.textContent = sayText('xrNoDistance', { error: errorWords(error) });
       }
     };
     current.requestAnimationFrame(onFrame);

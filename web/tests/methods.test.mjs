@@ -2,9 +2,10 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { focusReader } from '../js/focus.js';
-import { arSupported, bearingText, SpeakPacer, SPEAK_EVERY_MS, SPEAK_UNCHANGED_MS } from '../js/xr.js';
+import { arSupported, SpeakPacer, SPEAK_EVERY_MS, SPEAK_UNCHANGED_MS } from '../js/xr.js';
 import { stereoWords } from '../js/stereo.js';
 import { focal35mm } from '../js/stereo-exif.js';
+import { bearingWords, setLanguage } from '../js/words.js';
 
 test('focus: a reported distance with its range, or null where the track reports none', () => {
   const track = (settings, capabilities) => ({ getSettings: () => settings, getCapabilities: () => capabilities });
@@ -31,10 +32,14 @@ test('AR: detected only where immersive-ar is supported', async () => {
   assert.equal(await arSupported({ isSessionSupported: async () => { throw new Error('SecurityError'); } }), false);
 });
 
-test('AR: the bearing on screen', () => {
-  assert.equal(bearingText(18.4), '18° right');
-  assert.equal(bearingText(-5.2), '5° left');
-  assert.equal(bearingText(0.3), 'straight ahead');
+test("AR: the bearing on screen, in the page's language", () => {
+  assert.equal(bearingWords(18.4), '18° right');
+  assert.equal(bearingWords(-5.2), '5° left');
+  assert.equal(bearingWords(0.3), 'straight ahead');
+  setLanguage('de');
+  assert.equal(bearingWords(-5.2), '5° links');
+  assert.equal(bearingWords(0.3), 'geradeaus');
+  setLanguage('en');
 });
 
 test('AR: the distance is said at a calm rate, sooner only when it changed', () => {

@@ -10,7 +10,8 @@ import { readStore, STORAGE_KEY } from '../js/settings-store.js';
 import { linkChanges, describeChanges } from '../js/link-settings.js';
 import { markWalking, markEnded, endedUncleanly } from '../js/walk-flag.js';
 import { random, memoryStorage } from './support.mjs';
-import { problemText } from '../js/words.js';
+import { problemText, setLanguage } from '../js/words.js';
+import { applyPageWords } from '../js/page-words.js';
 
 /** The numeric settings' ranges, from the core's schema. */
 const RANGES = Object.fromEntries(SCHEMA.settings.filter((s) => s.type === 'number').map((s) => [s.key, s.range]));
@@ -24,11 +25,10 @@ test("the schema's ranges reach the checks and the form", () => {
     assert.match(problemText(bad.errors[0]), new RegExp(`: ".*" is not a number from ${min} to ${max}$`));
     assert.equal(resolveSettings(`?${key}=${min}`).settings[key], min, key);
   }
-  // A form's input and its label's text, as the page marks them.
+  // A form's input, as the page marks it.
   const input = { dataset: { range: 'floor_mark_m' }, min: '', max: '' };
-  const label = { dataset: { rangeText: 'repeat' }, textContent: '' };
-  applyRanges({ querySelectorAll: (selector) => (selector === '[data-range]' ? [input] : [label]) });
-  assert.deepEqual([input.min, input.max, label.textContent], [String(rangeOf('floor_mark_m')[0]), String(rangeOf('floor_mark_m')[1]), '2 to 30']);
+  applyRanges({ querySelectorAll: (selector) => (selector === '[data-range]' ? [input] : []) });
+  assert.deepEqual([input.min, input.max], [String(rangeOf('floor_mark_m')[0]), String(rangeOf('floor_mark_m')[1])]);
   assert.throws(() => rangeOf('nothing'), /no range for nothing/);
 });
 
@@ -94,4 +94,17 @@ test('the walk flag: set while walking, cleared by a clean end, found once after
   const throwing = { getItem() { throw new Error('SecurityError'); }, setItem() { throw new Error('SecurityError'); }, removeItem() {} };
   markWalking(throwing);
   assert.equal(endedUncleanly(throwing), false, 'no storage: nothing to tell, nothing thrown');
+});
+
+test("the page's labels: in the current language, a range in its words, an aria-label, the document's lang", () => {
+  const label = { dataset: { say: 'ui.setRepeat', sayRange: 'repeat' }, textContent: '' };
+  const button = { dataset: { say: 'ui.stop' }, textContent: '' };
+  const group = { dataset: { sayLabel: 'ui.controls' }, setAttribute(name, value) { this[name] = value; } };
+  const root = { documentElement: { lang: '' }, querySelectorAll: (selector) => (selector === '[data-say]' ? [label, button] : [group]) };
+  applyPageWords(root);
+  assert.deepEqual([root.documentElement.lang, label.textContent, button.textContent, group['aria-label']], ['en', 'Repeat an unchanged warning after (seconds, 2 to 30)', 'Stop', 'While walking']);
+  setLanguage('de');
+  applyPageWords(root);
+  setLanguage('en');
+  assert.deepEqual([root.documentElement.lang, label.textContent, button.textContent, group['aria-label']], ['de', 'Eine unveränderte Warnung wiederholen nach (Sekunden, 2 bis 30)', 'Stopp', 'Beim Gehen']);
 });

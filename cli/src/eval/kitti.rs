@@ -7,7 +7,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use serde::Serialize;
-use sightline_lab::eval::kitti::{summarise, KittiObject, KittiSummary, Knowing};
+use sightline_lab::eval::kitti::{summarise, KittiObject, KittiSummary, Knowing, READING};
 use sightline_lab::eval::methods::MethodBands;
 use std::collections::BTreeMap;
 
@@ -17,9 +17,7 @@ use sightline::priors::built_in;
 
 use super::{disnet, report, through_app, Models};
 use crate::datasets::{kitti_csv_in, kitti_objects};
-use crate::detect::{
-    best_match, detect_kitti_frames, frames_of, load_detector, model_path, MIN_SCORE,
-};
+use crate::detect::{best_match, detect_kitti_frames, frames_of, model_path, MIN_SCORE};
 use crate::flags::Flags;
 
 /// The flags `eval kitti` accepts.
@@ -217,7 +215,7 @@ impl Recall {
         let scored = objects.iter().zip(found).filter(|(o, _)| {
             ["Car", "Pedestrian"].contains(&o.class.as_str())
                 && o.occluded == 0
-                && o.box_px[3] - o.box_px[1] > RECALL_MIN_HEIGHT_PX
+                && o.box_px.height() > RECALL_MIN_HEIGHT_PX
         });
         for (o, &hit) in scored {
             let entry = per_class.entry(o.class.clone()).or_default();
@@ -245,11 +243,10 @@ pub fn evaluate_detected(
 ) -> Result<(Vec<KittiObject>, Vec<BoxEstimates>, Recall), String> {
     let csv = kitti_csv_in(dir);
     let objects = kitti_objects(&csv)?;
-    let mut detector = load_detector(&model_path(None))?;
     let frames = frames_of(&objects);
     let kitti_dir = csv.parent().unwrap_or(Path::new("."));
     let detections: BTreeMap<String, Vec<Detection>> =
-        detect_kitti_frames(&mut detector, kitti_dir, &frames, MIN_SCORE)?
+        detect_kitti_frames(&model_path(None), kitti_dir, &frames, MIN_SCORE)?
             .into_iter()
             .collect();
     let matches: Vec<Option<&Detection>> = objects
@@ -268,6 +265,7 @@ pub fn evaluate_detected(
                 let prior = built_in(d.label());
                 estimate_box(
                     &o.setup(Knowing::Nothing),
+                    &READING,
                     &d.box_px,
                     prior.as_ref(),
                     Some(models.for_fold(o.fold())),

@@ -24,10 +24,9 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use serde::Serialize;
+use sightline::box_px::BoxPx;
 use sightline::camera::{CameraIntrinsics, GIVEN_FOCAL_REL_SIGMA};
-use sightline::detect::ssd::iou;
 use sightline::engine::{EngineConfig, ReportedObstacle};
-use sightline::observe::column_overlap;
 use sightline_lab::eval::kitti::{KittiObject, NOMINAL_CAMERA_HEIGHT_M};
 use sightline_lab::eval::stats::{band_stats, Band, BandStats, Sample};
 use sightline_ssd::SsdDetector;
@@ -126,7 +125,7 @@ pub struct Unlabelled {
     pub label: Option<&'static str>,
     /// Its box in the working frame (pixels).
     #[serde(rename = "box")]
-    pub box_px: [f64; 4],
+    pub box_px: BoxPx,
 }
 
 /// Share of the found objects of a class that the app names as expected.
@@ -254,13 +253,9 @@ fn run_frame(
     let working_w = f64::from(app.working().0);
     let scale = working_w / f64::from(w);
     *detector = app.into_detector();
-    let to_working = |b: &[f64; 4]| {
-        [
-            (b[0] - f64::from(x0)) * scale,
-            (b[1] - f64::from(y0)) * scale,
-            (b[2] - f64::from(x0)) * scale,
-            (b[3] - f64::from(y0)) * scale,
-        ]
+    let to_working = |b: &BoxPx| {
+        let (x0, y0) = (f64::from(x0), f64::from(y0));
+        BoxPx::new(b.left - x0, b.top - y0, b.right - x0, b.bottom - y0).scaled(scale)
     };
     let mut matched = vec![false; obstacles.len()];
     for o in labelled {
@@ -271,7 +266,7 @@ fn run_frame(
     let mut results = Vec::new();
     for o in labelled.iter().filter(|o| o.usable()) {
         let b = to_working(&o.box_px);
-        let in_view = (0.0..working_w).contains(&((b[0] + b[2]) / 2.0));
+        let in_view = (0.0..working_w).contains(&b.centre_x());
         let found = best_at_bearing(&obstacles, &b)
             .filter(|_| in_view)
             .map(|i| &obstacles[i].track);
@@ -330,12 +325,12 @@ const SAME_BEARING_OVERLAP: f64 = 0.5;
 
 /// The confirmed obstacle at the bearing of the object boxed `b` (working pixels); of several,
 /// the one overlapping `b` most.
-fn best_at_bearing(obstacles: &[ReportedObstacle], b: &[f64; 4]) -> Option<usize> {
+fn best_at_bearing(obstacles: &[ReportedObstacle], b: &BoxPx) -> Option<usize> {
     obstacles
         .iter()
         .enumerate()
-        .filter(|(_, o)| column_overlap(&o.track.box_px, b) >= SAME_BEARING_OVERLAP)
-        .max_by(|a, c| iou(&a.1.track.box_px, b).total_cmp(&iou(&c.1.track.box_px, b)))
+        .filter(|(_, o)| o.track.box_px.column_overlap(b) >= SAME_BEARING_OVERLAP)
+        .max_by(|a, c| a.1.track.box_px.iou(b).total_cmp(&c.1.track.box_px.iou(b)))
         .map(|(i, _)| i)
 }
 

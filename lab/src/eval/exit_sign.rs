@@ -10,11 +10,13 @@
 use crate::eval::methods::{method_tables, MethodBands};
 use crate::eval::stats::Band;
 use crate::eval::table::{Table, TableError};
+use sightline::box_px::BoxPx;
 use sightline::camera::{CameraIntrinsics, CameraModel};
-use sightline::estimate::{estimate_box, BoxEstimates, BoxPx, MonoSetup, SizeAxis};
+use sightline::context::FrameContext;
+use sightline::estimate::{estimate_box, BoxEstimates, BoxReading, SizeAxis};
 use sightline::methods::disnet::DisNet;
 use sightline::methods::tilt::TiltNoise;
-use sightline::priors::built_in;
+use sightline::priors::{built_in, BUILT_IN_SIZES};
 
 /// The class label of the sign in [`sightline::priors`].
 pub const CLASS: &str = "Exit sign";
@@ -51,10 +53,10 @@ impl SignPhoto {
     ///
     /// # Errors
     /// [`sightline::SightlineError::InvalidConfig`] for a focal length or size the camera model refuses.
-    pub fn setup(&self) -> Result<MonoSetup, sightline::SightlineError> {
+    pub fn setup(&self) -> Result<FrameContext<'static>, sightline::SightlineError> {
         let intrinsics =
             CameraIntrinsics::from_focal_px(self.f_px, self.width_px, self.height_px, true)?;
-        Ok(MonoSetup {
+        Ok(FrameContext {
             camera: CameraModel::new(&intrinsics, self.width_px, self.height_px)?,
             pose: None,
             camera_height_m: 1.5,
@@ -63,8 +65,7 @@ impl SignPhoto {
                 height_sigma_m: 0.0,
                 row_sigma_px: 0.0,
             },
-            box_sigma_px: 1.0,
-            axis: SizeAxis::Width,
+            sizes: &BUILT_IN_SIZES,
         })
     }
 
@@ -78,12 +79,19 @@ impl SignPhoto {
     ) -> Result<BoxEstimates, sightline::SightlineError> {
         Ok(estimate_box(
             &self.setup()?,
+            &READING,
             &self.box_px,
             built_in(CLASS).as_ref(),
             disnet,
         ))
     }
 }
+
+/// How a sign's box is read: its width against the sign's, its edges to a pixel.
+const READING: BoxReading = BoxReading {
+    axis: SizeAxis::Width,
+    edge_sigma_px: 1.0,
+};
 
 /// The nominal distances of the set (metres).
 pub const NOMINAL_M: [f64; 8] = [2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0];
@@ -144,12 +152,12 @@ fn photo(t: &Table, i: usize) -> Result<SignPhoto, TableError> {
         image_id: t.text(i, "image_id")?.to_string(),
         nominal_m: n("nominal_distance_m")?,
         location: t.text(i, "location")?.to_string(),
-        box_px: [
+        box_px: BoxPx::new(
             xc - long / 2.0,
             yc - short / 2.0,
             xc + long / 2.0,
             yc + short / 2.0,
-        ],
+        ),
         f_px: n("f_px")?,
         width_px: n("image_w")? as u32,
         height_px: n("image_h")? as u32,
@@ -167,7 +175,7 @@ mod tests {
         let photos = parse_photos(csv).unwrap();
         let p = &photos[0];
         assert!(p.held_out());
-        assert!((p.box_px[2] - p.box_px[0] - 256.22).abs() < 1e-9);
+        assert!((p.box_px.width() - 256.22).abs() < 1e-9);
         let e = p.estimate(None).unwrap();
         // 0.335 · 1602 / 256.22 = 2.095 m (a depth: the orientation is unknown).
         let d = e.pinhole.unwrap().distance_m;

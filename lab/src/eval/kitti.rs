@@ -15,11 +15,13 @@ use sightline::camera::CameraModel;
 use crate::eval::methods::{method_tables, MethodBands};
 use crate::eval::stats::KITTI_BANDS;
 use crate::eval::table::{Table, TableError};
-use sightline::estimate::{estimate_box, BoxEstimates, BoxPx, MonoSetup, SizeAxis};
+use sightline::box_px::BoxPx;
+use sightline::context::FrameContext;
+use sightline::estimate::{estimate_box, BoxEstimates, BoxReading, SizeAxis};
 use sightline::methods::disnet::DisNet;
 use sightline::methods::tilt::TiltNoise;
 use sightline::pose::Pose;
-use sightline::priors::{built_in, SizePrior};
+use sightline::priors::{built_in, SizePrior, BUILT_IN_SIZES};
 
 /// The rig's nominal camera height (metres).
 pub const NOMINAL_CAMERA_HEIGHT_M: f64 = 1.65;
@@ -115,7 +117,7 @@ impl KittiObject {
     /// The setup the methods use for this object's frame: level camera, the rig's nominal
     /// height, unless `knowing` gives the object's own.
     #[must_use]
-    pub fn setup(&self, knowing: Knowing) -> MonoSetup {
+    pub fn setup(&self, knowing: Knowing) -> FrameContext<'static> {
         let (camera_height_m, tilt_noise) = if knowing.camera_height() {
             let exact = TiltNoise {
                 height_sigma_m: KNOWN_SIZE_SIGMA_M,
@@ -125,7 +127,7 @@ impl KittiObject {
         } else {
             (NOMINAL_CAMERA_HEIGHT_M, KITTI_TILT_NOISE)
         };
-        MonoSetup {
+        FrameContext {
             camera: CameraModel {
                 width_px: (2.0 * self.cx_px).round() as u32,
                 height_px: (2.0 * self.cy_px).round() as u32,
@@ -138,8 +140,7 @@ impl KittiObject {
             pose: Some(Pose::from_pitch_roll(0.0, 0.0)),
             camera_height_m,
             tilt_noise,
-            box_sigma_px: 1.0,
-            axis: SizeAxis::Height,
+            sizes: &BUILT_IN_SIZES,
         }
     }
 
@@ -164,12 +165,20 @@ impl KittiObject {
     pub fn estimate(&self, knowing: Knowing, disnet: Option<&mut DisNet>) -> BoxEstimates {
         estimate_box(
             &self.setup(knowing),
+            &READING,
             &self.box_px,
             self.prior(knowing).as_ref(),
             disnet,
         )
     }
 }
+
+/// How a labelled or detected box is read: its height against the class's, its edges to a
+/// pixel.
+pub const READING: BoxReading = BoxReading {
+    axis: SizeAxis::Height,
+    edge_sigma_px: 1.0,
+};
 
 /// SD of a size the labels give (metres): KITTI's 3D boxes are fitted to lidar points, to a few
 /// centimetres.
@@ -344,7 +353,7 @@ fn object(t: &Table, i: usize) -> Result<KittiObject, TableError> {
         class: t.text(i, "class")?.to_string(),
         truncated: n("truncated")?,
         occluded: n("occluded")? as u8,
-        box_px: [n("x1")?, n("y1")?, n("x2")?, n("y2")?],
+        box_px: BoxPx::new(n("x1")?, n("y1")?, n("x2")?, n("y2")?),
         footprint: Footprint {
             x_m: n("X_m")?,
             z_m: n("Z_m")?,

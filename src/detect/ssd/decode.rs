@@ -1,6 +1,7 @@
 //! The network's raw outputs as boxes in frame pixels: [`SsdDecoder`].
 
 use super::{Class, Detection, Tile, INPUT_SIDE, NUM_ANCHORS, NUM_CLASSES};
+use crate::box_px::BoxPx;
 use crate::error::SightlineError;
 use crate::vision::check_len;
 
@@ -116,12 +117,12 @@ impl SsdDecoder {
             let h = (raw[2] / WH_SCALE).exp() * anchor.h;
             let w = (raw[3] / WH_SCALE).exp() * anchor.w;
             let to_px = |v: f32, origin: f64| origin + f64::from(v) * side;
-            let box_px = [
+            let box_px = BoxPx::new(
                 to_px(cx - w / 2.0, tile.x0),
                 to_px(cy - h / 2.0, tile.y0),
                 to_px(cx + w / 2.0, tile.x0),
                 to_px(cy + h / 2.0, tile.y0),
-            ];
+            );
             out.push(Detection {
                 class,
                 score: 1.0 / (1.0 + (-logit).exp()),
@@ -171,8 +172,8 @@ mod tests {
         assert!((det.score - 0.880_797).abs() < 1e-5);
         let a = d.anchors[index];
         let cx = 100.0 + f64::from(a.x) * 600.0;
-        assert!(((det.box_px[0] + det.box_px[2]) / 2.0 - cx).abs() < 1e-3);
-        assert!((det.box_px[2] - det.box_px[0] - f64::from(a.w) * 600.0).abs() < 1e-3);
+        assert!((det.box_px.centre_x() - cx).abs() < 1e-3);
+        assert!((det.box_px.width() - f64::from(a.w) * 600.0).abs() < 1e-3);
         // Below the threshold, and the background class, give nothing.
         let (boxes, logits) = raw_for(index, 0, 5.0);
         out.clear();

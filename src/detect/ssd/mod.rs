@@ -27,10 +27,12 @@ mod tiles;
 
 pub use decode::SsdDecoder;
 pub use input::{input_from_rgba, InputLayout};
-pub use nms::{area, coverage, iou, non_max_suppression, DUPLICATE_IOU, NMS_IOU};
+pub use nms::{non_max_suppression, DUPLICATE_IOU, NMS_IOU};
 pub use tiles::{Tile, TilePlan};
 
 use serde::Serialize;
+
+use crate::box_px::BoxPx;
 
 /// Side of the network's square input (pixels).
 pub const INPUT_SIDE: usize = 300;
@@ -182,9 +184,9 @@ pub struct Detection {
     pub class: Class,
     /// Confidence in 0–1 (sigmoid of the class logit).
     pub score: f32,
-    /// Box `[x1, y1, x2, y2]` in pixels of the frame the tiles were cut from.
+    /// Its box, in pixels of the frame the tiles were cut from.
     #[serde(rename = "box")]
-    pub box_px: [f64; 4],
+    pub box_px: BoxPx,
     /// The sides (left, top, right, bottom) at which the box reaches an edge of its tile that
     /// lies inside the frame: there the object may go on beyond what the tile showed.
     #[serde(skip)]
@@ -197,7 +199,7 @@ impl Detection {
 
     /// A detection of `class`, or `None` for a score outside 0–1.
     #[must_use]
-    pub fn of(class: Class, score: f32, box_px: [f64; 4]) -> Option<Self> {
+    pub fn of(class: Class, score: f32, box_px: BoxPx) -> Option<Self> {
         (0.0..=1.0).contains(&score).then_some(Self {
             class,
             score,
@@ -221,12 +223,7 @@ impl Detection {
             if !(class.is_finite() && class >= 0.0 && class.fract() == 0.0) {
                 continue;
             }
-            let box_px = [
-                chunk[2] * scale,
-                chunk[3] * scale,
-                chunk[4] * scale,
-                chunk[5] * scale,
-            ];
+            let box_px = BoxPx::new(chunk[2], chunk[3], chunk[4], chunk[5]).scaled(scale);
             let detection = Class::from_index(class as usize)
                 .and_then(|c| Self::of(c, chunk[1] as f32, box_px));
             if let Some(d) = detection {
@@ -238,7 +235,7 @@ impl Detection {
     /// This detection as [`Detection::FLAT_LEN`] values, appended to `out`.
     pub fn push_flat(&self, out: &mut Vec<f64>) {
         out.extend([self.class.index() as f64, f64::from(self.score)]);
-        out.extend(self.box_px);
+        out.extend(self.box_px.to_array());
     }
 }
 
@@ -248,7 +245,7 @@ mod tests {
 
     #[test]
     fn flat_round_trip_skips_what_is_not_a_detection() {
-        let d = Detection::of(Class::Person, 0.8, [1.0, 2.0, 3.0, 4.0]).unwrap();
+        let d = Detection::of(Class::Person, 0.8, BoxPx::new(1.0, 2.0, 3.0, 4.0)).unwrap();
         let mut flat = vec![];
         d.push_flat(&mut flat);
         flat.extend([0.0, 0.9, 0.0, 0.0, 1.0, 1.0]); // background
@@ -261,7 +258,7 @@ mod tests {
         assert_eq!(back.len(), 1);
         assert_eq!(
             (back[0].label(), back[0].box_px),
-            ("Person", [2.0, 4.0, 6.0, 8.0])
+            ("Person", BoxPx::new(2.0, 4.0, 6.0, 8.0))
         );
     }
 }

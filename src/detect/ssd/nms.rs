@@ -1,7 +1,7 @@
-//! One box per object: [`non_max_suppression`] over all tiles of a frame, and the box
-//! overlaps it is decided by.
+//! One box per object: [`non_max_suppression`] over all tiles of a frame.
 
 use super::Detection;
+use crate::box_px::BoxPx;
 
 /// Boxes of one class overlapping by more than this (IoU, 0–1) are one object.
 pub const NMS_IOU: f64 = 0.45;
@@ -12,53 +12,18 @@ const CUT_COVERAGE: f64 = 0.6;
 /// cut box's extent across that side).
 const CUT_BEYOND: f64 = 0.1;
 
-/// Intersection over union of two boxes `[x1, y1, x2, y2]`.
-#[must_use]
-pub fn iou(a: &[f64; 4], b: &[f64; 4]) -> f64 {
-    let inter = intersection(a, b);
-    ratio(inter, area(a) + area(b) - inter)
-}
-
-/// Area of box `r` (pixels²), 0 for an empty box.
-#[must_use]
-pub fn area(r: &[f64; 4]) -> f64 {
-    (r[2] - r[0]).max(0.0) * (r[3] - r[1]).max(0.0)
-}
-
-/// Area shared by boxes `a` and `b` (pixels²).
-fn intersection(a: &[f64; 4], b: &[f64; 4]) -> f64 {
-    let iw = (a[2].min(b[2]) - a[0].max(b[0])).max(0.0);
-    let ih = (a[3].min(b[3]) - a[1].max(b[1])).max(0.0);
-    iw * ih
-}
-
-/// `part / whole`, or 0 when `whole` is not positive.
-fn ratio(part: f64, whole: f64) -> f64 {
-    if whole > 0.0 {
-        part / whole
-    } else {
-        0.0
-    }
-}
-
-/// The fraction of box `part`'s area that box `whole` covers (0–1).
-#[must_use]
-pub fn coverage(part: &[f64; 4], whole: &[f64; 4]) -> f64 {
-    ratio(intersection(part, whole), area(part))
-}
-
 /// True when `whole` covers most of the tile-cut box `part` and reaches past one of its cut
 /// sides: the object goes on where `part`'s tile stopped.
-fn continues(part: &Detection, whole: &[f64; 4]) -> bool {
+fn continues(part: &Detection, whole: &BoxPx) -> bool {
     let b = &part.box_px;
-    let (w, h) = (b[2] - b[0], b[3] - b[1]);
+    let (w, h) = (b.width(), b.height());
     let beyond = [
-        b[0] - whole[0] >= CUT_BEYOND * w,
-        b[1] - whole[1] >= CUT_BEYOND * h,
-        whole[2] - b[2] >= CUT_BEYOND * w,
-        whole[3] - b[3] >= CUT_BEYOND * h,
+        b.left - whole.left >= CUT_BEYOND * w,
+        b.top - whole.top >= CUT_BEYOND * h,
+        whole.right - b.right >= CUT_BEYOND * w,
+        whole.bottom - b.bottom >= CUT_BEYOND * h,
     ];
-    coverage(b, whole) >= CUT_COVERAGE && (0..4).any(|i| part.cut_edges[i] && beyond[i])
+    b.coverage_by(whole) >= CUT_COVERAGE && (0..4).any(|i| part.cut_edges[i] && beyond[i])
 }
 
 /// Greedy non-maximum suppression, per class, in place (no allocation). First every box cut by
@@ -70,7 +35,7 @@ pub fn non_max_suppression(detections: &mut Vec<Detection>, iou_threshold: f64) 
     drop_continued_cuts(detections);
     detections.sort_unstable_by(|a, b| b.score.total_cmp(&a.score));
     let suppresses = |k: &Detection, d: &Detection| {
-        k.class == d.class && iou(&k.box_px, &d.box_px) > iou_threshold
+        k.class == d.class && k.box_px.iou(&d.box_px) > iou_threshold
     };
     // Kept boxes move to the front, in score order; the suppressed ones stay behind them.
     let mut kept = 0;
@@ -88,7 +53,7 @@ pub fn non_max_suppression(detections: &mut Vec<Detection>, iou_threshold: f64) 
         let (above, rest) = detections.split_at(k);
         let duplicates = rest[kept - k..].iter().filter(|d| {
             suppresses(&keeper, d)
-                && iou(&keeper.box_px, &d.box_px) >= DUPLICATE_IOU
+                && keeper.box_px.iou(&d.box_px) >= DUPLICATE_IOU
                 && !above.iter().any(|a| suppresses(a, d))
         });
         detections[k].box_px = score_weighted_box(&keeper, duplicates);
@@ -128,18 +93,18 @@ fn drop_continued_cuts(detections: &mut Vec<Detection>) {
 fn score_weighted_box<'a>(
     keeper: &Detection,
     duplicates: impl Iterator<Item = &'a Detection>,
-) -> [f64; 4] {
+) -> BoxPx {
     let mut weight = f64::from(keeper.score);
-    let mut sum = keeper.box_px.map(|v| v * weight);
+    let mut sum = keeper.box_px.to_array().map(|v| v * weight);
     for d in duplicates {
         let w = f64::from(d.score);
         weight += w;
-        for (s, v) in sum.iter_mut().zip(d.box_px) {
+        for (s, v) in sum.iter_mut().zip(d.box_px.to_array()) {
             *s += v * w;
         }
     }
     if weight > 0.0 {
-        sum.map(|s| s / weight)
+        BoxPx::from_array(sum.map(|s| s / weight))
     } else {
         keeper.box_px
     }
@@ -152,8 +117,9 @@ mod tests {
 
     #[test]
     fn nms_keeps_the_best_per_class() {
-        let det =
-            |class, score, x: f64| Detection::of(class, score, [x, 0.0, x + 10.0, 10.0]).unwrap();
+        let det = |class, score, x: f64| {
+            Detection::of(class, score, [x, 0.0, x + 10.0, 10.0].into()).unwrap()
+        };
         let (person, car) = (Class::Person, Class::Car);
         let mut d = vec![
             det(person, 0.6, 0.0),
@@ -164,7 +130,6 @@ mod tests {
         non_max_suppression(&mut d, 0.5);
         let kept: Vec<(Class, f32)> = d.iter().map(|d| (d.class, d.score)).collect();
         assert_eq!(kept, [(person, 0.9), (person, 0.8), (car, 0.7)]);
-        assert!((iou(&[0.0, 0.0, 2.0, 2.0], &[1.0, 1.0, 3.0, 3.0]) - 1.0 / 7.0).abs() < 1e-12);
     }
 
     #[test]
@@ -173,7 +138,7 @@ mod tests {
         // scoring 0.50 and 0.53 by turns as the camera's noise changed.
         let small = [92.4, 195.6, 218.3, 324.4];
         let large = [85.2, 190.8, 223.0, 329.4];
-        let car = |score: f32, b: [f64; 4]| Detection::of(Class::Car, score, b).unwrap();
+        let car = |score: f32, b: [f64; 4]| Detection::of(Class::Car, score, b.into()).unwrap();
         let kept = |a: f32, b: f32| {
             let mut d = vec![
                 car(a, small),
@@ -182,10 +147,10 @@ mod tests {
             ];
             non_max_suppression(&mut d, NMS_IOU);
             assert_eq!(d.len(), 2, "the far car stays apart");
-            d.into_iter().find(|d| d.box_px[0] < 300.0).unwrap()
+            d.into_iter().find(|d| d.box_px.left < 300.0).unwrap()
         };
         let (one, other) = (kept(0.53, 0.50), kept(0.50, 0.53));
-        let height = |d: &Detection| d.box_px[3] - d.box_px[1];
+        let height = |d: &Detection| d.box_px.height();
         // Plain NMS gave 128.8 or 138.6 px (7.6 %); the mean moves by 0.3 px between the two.
         assert!(
             (height(&one) - height(&other)).abs() < 0.5,
@@ -199,10 +164,10 @@ mod tests {
         );
         // Two overlapping cars that are not one (IoU 0.5): the weaker is dropped, not averaged.
         let (a, b) = ([0.0, 0.0, 100.0, 100.0], [0.0, 0.0, 100.0, 50.0]);
-        assert!((iou(&a, &b) - 0.5).abs() < 1e-12);
+        assert!((BoxPx::from(a).iou(&b.into()) - 0.5).abs() < 1e-12);
         let mut two = vec![car(0.5, b), car(0.6, a)];
         non_max_suppression(&mut two, NMS_IOU);
-        assert_eq!((two.len(), two[0].box_px), (1, a));
+        assert_eq!((two.len(), two[0].box_px), (1, a.into()));
     }
 
     #[test]
@@ -216,16 +181,16 @@ mod tests {
         assert_eq!(zoom.inner_edges, [true, true, true, true]);
         let whole = [1021.0, 133.0, 1101.0, 317.0];
         let knees = [1025.0, 135.0, 1098.0, 278.0];
-        assert_eq!(full.cut_edges(&whole), [false; 4]);
-        assert_eq!(zoom.cut_edges(&knees), [false, false, false, true]);
+        assert_eq!(full.cut_edges(&whole.into()), [false; 4]);
+        assert_eq!(zoom.cut_edges(&knees.into()), [false, false, false, true]);
         let det = |score: f32, box_px: [f64; 4], tile: &Tile| Detection {
-            cut_edges: tile.cut_edges(&box_px),
-            ..Detection::of(Class::Person, score, box_px).unwrap()
+            cut_edges: tile.cut_edges(&box_px.into()),
+            ..Detection::of(Class::Person, score, box_px.into()).unwrap()
         };
         let mut d = vec![det(0.9, knees, &zoom), det(0.7, whole, &full)];
         non_max_suppression(&mut d, 0.5);
         assert_eq!(d.len(), 1);
-        assert_eq!(d[0].box_px, whole);
+        assert_eq!(d[0].box_px, whole.into());
         // Without a box standing for the whole object, the cut one is kept.
         let mut alone = vec![det(0.9, knees, &zoom)];
         non_max_suppression(&mut alone, 0.5);
@@ -234,18 +199,24 @@ mod tests {
         // whose sharper, better-scoring zoomed box wins the plain NMS.
         let near_side = [1108.0, 170.0, 1118.0, 180.0];
         let coarse = [1107.0, 169.0, 1118.5, 181.0];
-        assert_eq!(zoom.cut_edges(&near_side), [false, false, true, false]);
+        assert_eq!(
+            zoom.cut_edges(&near_side.into()),
+            [false, false, true, false]
+        );
         let mut far = vec![det(0.6, near_side, &zoom), det(0.5, coarse, &full)];
         non_max_suppression(&mut far, 0.5);
         assert_eq!((far.len(), far[0].score), (1, 0.6));
         // The two are one object seen twice (IoU 0.79): the kept box is their score-weighted mean.
         let mean = |i: usize| (0.6 * near_side[i] + 0.5 * coarse[i]) / 1.1;
         assert!(
-            (0..4).all(|i| (far[0].box_px[i] - mean(i)).abs() < 1e-6),
+            (0..4).all(|i| (far[0].box_px.to_array()[i] - mean(i)).abs() < 1e-6),
             "{:?}",
             far[0]
         );
         // A box at the frame's own edge is not cut by the tile.
-        assert_eq!(full.cut_edges(&[1100.0, 200.0, 1242.0, 375.0]), [false; 4]);
+        assert_eq!(
+            full.cut_edges(&[1100.0, 200.0, 1242.0, 375.0].into()),
+            [false; 4]
+        );
     }
 }

@@ -2,6 +2,8 @@
 
 use serde::Serialize;
 
+use crate::box_px::BoxPx;
+
 /// A square crop of the frame: origin and side (pixels).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Tile {
@@ -41,14 +43,13 @@ impl Tile {
     /// The sides (left, top, right, bottom) at which box `b` (frame pixels) reaches one of the
     /// tile's inner edges.
     #[must_use]
-    pub fn cut_edges(&self, b: &[f64; 4]) -> [bool; 4] {
+    pub fn cut_edges(&self, b: &BoxPx) -> [bool; 4] {
         let margin = EDGE_MARGIN * self.side;
-        let edges = [self.x0, self.y0, self.x0 + self.side, self.y0 + self.side];
         let reaches = [
-            b[0] <= edges[0] + margin,
-            b[1] <= edges[1] + margin,
-            b[2] >= edges[2] - margin,
-            b[3] >= edges[3] - margin,
+            b.left <= self.x0 + margin,
+            b.top <= self.y0 + margin,
+            b.right >= self.x0 + self.side - margin,
+            b.bottom >= self.y0 + self.side - margin,
         ];
         std::array::from_fn(|i| self.inner_edges[i] && reaches[i])
     }

@@ -1,8 +1,9 @@
 //! The page's own messages, by key, in every locale of [`crate::phrase::LOCALES`]: starting and
 //! stopping, every failure and recovery of a walk, the channel, "Path clear.", "what's ahead?"
 //! and its answers; the stereo pair, the two-shot pictures, the AR anchor, the known-width
-//! calibration and the camera height. The warnings themselves, and measured lengths, are worded
-//! by [`crate::phrase`]. The page reads
+//! calibration and the camera height; what an error is, by its name. The page's labels are in
+//! [`labels`]. The warnings themselves, and measured lengths, are worded by [`crate::phrase`].
+//! The page reads
 //! these as `web/js/messages.js`, which `tests/page_tables.rs` generates (`REGENERATE=1`) and
 //! fails on when stale, and looks each text up by its key in the user's language.
 //!
@@ -11,6 +12,10 @@
 //! ([`crate::phrase::Wording::write_measurement`]); `{the}`, `{The}`, `{No}` a calibration
 //! object's forms (`card…`, `sheet…`, `rectangle…`); numbers with the locale's `decimalPoint`;
 //! `{error}` an error's text. Both languages of a message hold the same placeholders.
+
+mod labels;
+
+pub use labels::{LABELS, SAME_IN_EVERY_LOCALE};
 
 /// One message in every language.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -665,12 +670,89 @@ pub const MESSAGES: &[Message] = &[
         "Not kept: this browser keeps no settings. They apply to this visit only.",
         "Nicht behalten: Dieser Browser speichert keine Einstellungen. Sie gelten nur für diesen Besuch.",
     ),
+    // What went wrong, by the `name` of the error the engine, the tools or the browser threw
+    // (`error.<name>`; `error.other` for a name without its words). The core's own English
+    // sentence for it goes to the console only.
+    m(
+        "error.FrameSizeMismatch",
+        "the camera's picture did not have the size the engine expected",
+        "das Kamerabild hatte nicht die Größe, die die Engine erwartet",
+    ),
+    m(
+        "error.InvalidConfig",
+        "a setting the engine cannot use",
+        "eine Einstellung, die die Engine nicht verwenden kann",
+    ),
+    m(
+        "error.InvalidTime",
+        "a frame without a valid time",
+        "ein Bild ohne gültige Zeit",
+    ),
+    m(
+        "error.InvalidRecording",
+        "a recording that cannot be read",
+        "eine Aufnahme, die sich nicht lesen lässt",
+    ),
+    m(
+        "error.InvalidInput",
+        "a value the engine cannot use",
+        "ein Wert, den die Engine nicht verwenden kann",
+    ),
+    m(
+        "error.SerializeError",
+        "an answer the engine could not pass on",
+        "eine Antwort, die die Engine nicht weitergeben konnte",
+    ),
+    m(
+        "error.CalibrationInvalidInput",
+        "a distance or size it cannot use",
+        "eine Entfernung oder Größe, die sie nicht verwenden kann",
+    ),
+    m(
+        "error.CalibrationTooFewMeasurements",
+        "too few usable shots",
+        "zu wenige brauchbare Aufnahmen",
+    ),
+    m(
+        "error.CalibrationDegenerate",
+        "the shots do not fit together",
+        "die Aufnahmen passen nicht zusammen",
+    ),
+    m(
+        "error.CalibrationNoObject",
+        "the object was not found",
+        "das Objekt wurde nicht gefunden",
+    ),
+    m("error.other", "an unexpected error", "ein unerwarteter Fehler"),
+    m(
+        "restartingAfterError",
+        "Restarting after an engine error ({error}).",
+        "Neustart nach einem Fehler der Engine ({error}).",
+    ),
+    m(
+        "xrStatus",
+        "Anchor: {distance} ({horizontal} along the floor, {bearing}).",
+        "Anker: {distance} ({horizontal} am Boden entlang, {bearing}).",
+    ),
+    m(
+        "xrNoDistance",
+        "No distance now ({error}).",
+        "Gerade keine Entfernung ({error}).",
+    ),
+    m("bearingAhead", "straight ahead", "geradeaus"),
+    m("bearingLeft", "{n}° left", "{n}° links"),
+    m("bearingRight", "{n}° right", "{n}° rechts"),
 ];
 
-/// The text of `key` in the locale tagged `tag`, if both exist.
+/// Every message and every label of the page.
+pub fn all() -> impl Iterator<Item = &'static Message> {
+    MESSAGES.iter().chain(LABELS)
+}
+
+/// The text of `key` (a message or a label) in the locale tagged `tag`, if both exist.
 #[must_use]
 pub fn text(key: &str, tag: &str) -> Option<&'static str> {
-    let message = MESSAGES.iter().find(|m| m.key == key)?;
+    let message = all().find(|m| m.key == key)?;
     match tag {
         "en" => Some(message.en),
         "de" => Some(message.de),
@@ -696,9 +778,10 @@ mod tests {
 
     #[test]
     fn every_key_once_and_every_locale_has_every_text() {
-        for (i, m) in MESSAGES.iter().enumerate() {
+        let every: Vec<&Message> = all().collect();
+        for (i, m) in every.iter().enumerate() {
             assert!(
-                MESSAGES[i + 1..].iter().all(|o| o.key != m.key),
+                every[i + 1..].iter().all(|o| o.key != m.key),
                 "{} twice",
                 m.key
             );
@@ -713,7 +796,8 @@ mod tests {
                     locale.tag
                 );
             }
-            assert_ne!(m.en, m.de, "{}: not translated", m.key);
+            let same = SAME_IN_EVERY_LOCALE.contains(&m.key);
+            assert_eq!(m.en == m.de, same, "{}: translated unless listed", m.key);
         }
         assert_eq!(text("starting", "fr"), None);
         assert_eq!(text("nothing", "en"), None);
