@@ -8,14 +8,14 @@ use serde::{Deserialize, Serialize, Serializer};
 use crate::box_px::BoxPx;
 use crate::camera::{CameraIntrinsics, CameraModel, StatedFocal};
 use crate::context::FrameContext;
-use crate::detect::ground::{GroundParams, GroundPlaneDetector};
+use crate::detect::ground::{FootRun, GroundParams, GroundPlaneDetector};
 use crate::detect::ssd::Detection;
 use crate::detect::{Obstacle, Sources, MAX_OBSTACLES};
 use crate::error::{check_range, SightlineError};
 use crate::methods::disnet::{DisNet, DisNetModel};
 use crate::methods::optical::FocusReading;
 use crate::methods::tilt::TiltNoise;
-use crate::observe::{merge_detections, merge_focus, Detections, Focus};
+use crate::observe::{merge_detections, merge_focus, Detections, Focus, GroundMeasure};
 use crate::phrase::{Locale, Phrase, Wording};
 use crate::pose::{FloorView, OrientationSample, Pose, PoseTrack, SampleOutcome};
 use crate::priors::SizeTable;
@@ -255,6 +255,9 @@ pub struct Engine {
     poses: PoseTrack,
     input: Vec<u8>,
     detector: GroundPlaneDetector,
+    /// The ground-plane detector's runs of this frame (scratch), measured into `observations`.
+    runs: Vec<FootRun>,
+    ground: GroundMeasure,
     observations: Vec<Obstacle>,
     detections: Detections,
     /// The boxes of the latest detections whose size fits their class, where the floor is not
@@ -285,6 +288,8 @@ impl Engine {
             poses: PoseTrack::default(),
             input: vec![0; w * h * 4],
             detector: GroundPlaneDetector::new(w, h, GroundParams::default()),
+            runs: Vec::with_capacity(MAX_OBSTACLES),
+            ground: GroundMeasure::new(w),
             observations: Vec::with_capacity(MAX_OBSTACLES),
             detections: Detections::default(),
             known_boxes: Vec::with_capacity(crate::observe::MAX_DETECTIONS),
@@ -408,9 +413,9 @@ impl Engine {
         }
     }
 
-    /// Steps 2–3: the learned detector's boxes measured; the ground-plane detector's obstacles,
-    /// the floor not learnt under the boxes believed; the two merged, and the focus distance
-    /// fused in. Returns true when the learned detector looked at this frame (fresh boxes).
+    /// Steps 2–3: the learned detector's boxes measured; the ground-plane detector's runs, the
+    /// floor not learnt under the boxes believed, measured; the two merged, and the focus
+    /// distance fused in. Returns true when the learned detector looked at this frame (fresh boxes).
     fn observe(&mut self, t_ms: f64, pose: &Pose) -> Result<bool, SightlineError> {
         let ctx = FrameContext {
             camera: self.camera,
@@ -423,7 +428,9 @@ impl Engine {
         self.known_boxes.clear();
         self.known_boxes.extend(self.detections.believed_boxes());
         self.detector
-            .detect(&self.input, &ctx, &self.known_boxes, &mut self.observations)?;
+            .detect(&self.input, &ctx, &self.known_boxes, &mut self.runs)?;
+        self.ground
+            .measure(&self.runs, &self.detector, &ctx, &mut self.observations);
         let learned = merge_detections(&mut self.observations, &mut self.detections, t_ms, &ctx);
         merge_focus(
             &mut self.observations,

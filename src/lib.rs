@@ -10,15 +10,16 @@
 //! ## A frame's way through the core
 //!
 //! [`engine::Engine::process_frame`] takes one frame through the modules in the order they are
-//! listed below: [`vision`] (luma and chroma planes, blur) → [`detect`] (the ground-plane
-//! detector's obstacles and their foot points; the learned detector's boxes, decoded in
-//! [`detect::ssd`] and pushed by the page) → [`observe`] (each detection measured and merged
-//! with the ground obstacles), which measures with [`estimate`] over the distance [`methods`]
-//! and [`fuse`]s them → [`track`] (obstacles followed across frames, confirmed) → [`warn`] (at
-//! most one warning, never repeated), worded by [`phrase`]. Under every stage lie the
-//! geometry of [`camera`], [`pose`] and [`box_px`] (the boxes every stage passes on) and the class sizes of [`priors`]; beside them,
-//! [`calibrate`] (the user's calibrations), [`settings`] and [`messages`] (what the page checks
-//! and says), [`record`] (recordings to replay) and [`error`].
+//! listed below: [`vision`] (luma and chroma planes, blur) → [`detect`] (boxes and foot points
+//! only: the ground-plane detector's runs of columns and their feet; the learned detector's
+//! boxes, decoded in [`detect::ssd`] and pushed by the page) → [`observe`] (every run and box
+//! measured, and the two merged), which measures with [`estimate`] over the distance
+//! [`methods`] and [`fuse`]s them → [`track`] (obstacles followed across frames, confirmed) →
+//! [`warn`] (at most one warning, never repeated), worded by [`phrase`]. Every stage is handed
+//! the frame's [`context`] and passes on [`box_px`] boxes; under them lie the geometry of
+//! [`camera`] and [`pose`] and the class sizes of [`priors`]; beside them, [`calibrate`] (the
+//! user's calibrations), [`settings`] and [`messages`] (what the page checks and says),
+//! [`record`] (recordings to replay) and [`error`].
 #![deny(missing_docs)]
 
 // The engine, then its stages in the order a frame meets them.

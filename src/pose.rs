@@ -209,6 +209,23 @@ impl Pose {
     }
 }
 
+impl Pose {
+    /// The horizontal distance (metres) to where the ray of pixel (`u_px`, `v_px`) meets a flat
+    /// floor `height_m` below the camera, or `None` at or above the horizon: `h·tan a`, `a` the
+    /// ray's angle from the vertical, computed as the tilt method computes it.
+    #[must_use]
+    pub fn floor_distance_m(
+        &self,
+        camera: &CameraModel,
+        u_px: f64,
+        v_px: f64,
+        height_m: f64,
+    ) -> Option<f64> {
+        let below = angle_below_horizontal(self.to_world(camera.ray(u_px, v_px)));
+        (below > 0.0).then(|| height_m * (std::f64::consts::FRAC_PI_2 - below).tan())
+    }
+}
+
 /// Angle of a world direction below the horizontal plane (radians).
 #[must_use]
 pub fn angle_below_horizontal(world_dir: DVec3) -> f64 {

@@ -13,6 +13,7 @@ use sightline::camera::{CameraIntrinsics, CameraModel};
 use sightline::context::FrameContext;
 use sightline::detect::ground::{GroundParams, GroundPlaneDetector};
 use sightline::engine::{Engine, EngineConfig};
+use sightline::observe::GroundMeasure;
 use sightline::phrase::Direction;
 use sightline::pose::{OrientationSample, Pose};
 use sightline::priors::BUILT_IN_SIZES;
@@ -160,10 +161,11 @@ fn ground_distances(frame: &[u8], camera: &CameraModel, pose: &Pose, known: &[Bo
         sizes: &BUILT_IN_SIZES,
     };
     let mut detector = GroundPlaneDetector::new(W as usize, H as usize, GroundParams::default());
-    let mut out = Vec::new();
+    let (mut runs, mut out) = (Vec::new(), Vec::new());
     for _ in 0..5 {
-        detector.detect(frame, &ground, known, &mut out).unwrap();
+        detector.detect(frame, &ground, known, &mut runs).unwrap();
     }
+    GroundMeasure::new(W as usize).measure(&runs, &detector, &ground, &mut out);
     out.iter().map(|o| o.estimate.distance_m).collect()
 }
 

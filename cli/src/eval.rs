@@ -23,6 +23,7 @@ const FOLD_DISNETS: [&str; 2] = [
 ];
 
 /// The DisNet models an evaluation uses.
+#[derive(Clone)]
 pub struct Models {
     /// The shipped model, or the one given with `--disnet`.
     shipped: DisNet,

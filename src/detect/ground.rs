@@ -1,6 +1,7 @@
 //! Ground-plane boundary detector (Sightline's own, after Ulrich & Nourbakhsh's appearance-based
 //! obstacle detection, AAAI 2000): what does not look like the floor, standing on the floor, is
-//! an obstacle, and the row where it meets the floor gives its distance by the tilt method.
+//! an obstacle, and the row where it meets the floor is its foot. It finds boxes and foot
+//! points ([`FootRun`]); `observe` measures them by the tilt method.
 //!
 //! 1. Luma and chroma planes of the frame, blurred 5×5 to calm floor texture and sensor noise.
 //! 2. A floor model: histograms of luma and chroma over a reference band at the bottom of the
@@ -13,9 +14,11 @@
 //!    non-floor pixels; its lowest row is the foot point, moved to the strongest vertical luma
 //!    step within ±2 rows (the edge the run starts at). A pixel on a luma edge with floor on both
 //!    sides of it is floor: the blur blends two floor colours there (the edges of tiles).
-//! 4. The foot point's floor distance (tilt method through the camera model and pose).
-//! 5. Neighbouring columns with similar distances form one obstacle; its distance is the 20th
-//!    percentile of its columns' (its nearest part, robust to a stray column).
+//! 4. The foot point's floor distance (the floor's geometry through the camera model and pose),
+//!    up to [`GroundParams::max_distance_m`].
+//! 5. Neighbouring columns with similar floor distances form one run; the nearest runs are kept.
+//!    `observe` measures each by the tilt of its columns' feet: the 20th percentile of their
+//!    distances (its nearest part, robust to a stray column).
 //!
 //! Obstacles of any class are found — doors, poles, walls, bins — which a class-based detector
 //! misses. It assumes the band at the bottom of the frame is floor: an obstacle filling it from
@@ -24,9 +27,8 @@
 use crate::box_px::BoxPx;
 use crate::camera::CameraModel;
 use crate::context::FrameContext;
-use crate::detect::{Obstacle, MAX_OBSTACLES};
+use crate::detect::MAX_OBSTACLES;
 use crate::error::SightlineError;
-use crate::methods::tilt::estimate_at_pixel;
 use crate::pose::Pose;
 use crate::vision::{blur::gaussian_blur5, color::ycbcr_from_rgba, Plane};
 
@@ -83,13 +85,28 @@ const EDGE_MIN_STEP: i32 = 16;
 /// How far to each side of an edge the floor is looked for (pixels): past the 5×5 blur's reach.
 const EDGE_SIDE_PX: f64 = 3.0;
 
-/// Per-column scan result: the foot row and the top of the run above it.
+/// Per-column scan result: the foot row, the top of the run above it, and the foot's floor
+/// distance (metres).
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Column {
     foot_row: usize,
     top_row: usize,
-    distance_m: f64,
-    sigma_m: f64,
+    floor_m: f64,
+}
+
+/// An obstacle the ground-plane detector found: columns `start..end` of the frame, each with a
+/// foot ([`GroundPlaneDetector::foot_row`]), and the box they span (pixels).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FootRun {
+    /// Its first column.
+    pub start: usize,
+    /// One past its last column.
+    pub end: usize,
+    /// The box its columns span: from the highest top of their runs to just below the lowest
+    /// foot (pixels).
+    pub box_px: BoxPx,
+    /// The floor distance of its nearest fifth of columns (metres): which runs are kept.
+    pub floor_m: f64,
 }
 
 /// The floor's appearance: normalised luma and chroma histograms.
@@ -223,10 +240,11 @@ impl GroundPlaneDetector {
         self.previous_foot.fill(None);
     }
 
-    /// Finds the obstacles in an RGBA frame, nearest first, into `out` (cleared first, at most
-    /// [`MAX_OBSTACLES`]; `out` should have that capacity so that nothing is allocated).
-    /// `known` are boxes (pixels) where other detectors see objects: the floor is not learnt
-    /// there. Without a pose in `ctx` the floor cannot be placed, and nothing is found.
+    /// Finds the obstacles in an RGBA frame as runs of columns with their feet, nearest first,
+    /// into `out` (cleared first, at most [`MAX_OBSTACLES`]; `out` should have that capacity so
+    /// that nothing is allocated). `known` are boxes (pixels) where other detectors see
+    /// objects: the floor is not learnt there. Without a pose in `ctx` the floor cannot be
+    /// placed, and nothing is found.
     ///
     /// # Errors
     /// [`SightlineError::FrameSizeMismatch`] when `rgba` is not the detector's frame size.
@@ -235,7 +253,7 @@ impl GroundPlaneDetector {
         rgba: &[u8],
         ctx: &FrameContext<'_>,
         known: &[BoxPx],
-        out: &mut Vec<Obstacle>,
+        out: &mut Vec<FootRun>,
     ) -> Result<(), SightlineError> {
         out.clear();
         let [y, cb, cr] = &mut self.raw;
@@ -258,9 +276,16 @@ impl GroundPlaneDetector {
             self.columns[x] = self.scan_column(x, &horizons, ctx, pose);
             self.previous_foot[x] = self.columns[x].map(|c| c.foot_row);
         }
-        self.group_columns(ctx, pose, out);
-        out.sort_unstable_by(|a, b| a.estimate.distance_m.total_cmp(&b.estimate.distance_m));
+        self.group_columns(out);
+        out.sort_unstable_by(|a, b| a.floor_m.total_cmp(&b.floor_m));
         Ok(())
+    }
+
+    /// The foot row of column `x` in the last frame, if an obstacle stands there: the last row
+    /// above the floor (pixels; its floor point is the row's bottom edge, `row + 1`).
+    #[must_use]
+    pub fn foot_row(&self, x: usize) -> Option<usize> {
+        self.columns.get(x).copied().flatten().map(|c| c.foot_row)
     }
 
     /// Step 2: feeds the reference band to the model: rows below the horizon, and below the
@@ -348,20 +373,16 @@ impl GroundPlaneDetector {
         }
         let (foot_row, top_row) = foot?;
         let foot_row = strongest_step(y, x, foot_row);
-        let e = estimate_at_pixel(
+        let floor_m = pose.floor_distance_m(
             &ctx.camera,
-            pose,
-            ctx.camera_height_m,
-            &ctx.tilt_noise,
             x as f64 + 0.5,
             foot_row as f64 + 1.0,
-        )
-        .ok()?;
-        (e.distance_m <= self.params.max_distance_m).then_some(Column {
+            ctx.camera_height_m,
+        )?;
+        (floor_m <= self.params.max_distance_m).then_some(Column {
             foot_row,
             top_row,
-            distance_m: e.distance_m,
-            sigma_m: e.sigma_m,
+            floor_m,
         })
     }
 
@@ -400,8 +421,8 @@ impl GroundPlaneDetector {
         floor_beside(1.0) && floor_beside(-1.0)
     }
 
-    /// Step 5: neighbouring columns at similar distances → obstacles.
-    fn group_columns(&mut self, ctx: &FrameContext<'_>, pose: &Pose, out: &mut Vec<Obstacle>) {
+    /// Step 5: neighbouring columns at similar floor distances → runs, the nearest kept.
+    fn group_columns(&mut self, out: &mut Vec<FootRun>) {
         let w = self.columns.len();
         let min_width = ((w as f64 * self.params.min_width).round() as usize).max(2);
         let mut start = 0;
@@ -411,67 +432,60 @@ impl GroundPlaneDetector {
                 continue;
             };
             let mut end = start + 1;
-            let mut last = first.distance_m;
+            let mut last = first.floor_m;
             while let Some(Some(c)) = self.columns.get(end) {
-                if (c.distance_m - last).abs() > self.params.split_ratio * last.min(c.distance_m) {
+                if (c.floor_m - last).abs() > self.params.split_ratio * last.min(c.floor_m) {
                     break;
                 }
-                last = c.distance_m;
+                last = c.floor_m;
                 end += 1;
             }
             if end - start >= min_width {
-                if let Some(obstacle) = self.obstacle_of(start, end, ctx, pose) {
-                    push_keeping_nearest(out, obstacle);
-                }
+                let run = self.run_of(start, end);
+                push_keeping_nearest(out, run);
             }
             start = end;
         }
     }
 
-    /// The obstacle made of columns `start..end` (all `Some`).
-    fn obstacle_of(
-        &mut self,
-        start: usize,
-        end: usize,
-        ctx: &FrameContext<'_>,
-        pose: &Pose,
-    ) -> Option<Obstacle> {
+    /// The run of columns `start..end` (all `Some`).
+    fn run_of(&mut self, start: usize, end: usize) -> FootRun {
         self.distances.clear();
         let (mut top, mut foot) = (usize::MAX, 0);
-        let mut sigma = 0.0;
         for c in self.columns[start..end].iter().flatten() {
-            self.distances.push(c.distance_m);
+            self.distances.push(c.floor_m);
             top = top.min(c.top_row);
             foot = foot.max(c.foot_row);
-            sigma += c.sigma_m;
         }
-        let n = self.distances.len();
-        let k = n / 5;
-        let (_, nearest, _) = self.distances.select_nth_unstable_by(k, f64::total_cmp);
-        let distance_m = *nearest;
-        let estimate = crate::methods::Estimate {
-            distance_m,
-            sigma_m: sigma / n as f64,
-            method: crate::methods::Method::Tilt,
-            size_prior_share: 0.0,
-        };
-        let box_px = BoxPx::new(start as f64, top as f64, end as f64, foot as f64 + 1.0);
-        Obstacle::from_box(estimate, box_px, &ctx.camera, pose, None)
+        FootRun {
+            start,
+            end,
+            box_px: BoxPx::new(start as f64, top as f64, end as f64, foot as f64 + 1.0),
+            floor_m: nearest_fifth(&mut self.distances),
+        }
     }
 }
 
+/// The 20th percentile of `distances` (at least one; reordered): an obstacle's nearest part,
+/// robust to a stray column.
+#[must_use]
+pub fn nearest_fifth(distances: &mut [f64]) -> f64 {
+    let k = distances.len() / 5;
+    *distances.select_nth_unstable_by(k, f64::total_cmp).1
+}
+
 /// Keeps `out` at most [`MAX_OBSTACLES`] long, dropping the farthest.
-fn push_keeping_nearest(out: &mut Vec<Obstacle>, obstacle: Obstacle) {
+fn push_keeping_nearest(out: &mut Vec<FootRun>, run: FootRun) {
     if out.len() < MAX_OBSTACLES {
-        out.push(obstacle);
+        out.push(run);
         return;
     }
     let farthest = out
         .iter_mut()
-        .max_by(|a, b| a.estimate.distance_m.total_cmp(&b.estimate.distance_m));
+        .max_by(|a, b| a.floor_m.total_cmp(&b.floor_m));
     if let Some(f) = farthest {
-        if obstacle.estimate.distance_m < f.estimate.distance_m {
-            *f = obstacle;
+        if run.floor_m < f.floor_m {
+            *f = run;
         }
     }
 }

@@ -1,4 +1,5 @@
-//! Obstacle detectors: from a frame (and the pose) to obstacles with distances.
+//! Obstacle detectors: from a frame (and the pose, to find the floor) to boxes and foot points,
+//! which [`crate::observe`] measures; and [`Obstacle`], what a measured one is.
 
 use serde::Serialize;
 

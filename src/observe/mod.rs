@@ -1,5 +1,6 @@
-//! One frame's observations: the ground-plane detector's obstacles merged with the learned
-//! detector's boxes, each with every distance method that applies, fused.
+//! One frame's observations: what the detectors found, measured — the ground-plane detector's
+//! runs of columns by the tilt of their feet, the learned detector's boxes by every distance
+//! method that applies, fused — and merged.
 //!
 //! 1. Each fresh detection with a size prior gets tilt (from its foot), pinhole (from its
 //!    height and the class height), DisNet where a model is loaded, and their fusion
@@ -26,11 +27,13 @@
 //!    a box cut off at the top, whose size cannot be checked.
 //!
 //! The parts: [`Detections`] holds the learned detector's latest boxes and measures them
-//! (step 1, `detections`); [`merge_detections`] merges them with the ground obstacles (steps
-//! 2–3, `merge`); [`merge_focus`] refines the obstacle under the focus point (`focus`).
+//! (step 1, `detections`); [`GroundMeasure`] measures the ground-plane detector's runs
+//! (`ground`); [`merge_detections`] merges the two (steps 2–3, `merge`); [`merge_focus`]
+//! refines the obstacle under the focus point (`focus`).
 
 mod detections;
 mod focus;
+mod ground;
 mod merge;
 #[cfg(test)]
 mod tests;
@@ -40,4 +43,5 @@ pub use detections::{
     WORN_CLASSES,
 };
 pub use focus::{merge_focus, Focus, FOCUS_STALE_MS};
+pub use ground::GroundMeasure;
 pub use merge::merge_detections;

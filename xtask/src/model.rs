@@ -4,7 +4,9 @@
 //! 1. `@mediapipe/objectron` (npm, Apache-2.0, pinned in package.json) ships
 //!    `objectron_solution_packed_assets.data`: bytes [0, 184) are the label map, bytes
 //!    [184, 9 987 912) are `object_detection_ssd_mobilenetv2_oidv4_fp16.tflite`.
-//! 2. The label map must be the core's `LABELS`, the model's sha256 the one below.
+//! 2. The model's sha256 must be the one below. The label map goes beside the model
+//!    (`LABELS_OUT`), where `cli/tests/model.rs` checks that it is the core's `LABELS` (xtask
+//!    itself does not build the core: it would be compiled for nothing before every CI step).
 //! 3. The TFLite file itself goes to `web/models/` (git-ignored): the page runs it in LiteRT.js,
 //!    and the service worker caches it when the page first loads it.
 //! 4. Natively, tract cannot load the fp16 TFLite file (no DEQUANTIZE), so PyPI's `tflite2onnx`
@@ -17,7 +19,6 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use sha2::{Digest, Sha256};
-use sightline::detect::ssd::LABELS;
 
 use super::{root, run, tool, Failure, Outcome};
 
@@ -32,6 +33,8 @@ const MODEL_SHA256: &str = "d0a5255bf8c4f5a0bc4240741a76c41d5e939f7655078f945f50
 pub const MODEL_OUT: &str = "web/models/ssd_mobilenetv2_oidv4.onnx";
 /// The original model, relative to the workspace root (the page loads it there).
 pub const TFLITE_OUT: &str = "web/models/ssd_mobilenetv2_oidv4_fp16.tflite";
+/// The model's label map, a class name a line in class-index order, relative to the root.
+pub const LABELS_OUT: &str = "web/models/ssd_mobilenetv2_oidv4_labels.txt";
 
 fn fail(reason: impl Into<String>) -> Failure {
     Failure {
@@ -46,17 +49,22 @@ pub fn model() -> Outcome {
     let packed = root.join(PACKED);
     let out = root.join(MODEL_OUT);
     let tflite_path = root.join(TFLITE_OUT);
+    let labels_path = root.join(LABELS_OUT);
     let requirements = root.join("xtask/model-requirements.txt");
-    if is_newer(&out, &[&packed, &requirements]) && is_newer(&tflite_path, &[&packed]) {
+    if is_newer(&out, &[&packed, &requirements])
+        && is_newer(&tflite_path, &[&packed])
+        && is_newer(&labels_path, &[&packed])
+    {
         eprintln!("\n==> model: {TFLITE_OUT} and {MODEL_OUT} are up to date");
         return Ok(());
     }
     let bytes = fs::read(&packed)
         .map_err(|e| fail(format!("{} ({e}): run `npm ci` first", packed.display())))?;
-    let tflite = extract(&bytes)?;
+    let (labels, tflite) = extract(&bytes)?;
     if let Some(dir) = out.parent() {
         fs::create_dir_all(dir).map_err(|e| fail(e.to_string()))?;
     }
+    fs::write(&labels_path, labels).map_err(|e| fail(e.to_string()))?;
     fs::write(&tflite_path, tflite).map_err(|e| fail(e.to_string()))?;
     let converter = converter(&root, &requirements)?;
     run(
@@ -70,23 +78,16 @@ pub fn model() -> Outcome {
     Ok(())
 }
 
-/// Checks the label map and the model's hash; returns the model's bytes.
-fn extract(packed: &[u8]) -> Result<&[u8], Failure> {
+/// Checks the model's hash; returns the label map's text and the model's bytes.
+fn extract(packed: &[u8]) -> Result<(&str, &[u8]), Failure> {
     if packed.len() < MODEL_END {
         return Err(fail(format!(
             "{PACKED} has {} bytes, expected at least {MODEL_END}",
             packed.len()
         )));
     }
-    let labels: Vec<&str> = std::str::from_utf8(&packed[..LABELS_END])
-        .map_err(|e| fail(format!("label map is not text: {e}")))?
-        .lines()
-        .collect();
-    if labels != LABELS {
-        return Err(fail(format!(
-            "label map {labels:?} differs from the core's LABELS"
-        )));
-    }
+    let labels = std::str::from_utf8(&packed[..LABELS_END])
+        .map_err(|e| fail(format!("label map is not text: {e}")))?;
     let model = &packed[LABELS_END..MODEL_END];
     let digest: String = Sha256::digest(model)
         .iter()
@@ -97,7 +98,7 @@ fn extract(packed: &[u8]) -> Result<&[u8], Failure> {
             "model sha256 {digest}, expected {MODEL_SHA256}"
         )));
     }
-    Ok(model)
+    Ok((labels, model))
 }
 
 /// The `tflite2onnx` executable of a venv under `target/`, created and filled from the pinned

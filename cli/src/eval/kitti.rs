@@ -158,13 +158,13 @@ fn run_through_app(dir: &Path, flags: &Flags) -> Result<String, String> {
         }
     }
     let kitti_dir = csv.parent().unwrap_or(Path::new("."));
-    let mut models = disnet(flags)?;
+    let models = disnet(flags)?;
     let options = through_app::Options {
         view,
         hold_ms,
         cadence: crate::app_path::Cadence { inference_ms },
     };
-    let (out, rows) = through_app::evaluate(kitti_dir, &objects, &mut models, options)?;
+    let (out, rows) = through_app::evaluate(kitti_dir, &objects, &models, options)?;
     std::fs::write(&per_object, rows).map_err(|e| format!("cannot write {per_object}: {e}"))?;
     through_app::print(&out);
     serde_json::to_string(&out).map_err(|e| e.to_string())

@@ -192,24 +192,64 @@ pub struct Options {
 }
 
 /// Runs every frame of `objects` (images under `kitti_dir`) through the app path; returns the
-/// summary and the per-object CSV.
+/// summary and the per-object CSV. Each frame is its own held-still recording through a fresh
+/// engine, so the frames are shared out over the machine's cores (each with its own detector
+/// and models), and their results gathered in frame order: the same as one after another.
 ///
 /// # Errors
 /// A one-line reason when an image, the model or the engine fails.
 pub fn evaluate(
     kitti_dir: &Path,
     objects: &[KittiObject],
-    models: &mut Models,
+    models: &Models,
     options: Options,
 ) -> Result<(ThroughAppOut, String), String> {
-    let mut detector = Some(load_detector(&model_path(None))?);
     let mut by_frame: BTreeMap<&str, Vec<&KittiObject>> = BTreeMap::new();
     for o in objects {
         by_frame.entry(o.frame.as_str()).or_default().push(o);
     }
+    let frames: Vec<(&str, Vec<&KittiObject>)> = by_frame.into_iter().collect();
+    let workers = std::thread::available_parallelism()
+        .map_or(1, usize::from)
+        .clamp(1, frames.len().max(1));
+    let share = frames.len().div_ceil(workers).max(1);
     let (mut results, mut unlabelled) = (Vec::new(), Vec::new());
-    for (frame, labelled) in &by_frame {
-        let (found, extra) = run_frame(kitti_dir, frame, labelled, models, options, &mut detector)?;
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = frames
+            .chunks(share)
+            .map(|chunk| scope.spawn(move || run_frames(kitti_dir, chunk, models.clone(), options)))
+            .collect();
+        for handle in handles {
+            let (found, extra) = handle
+                .join()
+                .map_err(|_| "a frame thread panicked".to_string())??;
+            results.extend(found);
+            unlabelled.extend(extra);
+        }
+        Ok::<(), String>(())
+    })?;
+    let out = summary(&results, unlabelled, frames.len(), options);
+    Ok((out, per_object_csv(&results)))
+}
+
+/// [`evaluate`]'s frames `frames`, one after another, with one detector and `models`.
+fn run_frames(
+    kitti_dir: &Path,
+    frames: &[(&str, Vec<&KittiObject>)],
+    mut models: Models,
+    options: Options,
+) -> Result<(Vec<ObjectResult>, Vec<Unlabelled>), String> {
+    let mut detector = Some(load_detector(&model_path(None))?);
+    let (mut results, mut unlabelled) = (Vec::new(), Vec::new());
+    for (frame, labelled) in frames {
+        let (found, extra) = run_frame(
+            kitti_dir,
+            frame,
+            labelled,
+            &mut models,
+            options,
+            &mut detector,
+        )?;
         eprintln!(
             "{frame}: {} of {} usable objects found, {} unlabelled obstacles",
             found.iter().filter(|r| r.distance_m.is_some()).count(),
@@ -219,8 +259,7 @@ pub fn evaluate(
         results.extend(found);
         unlabelled.extend(extra);
     }
-    let out = summary(&results, unlabelled, by_frame.len(), options);
-    Ok((out, per_object_csv(&results)))
+    Ok((results, unlabelled))
 }
 
 /// One frame held still: the usable objects in view with what the app reports at their
