@@ -79,35 +79,20 @@ impl BoxPx {
     #[must_use]
     pub fn iou(&self, other: &Self) -> f64 {
         let shared = self.intersection(other);
-        let union = self.area() + other.area() - shared;
-        if union > 0.0 {
-            shared / union
-        } else {
-            0.0
-        }
+        ratio(shared, self.area() + other.area() - shared)
     }
 
     /// The share of its own area that lies inside `whole`, in 0–1 (0 for an empty box).
     #[must_use]
     pub fn coverage_by(&self, whole: &Self) -> f64 {
-        let own = self.area();
-        if own > 0.0 {
-            self.intersection(whole) / own
-        } else {
-            0.0
-        }
+        ratio(self.intersection(whole), self.area())
     }
 
     /// The columns it shares with `other`, as a share of the narrower one's width, in 0–1.
     #[must_use]
     pub fn column_overlap(&self, other: &Self) -> f64 {
         let shared = (self.right.min(other.right) - self.left.max(other.left)).max(0.0);
-        let narrower = self.width().min(other.width());
-        if narrower > 0.0 {
-            shared / narrower
-        } else {
-            0.0
-        }
+        ratio(shared, self.width().min(other.width()))
     }
 
     /// The smallest box holding both (pixels).
@@ -131,6 +116,15 @@ impl BoxPx {
     #[must_use]
     pub fn contains(&self, x: f64, y: f64) -> bool {
         self.left <= x && x <= self.right && self.top <= y && y <= self.bottom
+    }
+}
+
+/// `part / whole`, or 0 when `whole` is not positive (an empty box shares nothing).
+fn ratio(part: f64, whole: f64) -> f64 {
+    if whole > 0.0 {
+        part / whole
+    } else {
+        0.0
     }
 }
 
