@@ -88,6 +88,56 @@ impl BoxPx {
         ratio(self.intersection(whole), self.area())
     }
 
+    /// The share of its own area that lies inside at least one of `covers` (their union), in
+    /// 0–1 (0 for an empty box). At most [`MAX_COVERS`] are counted; more are ignored.
+    #[must_use]
+    pub fn coverage_by_union(&self, covers: &[Self]) -> f64 {
+        let covers = &covers[..covers.len().min(MAX_COVERS)];
+        // The union's area inside the box, slab by slab between the covers' vertical edges
+        // (allocation-free: at most 2 + 2 × MAX_COVERS edges).
+        let mut xs = [0.0; 2 + 2 * MAX_COVERS];
+        let mut n = 0;
+        for x in [self.left, self.right]
+            .into_iter()
+            .chain(covers.iter().flat_map(|c| [c.left, c.right]))
+        {
+            xs[n] = x.clamp(self.left, self.right);
+            n += 1;
+        }
+        let xs = &mut xs[..n];
+        xs.sort_unstable_by(f64::total_cmp);
+        let mut covered = 0.0;
+        for slab in xs.windows(2).filter(|w| w[1] > w[0]) {
+            let mid = (slab[0] + slab[1]) / 2.0;
+            covered += (slab[1] - slab[0]) * self.rows_covered_at(mid, covers);
+        }
+        ratio(covered, self.area())
+    }
+
+    /// How many of its rows (pixels) the `covers` spanning column `x` hold, together.
+    fn rows_covered_at(&self, x: f64, covers: &[Self]) -> f64 {
+        let mut spans = [(0.0, 0.0); MAX_COVERS];
+        let mut n = 0;
+        for c in covers.iter().filter(|c| c.left <= x && x <= c.right) {
+            let (top, bottom) = (c.top.max(self.top), c.bottom.min(self.bottom));
+            if bottom > top {
+                spans[n] = (top, bottom);
+                n += 1;
+            }
+        }
+        let spans = &mut spans[..n];
+        spans.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+        let (mut rows, mut reach) = (0.0, f64::NEG_INFINITY);
+        for &(top, bottom) in spans.iter() {
+            let from = top.max(reach);
+            if bottom > from {
+                rows += bottom - from;
+                reach = bottom;
+            }
+        }
+        rows
+    }
+
     /// The columns it shares with `other`, as a share of the narrower one's width, in 0–1.
     #[must_use]
     pub fn column_overlap(&self, other: &Self) -> f64 {
@@ -118,6 +168,9 @@ impl BoxPx {
         self.left <= x && x <= self.right && self.top <= y && y <= self.bottom
     }
 }
+
+/// Most boxes [`BoxPx::coverage_by_union`] counts.
+pub const MAX_COVERS: usize = 16;
 
 /// `part / whole`, or 0 when `whole` is not positive (an empty box shares nothing).
 fn ratio(part: f64, whole: f64) -> f64 {
@@ -159,6 +212,20 @@ mod tests {
             (0.0, 0.0, 0.0)
         );
         assert_eq!(BoxPx::new(2.0, 2.0, 1.0, 1.0).area(), 0.0, "inverted");
+    }
+
+    #[test]
+    fn coverage_by_a_union_counts_overlaps_once() {
+        let b = BoxPx::new(0.0, 0.0, 10.0, 10.0);
+        let left = BoxPx::new(-5.0, -5.0, 6.0, 20.0);
+        let right = BoxPx::new(4.0, 0.0, 20.0, 5.0);
+        // Left holds 60 of its 100 px²; right adds the 4 × 5 it alone covers.
+        assert!((b.coverage_by_union(&[left, right]) - 0.8).abs() < 1e-12);
+        assert_eq!(b.coverage_by_union(&[left]), b.coverage_by(&left));
+        assert_eq!(b.coverage_by_union(&[left, left, b]), 1.0);
+        assert_eq!(b.coverage_by_union(&[]), 0.0);
+        let apart = BoxPx::new(0.0, 6.0, 10.0, 8.0);
+        assert!((b.coverage_by_union(&[right, apart]) - 0.5).abs() < 1e-12);
     }
 
     #[test]

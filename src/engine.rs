@@ -9,8 +9,8 @@ use crate::box_px::BoxPx;
 use crate::camera::{CameraIntrinsics, CameraModel, StatedFocal};
 use crate::context::FrameContext;
 use crate::detect::ground::{FootRun, GroundParams, GroundPlaneDetector};
-use crate::detect::ssd::Detection;
-use crate::detect::{Obstacle, Sources, MAX_OBSTACLES};
+use crate::detect::ssd::{Detection, Tile};
+use crate::detect::{Looked, Obstacle, MAX_OBSTACLES};
 use crate::error::{check_range, SightlineError};
 use crate::methods::disnet::{DisNet, DisNetModel};
 use crate::methods::optical::FocusReading;
@@ -346,16 +346,16 @@ impl Engine {
         Ok(())
     }
 
-    /// Gives the learned detector's latest detections, found in the frame taken at `t_ms`, in
-    /// pixels of the working frame; they are used for frames up to
-    /// [`crate::observe::DETECTIONS_STALE_MS`] away. Boxes that are not finite or lie outside the
-    /// frame are dropped.
-    pub fn push_detections(&mut self, t_ms: f64, detections: &[Detection]) {
+    /// Gives the learned detector's latest detections, found in `tiles` of the frame taken at
+    /// `t_ms`, all in pixels of the working frame; each is used for frames up to
+    /// [`crate::observe::DETECTIONS_STALE_MS`] away, until those tiles are looked at again
+    /// ([`Detections::set`]). Boxes that are not finite or lie outside the frame are dropped.
+    pub fn push_detections(&mut self, t_ms: f64, tiles: &[Tile], detections: &[Detection]) {
         let (w, h) = (
             f64::from(self.camera.width_px),
             f64::from(self.camera.height_px),
         );
-        self.detections.set(t_ms, detections, w, h);
+        self.detections.set(t_ms, tiles, detections, w, h);
     }
 
     /// Gives the camera's focus reading at `t_ms` (the optical cue); used for frames up to
@@ -388,13 +388,14 @@ impl Engine {
         self.report.status = FrameStatus::Ok;
         self.report.pose = Some(self.pose_summary(&pose));
         // 2–3.
-        let learned = self.observe(t_ms, &pose)?;
+        self.observe(t_ms, &pose)?;
         // 4.
-        let looked = Sources {
+        let looked = Looked {
             ground: true,
-            learned,
+            learned: &self.detections.looked,
         };
         self.tracker.update(t_ms, &self.observations, looked);
+        self.detections.used();
         // 5.
         self.speak(t_ms);
         Ok(&self.report)
@@ -415,8 +416,8 @@ impl Engine {
 
     /// Steps 2–3: the learned detector's boxes measured; the ground-plane detector's runs, the
     /// floor not learnt under the boxes believed, measured; the two merged, and the focus
-    /// distance fused in. Returns true when the learned detector looked at this frame (fresh boxes).
-    fn observe(&mut self, t_ms: f64, pose: &Pose) -> Result<bool, SightlineError> {
+    /// distance fused in.
+    fn observe(&mut self, t_ms: f64, pose: &Pose) -> Result<(), SightlineError> {
         let ctx = FrameContext {
             camera: self.camera,
             pose: Some(*pose),
@@ -431,7 +432,7 @@ impl Engine {
             .detect(&self.input, &ctx, &self.known_boxes, &mut self.runs)?;
         self.ground
             .measure(&self.runs, &self.detector, &ctx, &mut self.observations);
-        let learned = merge_detections(&mut self.observations, &mut self.detections, t_ms, &ctx);
+        merge_detections(&mut self.observations, &self.detections, &ctx);
         merge_focus(
             &mut self.observations,
             self.focus.as_ref(),
@@ -439,7 +440,7 @@ impl Engine {
             &self.camera,
         );
         self.report.observed = self.observations.len();
-        Ok(learned)
+        Ok(())
     }
 
     /// Step 5: every confirmed track with its phrase, at most one warning from the policy, the

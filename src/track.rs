@@ -7,8 +7,9 @@
 //!    predicted uncertainty) and on image overlap or bearing.
 //! 3. Update matched tracks with a Kalman filter on `[distance, rate]`; start tentative tracks
 //!    for unmatched observations; count misses of unmatched tracks — only in frames where every
-//!    detector that has seen the track looked ([`Sources`]): the learned detector runs slower
-//!    than the camera, and a frame it did not look at is no evidence that its object has gone.
+//!    detector that has seen the track looked where it is ([`Looked`]): the learned detector
+//!    runs slower than the camera and only some of its tiles each time, and a frame or a tile it
+//!    did not look at is no evidence that its object has gone.
 //! 4. Confirm tracks after [`TrackParams::confirm_hits`] hits; drop them after
 //!    [`TrackParams::max_misses`] misses in a row (tentative ones after one), or once unseen for
 //!    [`TrackParams::max_coast_ms`].
@@ -18,7 +19,7 @@
 use serde::Serialize;
 
 use crate::box_px::BoxPx;
-use crate::detect::{Obstacle, Sources};
+use crate::detect::{Looked, Obstacle, Sources};
 use crate::methods::Method;
 use crate::warn::Hazard;
 
@@ -249,8 +250,8 @@ impl Tracker {
     }
 
     /// Steps 1–4 for the observations of the frame at `t_ms` (at most the capacity given to
-    /// [`Tracker::new`]; extra ones are ignored), made by the detectors in `looked`.
-    pub fn update(&mut self, t_ms: f64, observations: &[Obstacle], looked: Sources) {
+    /// [`Tracker::new`]; extra ones are ignored), made by the detectors where they `looked`.
+    pub fn update(&mut self, t_ms: f64, observations: &[Obstacle], looked: Looked<'_>) {
         let observations = &observations[..observations.len().min(self.taken.capacity())];
         self.pairs.clear();
         for (ti, track) in self.tracks.iter().enumerate() {
@@ -281,15 +282,15 @@ impl Tracker {
         }
     }
 
-    /// Step 4: counts a miss for every track not updated whose detectors all looked, dropping
-    /// the spent ones and those unseen for too long.
-    fn age_unmatched(&mut self, t_ms: f64, looked: Sources) {
+    /// Step 4: counts a miss for every track not updated whose detectors all looked where it
+    /// is, dropping the spent ones and those unseen for too long.
+    fn age_unmatched(&mut self, t_ms: f64, looked: Looked<'_>) {
         let (max_misses, max_coast_ms) = (self.params.max_misses, self.params.max_coast_ms);
         let mut i = 0;
         self.tracks.retain_mut(|t| {
             let updated = self.updated.get(i).copied().unwrap_or(true);
             i += 1;
-            if !updated && t.sources.all_in(looked) {
+            if !updated && looked.all_saw(t.sources, &t.box_px) {
                 t.misses += 1;
             }
             let limit = if t.confirmed { max_misses } else { 1 };
@@ -301,7 +302,29 @@ impl Tracker {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::detect::ssd::Tile;
     use crate::methods::Estimate;
+
+    /// The ground-plane detector looked; no detections arrived.
+    const GROUND: Looked<'static> = Looked {
+        ground: true,
+        learned: &[],
+    };
+    /// The two full-frame tiles of a 320×240 working frame.
+    const FULL: [Tile; 2] = [
+        Tile {
+            x0: 0.0,
+            y0: 0.0,
+            side: 240.0,
+            inner_edges: [false, false, true, false],
+        },
+        Tile {
+            x0: 80.0,
+            y0: 0.0,
+            side: 240.0,
+            inner_edges: [true, false, false, false],
+        },
+    ];
 
     fn obs(distance_m: f64, bearing_deg: f64, x: f64) -> Obstacle {
         Obstacle {
@@ -323,9 +346,9 @@ mod tests {
     #[test]
     fn a_single_false_detection_never_confirms() {
         let mut t = Tracker::new(TrackParams::default(), 8);
-        t.update(0.0, &[obs(2.0, 0.0, 100.0)], Sources::GROUND);
+        t.update(0.0, &[obs(2.0, 0.0, 100.0)], GROUND);
         for i in 1..10 {
-            t.update(f64::from(i) * 100.0, &[], Sources::GROUND);
+            t.update(f64::from(i) * 100.0, &[], GROUND);
         }
         assert_eq!(t.confirmed().count(), 0);
         assert!(t.tracks().is_empty());
@@ -337,11 +360,7 @@ mod tests {
         // Walking at 1 m/s towards an obstacle 4 m away, 10 frames a second.
         for i in 0..20 {
             let s = f64::from(i) * 0.1;
-            t.update(
-                s * 1000.0,
-                &[obs(4.0 - s, 0.0, 100.0 + s * 10.0)],
-                Sources::GROUND,
-            );
+            t.update(s * 1000.0, &[obs(4.0 - s, 0.0, 100.0 + s * 10.0)], GROUND);
         }
         let track = t.confirmed().next().unwrap();
         assert_eq!(track.id, 1);
@@ -366,7 +385,7 @@ mod tests {
             // Observations come in either order.
             let (a, b) = (obs(3.0 - s, -20.0, 10.0), obs(5.0 - s, 15.0, 250.0));
             let frame = if i % 2 == 0 { [a, b] } else { [b, a] };
-            t.update(s * 1000.0, &frame, Sources::GROUND);
+            t.update(s * 1000.0, &frame, GROUND);
         }
         let mut ids: Vec<(u32, f64)> = t.confirmed().map(|t| (t.id, t.bearing_deg)).collect();
         ids.sort_by_key(|p| p.0);
@@ -377,17 +396,13 @@ mod tests {
     fn a_confirmed_track_survives_a_few_misses_then_goes() {
         let mut t = Tracker::new(TrackParams::default(), 8);
         for i in 0..4 {
-            t.update(
-                f64::from(i) * 100.0,
-                &[obs(2.0, 0.0, 100.0)],
-                Sources::GROUND,
-            );
+            t.update(f64::from(i) * 100.0, &[obs(2.0, 0.0, 100.0)], GROUND);
         }
         for i in 4..9 {
-            t.update(f64::from(i) * 100.0, &[], Sources::GROUND);
+            t.update(f64::from(i) * 100.0, &[], GROUND);
             assert_eq!(t.confirmed().count(), 1, "miss {}", i - 3);
         }
-        t.update(900.0, &[], Sources::GROUND);
+        t.update(900.0, &[], GROUND);
         assert_eq!(t.tracks().len(), 0);
     }
 
@@ -400,8 +415,13 @@ mod tests {
     }
 
     /// Frames every 200 ms; the learned detector's answers reach every third frame (its
-    /// cadence in the page, ~0.5 s a detector frame), seeing the object if `sees`.
-    fn learned_every_third(t: &mut Tracker, frames: u32, sees: impl Fn(u32) -> bool) {
+    /// cadence in the page, ~0.5 s a detector frame), from `tiles`, seeing the object if `sees`.
+    fn learned_every_third(
+        t: &mut Tracker,
+        frames: u32,
+        tiles: &[Tile],
+        sees: impl Fn(u32) -> bool,
+    ) {
         for i in 0..frames {
             let looked = i % 3 == 0;
             let seen = if looked && sees(i) {
@@ -409,11 +429,15 @@ mod tests {
             } else {
                 vec![]
             };
-            let sources = Sources {
-                ground: true,
-                learned: looked,
-            };
-            t.update(f64::from(i) * 200.0, &seen, sources);
+            let learned = if looked { tiles } else { &[] };
+            t.update(
+                f64::from(i) * 200.0,
+                &seen,
+                Looked {
+                    ground: true,
+                    learned,
+                },
+            );
         }
     }
 
@@ -421,7 +445,7 @@ mod tests {
     fn an_object_only_the_learned_detector_sees_is_confirmed_at_its_pace() {
         // The frames between its runs are no evidence that the object has gone.
         let mut t = Tracker::new(TrackParams::default(), 8);
-        learned_every_third(&mut t, 7, |_| true);
+        learned_every_third(&mut t, 7, &FULL, |_| true);
         let track = t
             .confirmed()
             .next()
@@ -432,15 +456,69 @@ mod tests {
     #[test]
     fn a_learned_detection_once_never_confirms_and_is_dropped_when_its_detector_looks_again() {
         let mut t = Tracker::new(TrackParams::default(), 8);
-        learned_every_third(&mut t, 12, |i| i == 0);
+        learned_every_third(&mut t, 12, &FULL, |i| i == 0);
         assert_eq!(t.confirmed().count(), 0);
+        assert!(t.tracks().is_empty());
+    }
+
+    #[test]
+    fn tiles_that_do_not_hold_a_track_do_not_miss_it() {
+        // The learned detector's runs take the frame's tiles in turn: the object's tile, then a
+        // horizon tile elsewhere (which does not hold it), and so on. Only its own tile's runs
+        // count: seen by every one of them, it is confirmed and kept.
+        let elsewhere = [Tile {
+            x0: 200.0,
+            y0: 60.0,
+            side: 120.0,
+            inner_edges: [true; 4],
+        }];
+        let mut t = Tracker::new(TrackParams::default(), 8);
+        for i in 0..12 {
+            let (seen, tiles): (Vec<Obstacle>, &[Tile]) = if i % 2 == 0 {
+                (vec![learned(12.0)], &FULL)
+            } else {
+                (vec![], &elsewhere)
+            };
+            let looked = Looked {
+                ground: true,
+                learned: tiles,
+            };
+            t.update(f64::from(i) * 200.0, &seen, looked);
+        }
+        assert_eq!(t.confirmed().count(), 1, "{:?}", t.tracks());
+        // Its own tile looking and not finding it counts: once is enough for a tentative one.
+        let mut t = Tracker::new(TrackParams::default(), 8);
+        t.update(
+            0.0,
+            &[learned(12.0)],
+            Looked {
+                ground: true,
+                learned: &FULL,
+            },
+        );
+        t.update(
+            200.0,
+            &[],
+            Looked {
+                ground: true,
+                learned: &FULL,
+            },
+        );
+        t.update(
+            400.0,
+            &[],
+            Looked {
+                ground: true,
+                learned: &FULL,
+            },
+        );
         assert!(t.tracks().is_empty());
     }
 
     #[test]
     fn a_track_whose_detector_stopped_looking_goes_after_the_coast_time() {
         let mut t = Tracker::new(TrackParams::default(), 8);
-        learned_every_third(&mut t, 7, |_| true);
+        learned_every_third(&mut t, 7, &FULL, |_| true);
         assert_eq!(t.confirmed().count(), 1);
         // The learned detector never reports again (it failed): only the ground detector looks.
         let last_seen = 1200.0;
@@ -448,7 +526,7 @@ mod tests {
         while now - last_seen <= TrackParams::default().max_coast_ms {
             assert_eq!(t.tracks().len(), 1, "at {now} ms");
             now += 200.0;
-            t.update(now, &[], Sources::GROUND);
+            t.update(now, &[], GROUND);
         }
         assert!(t.tracks().is_empty());
     }
@@ -457,13 +535,9 @@ mod tests {
     fn a_jump_in_distance_is_another_object() {
         let mut t = Tracker::new(TrackParams::default(), 8);
         for i in 0..4 {
-            t.update(
-                f64::from(i) * 100.0,
-                &[obs(2.0, 0.0, 100.0)],
-                Sources::GROUND,
-            );
+            t.update(f64::from(i) * 100.0, &[obs(2.0, 0.0, 100.0)], GROUND);
         }
-        t.update(400.0, &[obs(6.0, 0.0, 100.0)], Sources::GROUND);
+        t.update(400.0, &[obs(6.0, 0.0, 100.0)], GROUND);
         assert_eq!(t.tracks().len(), 2);
         assert!((t.tracks()[0].distance_m - 2.0).abs() < 0.05);
     }

@@ -7,7 +7,7 @@ mod common;
 use common::{BoxObstacle, Scene};
 use sightline::box_px::BoxPx;
 use sightline::camera::{CameraIntrinsics, CameraModel};
-use sightline::detect::ssd::{Class, Detection};
+use sightline::detect::ssd::{Class, Detection, TilePlan};
 use sightline::engine::{Engine, EngineConfig};
 use sightline::methods::disnet::DisNetModel;
 use sightline::pose::{OrientationSample, Pose, Reading};
@@ -47,6 +47,8 @@ fn process_frame_allocates_nothing_after_warm_up() {
         .collect();
     let mut engine = Engine::new(config).unwrap();
     let mut warnings = 0;
+    // The learned detector looks at the whole frame (its two full-frame tiles).
+    let tiles = TilePlan::new(160, 120, None, false).tiles;
     let run = |engine: &mut Engine, i: usize| {
         let t = i as f64 * 400.0;
         let sample = OrientationSample {
@@ -61,7 +63,7 @@ fn process_frame_allocates_nothing_after_warm_up() {
         let _ = engine.push_orientation(&sample);
         // A person seen by the learned detector: the detection path, DisNet included, runs too.
         let person = Detection::of(Class::Person, 0.9, BoxPx::new(40.0, 20.0, 60.0, 80.0)).unwrap();
-        engine.push_detections(t, &[person]);
+        engine.push_detections(t, &tiles, &[person]);
         engine
             .input_rgba_mut()
             .copy_from_slice(&frames[i % frames.len()]);

@@ -12,7 +12,7 @@ mod common;
 use common::{BoxObstacle, Scene};
 use sightline::box_px::BoxPx;
 use sightline::camera::{CameraIntrinsics, CameraModel};
-use sightline::detect::ssd::{Class, Detection};
+use sightline::detect::ssd::{Class, Detection, TilePlan};
 use sightline::engine::{Engine, EngineConfig};
 use sightline::methods::disnet::DisNetModel;
 use sightline::pose::{OrientationSample, Pose, Reading};
@@ -76,6 +76,8 @@ fn memory_stays_flat_over_a_long_walk() {
         .collect();
     let mut engine = Engine::new(config).unwrap();
     let person = Detection::of(Class::Person, 0.9, BoxPx::new(40.0, 20.0, 60.0, 80.0)).unwrap();
+    // The learned detector looks at the whole frame (its two full-frame tiles).
+    let tiles = TilePlan::new(w as usize, h as usize, None, false).tiles;
     let mut warnings = 0usize;
     let mut step = |engine: &mut Engine, i: usize| {
         let t_ms = i as f64 * 100.0;
@@ -92,7 +94,7 @@ fn memory_stays_flat_over_a_long_walk() {
             let _ = engine.push_orientation(&sample);
         }
         if i % 3 == 0 {
-            engine.push_detections(t_ms, &[person]);
+            engine.push_detections(t_ms, &tiles, &[person]);
         }
         engine
             .input_rgba_mut()

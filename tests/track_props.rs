@@ -9,9 +9,15 @@ use std::collections::HashSet;
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
 use sightline::box_px::BoxPx;
-use sightline::detect::{Obstacle, Sources};
+use sightline::detect::{Looked, Obstacle, Sources};
 use sightline::methods::{Estimate, Method};
 use sightline::track::{TrackParams, Tracker, MAX_TRACKS};
+
+/// The ground-plane detector looked; no learned detections arrived.
+const GROUND: Looked<'static> = Looked {
+    ground: true,
+    learned: &[],
+};
 
 /// An observation at `distance_m` and `bearing_deg`, its box placed by the bearing.
 fn observation(distance_m: f64, bearing_deg: f64, rel_sigma: f64) -> Obstacle {
@@ -56,7 +62,7 @@ proptest! {
         let mut t_ms = 0.0;
         for (dt, observations) in &frames {
             t_ms += dt;
-            tracker.update(t_ms, observations, Sources::GROUND);
+            tracker.update(t_ms, observations, GROUND);
             let tracks = tracker.tracks();
             prop_assert!(tracks.len() <= MAX_TRACKS);
             let ids: HashSet<u32> = tracks.iter().map(|t| t.id).collect();
@@ -79,7 +85,7 @@ proptest! {
             // Each detection 35° (mod 120°) from the one before, its box far from the last.
             let bearing = -60.0 + 5.0 * ((i * 7) % 24) as f64;
             let seen = if *seen_now { vec![observation(*distance_m, bearing, 0.05)] } else { Vec::new() };
-            tracker.update(i as f64 * 100.0, &seen, Sources::GROUND);
+            tracker.update(i as f64 * 100.0, &seen, GROUND);
             prop_assert_eq!(tracker.confirmed().count(), 0);
         }
     }
@@ -100,7 +106,7 @@ proptest! {
         let mut id = None;
         for (i, n) in noise.iter().enumerate() {
             let seen = observation(distance_m * (1.0 + rel_sigma * n), bearing_deg, rel_sigma);
-            tracker.update(i as f64 * period_ms, &[seen], Sources::GROUND);
+            tracker.update(i as f64 * period_ms, &[seen], GROUND);
             let confirmed: Vec<_> = tracker.confirmed().copied().collect();
             if i + 1 < params.confirm_hits as usize {
                 prop_assert!(confirmed.is_empty());
@@ -113,7 +119,7 @@ proptest! {
         }
         let end = noise.len() as f64 * period_ms;
         for k in 0..=params.max_misses {
-            tracker.update(end + f64::from(k) * period_ms, &[], Sources::GROUND);
+            tracker.update(end + f64::from(k) * period_ms, &[], GROUND);
         }
         prop_assert!(tracker.tracks().is_empty());
     }

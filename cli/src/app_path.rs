@@ -8,12 +8,13 @@
 //!    in the last [`SLOW_DOWN_AFTER_MS`] had an obstacle within [`NEAR_FACTOR`] × the warning
 //!    distance, every [`SLOW_FRAME_MS`] otherwise.
 //! 3. After each frame, the learned detector, when idle and within its budget (while nothing was
-//!    near, no sooner than [`DETECTIONS_STALE_MS`] less twice its last frame's time after its
-//!    last frame, `pace.js`), takes the same camera frame scaled to
-//!    the detector size (long side [`DETECTOR_LONG_SIDE`], `detector-link.js`), with the
-//!    horizon row of the latest report; its detections scoring at least [`DETECTOR_MIN_SCORE`]
-//!    reach the engine when it has finished, stamped with their frame's time and scaled to the
-//!    working frame.
+//!    near, no sooner than [`DETECTIONS_STALE_MS`] less twice the time a round of its tiles
+//!    takes, shared over the round's frames, after its last frame, `pace.js`), takes the
+//!    same camera frame scaled to the detector size (long side [`DETECTOR_LONG_SIDE`],
+//!    `detector-link.js`), with the horizon row of the latest report, and runs this frame's
+//!    turn of its tile plan ([`TilePlan::keep_turn`], `sightline-web-ssd`); its detections
+//!    scoring at least [`DETECTOR_MIN_SCORE`] reach the engine when it has finished, with the
+//!    tiles it ran, stamped with their frame's time and scaled to the working frame.
 //!
 //! The detector's run time in the page is modelled, not timed, so that every evaluation is
 //! repeatable: [`Cadence::inference_ms`] per tile of the frame's [`TilePlan`]. The detector is
@@ -22,7 +23,7 @@
 
 use image::imageops::{self, FilterType};
 use image::RgbaImage;
-use sightline::detect::ssd::{Detection, TilePlan};
+use sightline::detect::ssd::{Detection, Tile, TilePlan};
 use sightline::engine::{Engine, EngineConfig, FrameReport};
 use sightline::observe::DETECTIONS_STALE_MS;
 use sightline::pose::OrientationSample;
@@ -86,11 +87,21 @@ pub struct CameraFrame<'a> {
     pub image: &'a RgbaImage,
 }
 
-/// A detector run in flight: when it ends, the frame it saw, what it found.
+/// A detector run in flight: when it ends, the frame it saw, the tiles it ran, what it found.
 struct Pending {
     ready_ms: f64,
     frame_ms: f64,
+    tiles: Vec<Tile>,
     detections: Vec<Detection>,
+}
+
+/// What the detector found in one picture with one horizon row, in one turn's tiles (a still
+/// gives the same answer every round).
+struct Memo {
+    id: u64,
+    horizon: Option<u64>,
+    plan: TilePlan,
+    found: Vec<Detection>,
 }
 
 /// The learned detector as the page runs it, with the answers it gave each picture.
@@ -103,8 +114,11 @@ struct PageDetector {
     last_taken_ms: f64,
     /// How long its last frame took (ms; 0 before the first).
     last_frame_ms: f64,
-    /// The last picture, horizon row and answer (a still gives the same answer every time).
-    memo: Option<(u64, Option<u64>, Vec<Detection>)>,
+    /// The next frame's turn of the plan, and the frames a round of the last plan took.
+    turn: u64,
+    last_round: usize,
+    /// The answers for the current picture and horizon row, one a turn.
+    memo: Vec<Memo>,
 }
 
 impl PageDetector {
@@ -119,7 +133,8 @@ impl PageDetector {
         working: (u32, u32),
     ) -> Result<(), String> {
         let period_ms = if calm {
-            (DETECTIONS_STALE_MS - 2.0 * self.last_frame_ms).max(0.0)
+            let frames = self.last_round as f64;
+            (DETECTIONS_STALE_MS - 2.0 * self.last_frame_ms * frames).max(0.0) / frames
         } else {
             0.0
         };
@@ -129,34 +144,54 @@ impl PageDetector {
         self.last_taken_ms = t_ms;
         let (w, h) = self.size;
         let horizon = horizon_row.map(|r| r * f64::from(h) / f64::from(working.1));
-        let plan = TilePlan::new(w as usize, h as usize, horizon, horizon.is_some());
-        let key = (frame.id, horizon.map(f64::to_bits));
-        let detections = match &self.memo {
-            Some((id, row, found)) if (*id, *row) == key => found.clone(),
-            _ => {
-                let scaled = imageops::resize(frame.image, w, h, FilterType::Triangle);
-                let mut found = Vec::new();
-                self.ssd
-                    .detect(
-                        scaled.as_raw(),
-                        w as usize,
-                        h as usize,
-                        &plan,
-                        DETECTOR_MIN_SCORE,
-                        &mut found,
-                    )
-                    .map_err(|e| e.to_string())?;
-                self.memo = Some((key.0, key.1, found.clone()));
-                found
-            }
-        };
+        let mut plan = TilePlan::new(w as usize, h as usize, horizon, horizon.is_some());
+        self.last_round = plan.turns_per_round();
+        plan.keep_turn(self.turn);
+        self.turn = self.turn.wrapping_add(1);
+        let detections = self.detect(frame, horizon.map(f64::to_bits), &plan)?;
         self.last_frame_ms = self.cadence.inference_ms * plan.tiles.len() as f64;
         self.pending = Some(Pending {
             ready_ms: t_ms + self.last_frame_ms,
             frame_ms: t_ms,
+            tiles: plan.tiles,
             detections,
         });
         Ok(())
+    }
+
+    /// The detections in `plan`'s tiles of `frame` (with horizon row bits `horizon`), run or
+    /// remembered.
+    fn detect(
+        &mut self,
+        frame: &CameraFrame<'_>,
+        horizon: Option<u64>,
+        plan: &TilePlan,
+    ) -> Result<Vec<Detection>, String> {
+        self.memo
+            .retain(|m| (m.id, m.horizon) == (frame.id, horizon));
+        if let Some(m) = self.memo.iter().find(|m| m.plan == *plan) {
+            return Ok(m.found.clone());
+        }
+        let (w, h) = self.size;
+        let scaled = imageops::resize(frame.image, w, h, FilterType::Triangle);
+        let mut found = Vec::new();
+        self.ssd
+            .detect(
+                scaled.as_raw(),
+                w as usize,
+                h as usize,
+                plan,
+                DETECTOR_MIN_SCORE,
+                &mut found,
+            )
+            .map_err(|e| e.to_string())?;
+        self.memo.push(Memo {
+            id: frame.id,
+            horizon,
+            plan: plan.clone(),
+            found: found.clone(),
+        });
+        Ok(found)
     }
 }
 
@@ -202,7 +237,9 @@ impl AppPath {
                 pending: None,
                 last_taken_ms: f64::NEG_INFINITY,
                 last_frame_ms: 0.0,
-                memo: None,
+                turn: 0,
+                last_round: 1,
+                memo: Vec::new(),
             }),
             near_m,
             last_near_ms: f64::NEG_INFINITY,
@@ -302,10 +339,11 @@ impl AppPath {
                         ..*d
                     })
                     .collect();
+                let tiles: Vec<Tile> = p.tiles.iter().map(|t| t.scaled(scale)).collect();
                 if tracing() {
                     trace_delivery(p.frame_ms, t_ms, &scaled);
                 }
-                self.engine.push_detections(p.frame_ms, &scaled);
+                self.engine.push_detections(p.frame_ms, &tiles, &scaled);
             }
         }
     }

@@ -18,8 +18,9 @@ pub const MAX_OBSTACLES: usize = 16;
 /// Which detectors saw an obstacle, or looked for obstacles in a frame.
 ///
 /// The ground-plane detector looks at every frame; the learned detector runs slower than the
-/// camera, so it looks only at the frames its detections reach. A track is missed only by a
-/// frame in which every detector that has seen it looked ([`crate::track`]).
+/// camera, so it looks only at the frames its detections reach, and there only in the tiles it
+/// ran ([`Looked`]). A track is missed only by a frame in which every detector that has seen it
+/// looked where it is ([`crate::track`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Sources {
     /// The ground-plane detector ([`ground`]).
@@ -48,11 +49,24 @@ impl Sources {
             learned: self.learned || other.learned,
         }
     }
+}
 
-    /// True when every detector of `self` is in `looked`.
+/// Where the detectors looked for obstacles in one frame.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Looked<'a> {
+    /// True when the ground-plane detector looked (it looks at the whole frame).
+    pub ground: bool,
+    /// The tiles (working-frame pixels) the learned detector's new detections were looked for
+    /// in; empty when none arrived for this frame.
+    pub learned: &'a [ssd::Tile],
+}
+
+impl Looked<'_> {
+    /// True when every detector in `sources` looked where box `b` (working-frame pixels) is,
+    /// able to see it ([`ssd::tiles_see`]): only then is not finding it evidence of its absence.
     #[must_use]
-    pub fn all_in(self, looked: Self) -> bool {
-        (!self.ground || looked.ground) && (!self.learned || looked.learned)
+    pub fn all_saw(&self, sources: Sources, b: &BoxPx) -> bool {
+        (!sources.ground || self.ground) && (!sources.learned || ssd::tiles_see(self.learned, b))
     }
 }
 

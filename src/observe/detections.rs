@@ -1,10 +1,8 @@
 //! The learned detector's latest detections, and step 1: each measured as an obstacle.
 
-use serde::Serialize;
-
 use crate::box_px::BoxPx;
 use crate::context::FrameContext;
-use crate::detect::ssd::{Class, Detection};
+use crate::detect::ssd::{continues, tiles_see, Class, Detection, Tile, TilePlan};
 use crate::detect::{Obstacle, Sources};
 use crate::estimate::{estimate_box, BoxReading, SizeAxis};
 use crate::methods::disnet::DisNet;
@@ -12,13 +10,14 @@ use crate::methods::Estimate;
 use crate::pose::{angle_below_horizontal, Pose};
 use crate::priors::SizePrior;
 
-/// Most detections kept from one run of the learned detector.
+/// Most detections held at once.
 pub const MAX_DETECTIONS: usize = 64;
 /// Detections older than this are not used for a frame (milliseconds). The detector runs slower
-/// than the camera: a detector frame took 0.5 s in the page on the project's machines, and 2–4
-/// times as long on a mid-range phone; its detections reach the engine that late and must
-/// still serve the frames until the next ones arrive. Within this time the tracker, and the
-/// distance and overlap checks of every merge, keep an old box from naming what has moved.
+/// than the camera, and one detector frame runs only some tiles of its plan
+/// ([`crate::detect::ssd::TilePlan::keep_turn`]): a tile's detections reach the engine a
+/// detector frame late and must still serve the frames until that tile runs again, a round of
+/// the plan later. Within this time the tracker, and the distance and overlap checks of every
+/// merge, keep an old box from naming what has moved.
 pub const DETECTIONS_STALE_MS: f64 = 1200.0;
 /// How a detected box is read: its height against the class's, its edges with an SD of 2 pixels
 /// of the working frame.
@@ -27,57 +26,89 @@ const READING: BoxReading = BoxReading {
     edge_sigma_px: 2.0,
 };
 
-/// The latest detections of the learned detector, in working-frame pixels. They are evidence
+/// One detection held, with the time of the frame it was found in.
+#[derive(Debug, Clone, Copy)]
+pub struct Held {
+    /// The detection (working-frame pixels).
+    pub detection: Detection,
+    /// Time of the frame it was found in (ms).
+    pub t_ms: f64,
+    /// True until a frame has used it: it is evidence once.
+    pub fresh: bool,
+}
+
+/// The learned detector's detections, in working-frame pixels, each until the tile that found
+/// it runs again, a newer box of its class takes its place, or it is stale. They are evidence
 /// once: the first frame analysed after they arrive uses them, later frames do not (else one
 /// false box, reused over frames, would confirm itself).
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone)]
 pub struct Detections {
-    /// Time of the frame they were found in (ms).
-    pub t_ms: f64,
-    /// The detections (at most [`MAX_DETECTIONS`]).
-    pub items: Vec<Detection>,
-    /// True until a frame has used them.
-    pub fresh: bool,
+    /// The detections held (at most [`MAX_DETECTIONS`]).
+    pub items: Vec<Held>,
+    /// The tiles (working-frame pixels) the latest detections were looked for in, until a frame
+    /// has used them: where the learned detector looked for that frame.
+    pub looked: Vec<Tile>,
     /// The detections measured for one frame, in merge order (scratch, allocated once).
-    #[serde(skip)]
     pub(super) measured: Vec<Measured>,
 }
 
 impl Default for Detections {
     fn default() -> Self {
         Self {
-            t_ms: f64::NEG_INFINITY,
             items: Vec::with_capacity(MAX_DETECTIONS),
-            fresh: false,
+            looked: Vec::with_capacity(TilePlan::MAX_TILES),
             measured: Vec::with_capacity(MAX_DETECTIONS),
         }
     }
 }
 
+/// True when `d` is a usable box in a `width × height` frame: finite, not empty, not outside.
+fn valid(d: &Detection, width: f64, height: f64) -> bool {
+    let [x1, y1, x2, y2] = d.box_px.to_array();
+    d.score.is_finite()
+        && [x1, y1, x2, y2].iter().all(|v| v.is_finite())
+        && x1 < x2
+        && y1 < y2
+        && x2 > 0.0
+        && y2 > 0.0
+        && x1 < width
+        && y1 < height
+}
+
 impl Detections {
-    /// Replaces the detections with those of the frame at `t_ms`, keeping the best-scoring
-    /// [`MAX_DETECTIONS`] and dropping boxes that are not finite or not inside `width × height`.
-    pub fn set(&mut self, t_ms: f64, detections: &[Detection], width: f64, height: f64) {
-        self.t_ms = t_ms;
-        self.fresh = true;
-        self.items.clear();
-        let valid = |d: &&Detection| {
-            let [x1, y1, x2, y2] = d.box_px.to_array();
-            d.score.is_finite()
-                && x1.is_finite()
-                && y1.is_finite()
-                && x2.is_finite()
-                && y2.is_finite()
-                && x1 < x2
-                && y1 < y2
-                && x2 > 0.0
-                && y2 > 0.0
-                && x1 < width
-                && y1 < height
-        };
-        for d in detections.iter().filter(valid).take(MAX_DETECTIONS) {
+    /// Takes the detections found at `t_ms` in `tiles` (working-frame pixels), in a
+    /// `width × height` frame. A held detection gives way where these tiles saw the place it was
+    /// in ([`tiles_see`]: looked at again, it is there now or not), where it is a tile-cut part
+    /// of an object a new box shows going on past the cut ([`continues`]), or once it is stale.
+    /// A new tile-cut box that a held box continues the same way is not taken: as within one
+    /// frame's tiles ([`crate::detect::ssd::non_max_suppression`]), the part yields to the whole
+    /// object, whichever tile found it first. The new ones are held clamped to the frame,
+    /// dropping boxes that are not finite or not inside it, best first up to [`MAX_DETECTIONS`].
+    pub fn set(
+        &mut self,
+        t_ms: f64,
+        tiles: &[Tile],
+        detections: &[Detection],
+        width: f64,
+        height: f64,
+    ) {
+        self.looked.clear();
+        self.looked
+            .extend(tiles.iter().take(TilePlan::MAX_TILES).copied());
+        let new = || detections.iter().filter(|d| valid(d, width, height));
+        self.items.retain(|h| {
+            let d = &h.detection;
+            (t_ms - h.t_ms).abs() <= DETECTIONS_STALE_MS
+                && !tiles_see(tiles, &d.box_px)
+                && !new().any(|n| n.class == d.class && continues(d, &n.box_px))
+        });
+        let held = self.items.len();
+        for d in new() {
+            if self.items.len() == MAX_DETECTIONS {
+                break;
+            }
             let b = d.box_px;
-            self.items.push(Detection {
+            let d = Detection {
                 box_px: BoxPx::new(
                     b.left.max(0.0),
                     b.top.max(0.0),
@@ -85,12 +116,22 @@ impl Detections {
                     b.bottom.min(height),
                 ),
                 ..*d
-            });
+            };
+            let part_of_held = self.items[..held]
+                .iter()
+                .any(|h| h.detection.class == d.class && continues(&d, &h.detection.box_px));
+            if !part_of_held {
+                self.items.push(Held {
+                    detection: d,
+                    t_ms,
+                    fresh: true,
+                });
+            }
         }
     }
 
-    /// Step 1 for one frame at `t_ms`: measures each detection as an obstacle (none when they
-    /// are stale), `disnet`, where given, joining the fusion of each. A measured size distance
+    /// Step 1 for one frame at `t_ms`: measures each detection held that is not stale as an
+    /// obstacle, `disnet`, where given, joining the fusion of each. A measured size distance
     /// is made less certain by how far the walker may have moved since the detection's frame
     /// ([`WALKER_SPEED_MPS`]). Call before the ground detector, which is told
     /// [`Detections::believed_boxes`], and before [`merge_detections`].
@@ -99,15 +140,16 @@ impl Detections {
             items, measured, ..
         } = self;
         measured.clear();
-        if (t_ms - self.t_ms).abs() > DETECTIONS_STALE_MS {
-            return;
-        }
-        let age_s = ((t_ms - self.t_ms) / 1000.0).max(0.0);
-        for d in items.iter() {
-            if let Some(mut m) = obstacle_of_detection(d, ctx, disnet.as_deref_mut()) {
+        for h in items.iter() {
+            if (t_ms - h.t_ms).abs() > DETECTIONS_STALE_MS {
+                continue;
+            }
+            let age_s = ((t_ms - h.t_ms) / 1000.0).max(0.0);
+            if let Some(mut m) = obstacle_of_detection(&h.detection, ctx, disnet.as_deref_mut()) {
                 if let Some(p) = m.pinhole.as_mut() {
                     p.sigma_m = p.sigma_m.hypot(WALKER_SPEED_MPS * age_s);
                 }
+                m.fresh = h.fresh;
                 measured.push(m);
             }
         }
@@ -120,6 +162,15 @@ impl Detections {
             let (ra, rb) = (rank(a), rank(b));
             ra.0.cmp(&rb.0).then(ra.1.total_cmp(&rb.1))
         });
+    }
+
+    /// Marks every detection held as used, and the tiles looked at as past: call once a frame
+    /// has merged them ([`merge_detections`]) and its tracks are updated.
+    pub fn used(&mut self) {
+        for h in &mut self.items {
+            h.fresh = false;
+        }
+        self.looked.clear();
     }
 
     /// The boxes (working pixels) of the measured detections whose size does not contradict
@@ -211,6 +262,8 @@ pub(super) struct Measured {
     pub(super) stands_alone: bool,
     /// True when its foot is below the frame: its distance is an upper bound.
     pub(super) bound: bool,
+    /// True when its detection is new: it may become an obstacle of its own.
+    pub(super) fresh: bool,
 }
 
 /// Step 1: a detection as an obstacle with its methods fused, or `None` for a class without a
@@ -273,6 +326,7 @@ fn obstacle_of_detection(
         pinhole,
         stands_alone: !disagree && (cut.bottom || !cut.top),
         bound: cut.bottom,
+        fresh: false,
     })
 }
 

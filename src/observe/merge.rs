@@ -1,7 +1,7 @@
 //! Steps 2–3: the measured detections merged with the ground-plane obstacles.
 
 use super::detections::Measured;
-use super::{Detections, DETECTIONS_STALE_MS};
+use super::Detections;
 use crate::box_px::BoxPx;
 use crate::context::FrameContext;
 use crate::detect::{Obstacle, Sources, MAX_OBSTACLES};
@@ -36,23 +36,17 @@ fn same_object(o: &Obstacle, m: &Measured) -> bool {
 
 /// Steps 2–3: merges the detections [`Detections::measure`] measured for this frame into
 /// `observations` (the ground-plane obstacles), keeping at most [`MAX_OBSTACLES`].
-/// Returns true when the detections were fresh: the learned detector looked at this frame.
 ///
-/// Fresh detections are evidence: those standing alone become obstacles (and count as the
-/// learned detector having looked). Until they are stale, later frames (the detector runs
-/// slower than the camera) still use them to name the ground obstacles they cover, keep an
-/// object's parts together and fuse their size's distance into the ground's, but never make an
-/// obstacle of them again.
+/// New detections are evidence: those standing alone become obstacles. Until they are stale,
+/// later frames (the detector runs slower than the camera, and each of its frames runs only
+/// some tiles) still use them to name the ground obstacles they cover, keep an object's parts
+/// together and fuse their size's distance into the ground's, but never make an obstacle of
+/// them again. Call [`Detections::used`] once the frame is done with them.
 pub fn merge_detections(
     observations: &mut Vec<Obstacle>,
-    detections: &mut Detections,
-    t_ms: f64,
+    detections: &Detections,
     ctx: &FrameContext<'_>,
-) -> bool {
-    let fresh = std::mem::replace(&mut detections.fresh, false);
-    if (t_ms - detections.t_ms).abs() > DETECTIONS_STALE_MS {
-        return false;
-    }
+) {
     let measured = &detections.measured;
     // The ground-plane obstacles come first; each merges with at most one detection.
     let ground = observations.len().min(MAX_OBSTACLES);
@@ -83,7 +77,7 @@ pub fn merge_detections(
                 }
                 Some(observations[i])
             }
-            None if fresh && observations.len() < MAX_OBSTACLES && m.stands_alone => {
+            None if m.fresh && observations.len() < MAX_OBSTACLES && m.stands_alone => {
                 observations.push(*seen);
                 Some(*seen)
             }
@@ -101,7 +95,6 @@ pub fn merge_detections(
         i += 1;
         !absorbed.get(i - 1).copied().unwrap_or(false)
     });
-    fresh
 }
 
 /// Fuses detection `m` into the ground obstacle `ground` of the same object: the tilt of its

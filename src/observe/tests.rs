@@ -5,7 +5,7 @@ use crate::box_px::BoxPx;
 use crate::camera::CameraIntrinsics;
 use crate::camera::CameraModel;
 use crate::context::FrameContext;
-use crate::detect::ssd::{Class, Detection};
+use crate::detect::ssd::{Class, Detection, Tile, TilePlan};
 use crate::detect::Obstacle;
 use crate::methods::disnet::DisNet;
 use crate::methods::optical::FocusReading;
@@ -22,7 +22,15 @@ fn measure_and_merge(
     disnet: Option<&mut DisNet>,
 ) -> bool {
     detections.measure(t_ms, setup, disnet);
-    merge_detections(observations, detections, t_ms, setup)
+    merge_detections(observations, detections, setup);
+    let looked = !detections.looked.is_empty();
+    detections.used();
+    looked
+}
+
+/// The tiles of a whole 320×240 working frame: its two full-frame squares.
+fn whole_frame() -> Vec<Tile> {
+    TilePlan::new(320, 240, None, false).tiles
 }
 
 const NOISE: TiltNoise = TiltNoise {
@@ -86,7 +94,7 @@ fn scored_detections(b: BoxPx, t_ms: f64, score: f32) -> Detections {
 fn class_detections(class: Class, score: f32, b: BoxPx, t_ms: f64) -> Detections {
     let mut d = Detections::default();
     let one = Detection::of(class, score, b).unwrap();
-    d.set(t_ms, &[one], 320.0, 240.0);
+    d.set(t_ms, &whole_frame(), &[one], 320.0, 240.0);
     d
 }
 
@@ -136,13 +144,25 @@ fn an_unsure_detection_gives_its_distance_but_not_its_name_and_merges_once() {
     let mut two = Detections::default();
     let box_of = |score| Detection::of(Class::Person, score, b).unwrap();
     let (unsure, less) = (NAMING_MIN_SCORE - 0.05, NAMING_MIN_SCORE - 0.1);
-    two.set(0.0, &[box_of(unsure), box_of(less)], 320.0, 240.0);
+    two.set(
+        0.0,
+        &whole_frame(),
+        &[box_of(unsure), box_of(less)],
+        320.0,
+        240.0,
+    );
     measure_and_merge(&mut seen, &mut two, 100.0, &setup, None);
     assert_eq!(seen.len(), 2, "{seen:?}");
     assert!(seen.iter().all(|o| o.label.is_none()));
     // Named, the second box is a part of the first: one obstacle.
     let mut seen = vec![ground_obstacle(&cam, &pose, b)];
-    two.set(0.0, &[box_of(0.9), box_of(0.8)], 320.0, 240.0);
+    two.set(
+        0.0,
+        &whole_frame(),
+        &[box_of(0.9), box_of(0.8)],
+        320.0,
+        240.0,
+    );
     measure_and_merge(&mut seen, &mut two, 100.0, &setup, None);
     assert_eq!(seen.len(), 1, "{seen:?}");
     assert_eq!(seen[0].label, Some("Person"));
@@ -488,7 +508,7 @@ fn a_box_inside_a_named_one_at_its_distance_is_a_part() {
         Detection::of(bike_class, 0.9, bike).unwrap(),
         Detection::of(Class::Person, 0.9, b).unwrap(),
     ];
-    d.set(0.0, &items, 320.0, 240.0);
+    d.set(0.0, &whole_frame(), &items, 320.0, 240.0);
     let mut seen = vec![];
     measure_and_merge(&mut seen, &mut d, 0.0, &setup, None);
     assert_eq!(seen.len(), 1, "{seen:?}");
@@ -518,4 +538,68 @@ fn nothing_farther_shows_through_an_object_whose_foot_is_below_the_frame() {
         seen[0].estimate.distance_m <= bound + 0.05,
         "{seen:?} vs {bound}"
     );
+}
+
+#[test]
+fn a_tiles_detections_are_held_until_that_tile_looks_again() {
+    // A pedestrian 25 m ahead, 20 px tall: found by a horizon tile (side 120 px, smallest
+    // anchor 12 px); the full-frame tiles (smallest anchor 24 px) cannot see it.
+    let (cam, pose, sizes) = scene();
+    let setup = setup_of(&cam, &pose, &sizes);
+    let b = person_box(&cam, 25.0);
+    let horizon = [Tile::in_frame(100.0, 60.0, 120.0, 320.0, 240.0)];
+    let elsewhere = [Tile::in_frame(200.0, 60.0, 120.0, 320.0, 240.0)];
+    let person = |b| Detection::of(Class::Person, 0.9, b).unwrap();
+    let mut d = Detections::default();
+    d.set(0.0, &horizon, &[person(b)], 320.0, 240.0);
+    let mut seen = vec![];
+    assert!(measure_and_merge(&mut seen, &mut d, 0.0, &setup, None));
+    assert_eq!(seen.len(), 1, "new: an obstacle of its own");
+    // The next detector frame runs the full-frame tiles: the pedestrian's detection is held,
+    // and names the ground obstacle at its place, but is no new evidence of its own.
+    d.set(100.0, &whole_frame(), &[], 320.0, 240.0);
+    assert_eq!(d.items.len(), 1);
+    let mut alone = vec![];
+    assert!(measure_and_merge(&mut alone, &mut d, 150.0, &setup, None));
+    assert!(alone.is_empty(), "{alone:?}");
+    let mut named = vec![ground_obstacle(&cam, &pose, b)];
+    measure_and_merge(&mut named, &mut d, 200.0, &setup, None);
+    assert_eq!(named[0].label, Some("Person"));
+    // A tile beside it: still held. Its own tile, finding nothing there: gone.
+    d.set(250.0, &elsewhere, &[], 320.0, 240.0);
+    assert_eq!(d.items.len(), 1);
+    d.set(300.0, &horizon, &[], 320.0, 240.0);
+    assert!(d.items.is_empty());
+    // Beside a new box of its class from another tile, it is held too (the tracker keeps them
+    // one object).
+    d.set(0.0, &horizon, &[person(b)], 320.0, 240.0);
+    let moved = BoxPx::new(b.left + 1.0, b.top, b.right + 1.0, b.bottom);
+    d.set(100.0, &elsewhere, &[person(moved)], 320.0, 240.0);
+    assert_eq!(d.items.len(), 2);
+    // Once stale it goes, whoever looks.
+    d.set(DETECTIONS_STALE_MS + 101.0, &[], &[], 320.0, 240.0);
+    assert!(d.items.is_empty());
+}
+
+#[test]
+fn a_part_cut_by_its_tile_yields_to_the_whole_object_from_another_frame() {
+    // A car 6 m ahead, boxed whole by a full-frame tile; a frame later a horizon tile, whose
+    // bottom edge crosses the car, boxes its upper part, cut there: the whole car stays, the
+    // part is not taken (its "foot" is the tile's edge, not the car's). The other way round,
+    // the part held gives way to the whole.
+    let car = BoxPx::new(100.0, 100.0, 220.0, 190.0);
+    let horizon = [Tile::in_frame(90.0, 60.0, 120.0, 320.0, 240.0)];
+    let mut part = Detection::of(Class::Car, 0.8, BoxPx::new(100.0, 100.0, 208.0, 180.0)).unwrap();
+    part.cut_edges = [false, false, true, true];
+    let whole = Detection::of(Class::Car, 0.9, car).unwrap();
+    let mut d = Detections::default();
+    d.set(0.0, &whole_frame(), &[whole], 320.0, 240.0);
+    d.set(100.0, &horizon, &[part], 320.0, 240.0);
+    assert_eq!(d.items.len(), 1);
+    assert_eq!(d.items[0].detection.box_px, car);
+    let mut d = Detections::default();
+    d.set(0.0, &horizon, &[part], 320.0, 240.0);
+    d.set(100.0, &whole_frame(), &[whole], 320.0, 240.0);
+    assert_eq!(d.items.len(), 1);
+    assert_eq!(d.items[0].detection.box_px, car);
 }

@@ -7,12 +7,14 @@
 //! the anchors, the box decoding and the NMS. So the worker drives one frame in steps:
 //!
 //! 1. the frame's RGBA bytes are written straight into [`Detector::input_ptr`];
-//! 2. [`Detector::plan`] lays the tiles out and says how many there are;
+//! 2. [`Detector::plan`] lays the tiles out, keeps this frame's turn of them (two; the others
+//!    run in the next frames) and says how many there are;
 //! 3. for each tile, [`Detector::tile_input`] writes the network's input (300 × 300 × 3, RGB,
 //!    channels last, in [−1, 1]) at [`Detector::tensor_ptr`]; LiteRT runs it; its two outputs
 //!    are copied to [`Detector::boxes_ptr`] and [`Detector::logits_ptr`]; [`Detector::decode_tile`]
 //!    decodes them;
-//! 4. [`Detector::finish`] merges the tiles' boxes and returns them.
+//! 4. [`Detector::finish`] merges the tiles' boxes and returns them; [`Detector::looked`] says
+//!    which tiles they were looked for in, which the engine is given with them.
 //!
 //! Every buffer is allocated once, by [`Detector::new`]. Errors become JS `Error`s named after
 //! the core's error (`InvalidConfig`, `FrameSizeMismatch`).
@@ -21,16 +23,17 @@
 use std::sync::Once;
 
 use sightline::detect::ssd::{
-    input_from_rgba, non_max_suppression, Detection, InputLayout, SsdDecoder, TilePlan, INPUT_LEN,
-    NMS_IOU, NUM_ANCHORS, NUM_CLASSES,
+    input_from_rgba, non_max_suppression, Detection, InputLayout, SsdDecoder, Tile, TilePlan,
+    INPUT_LEN, NMS_IOU, NUM_ANCHORS, NUM_CLASSES,
 };
 use sightline_web_edge::{copy_rgba, core_error, named_error};
 use wasm_bindgen::prelude::*;
 
 static PANIC_HOOK: Once = Once::new();
 
-/// The learned detector's state for frames of one size: the frame, the tile plan, the
-/// network's input and outputs, and the boxes found so far in the frame.
+/// The learned detector's state for frames of one size: the frame, this frame's tiles and
+/// which turn of the plan comes next, the network's input and outputs, and the boxes found so
+/// far in the frame.
 #[wasm_bindgen]
 pub struct Detector {
     rgba: Vec<u8>,
@@ -42,6 +45,10 @@ pub struct Detector {
     logits: Vec<f32>,
     decoder: SsdDecoder,
     found: Vec<Detection>,
+    /// The next frame's turn of the plan.
+    turn: u64,
+    /// Frames a round of the last plan takes.
+    round: u32,
 }
 
 #[wasm_bindgen]
@@ -71,6 +78,8 @@ impl Detector {
             logits: vec![0.0; NUM_ANCHORS * NUM_CLASSES],
             decoder: SsdDecoder::new(),
             found: Vec::with_capacity(64),
+            turn: 0,
+            round: 1,
         })
     }
 
@@ -99,12 +108,35 @@ impl Detector {
         Ok(copy_rgba(frame, &mut self.rgba, width, height)?)
     }
 
-    /// Starts a frame: square tiles over it, plus tiles of half the side along the horizon
-    /// when `horizon_row` (pixels) is given and in the frame. Returns the number of tiles.
+    /// Starts a frame: of the plan's square tiles over it, plus tiles of half the side along
+    /// the horizon when `horizon_row` (pixels) is given and in the frame, this frame's turn
+    /// ([`TilePlan::keep_turn`]: two, the next in the plan's order). Returns the number of tiles
+    /// to run; [`Detector::round`] says in how many frames every tile runs once.
     pub fn plan(&mut self, horizon_row: Option<f64>) -> u32 {
         self.plan = TilePlan::new(self.width, self.height, horizon_row, horizon_row.is_some());
+        self.round = self.plan.turns_per_round() as u32;
+        self.plan.keep_turn(self.turn);
+        self.turn = self.turn.wrapping_add(1);
         self.found.clear();
         self.plan.tiles.len() as u32
+    }
+
+    /// In how many detector frames every tile of the last plan runs once (1 when it runs whole).
+    #[must_use]
+    pub fn round(&self) -> u32 {
+        self.round
+    }
+
+    /// The tiles this frame runs, as a flat `Float64Array` of `[x0, y0, side]` per tile, in
+    /// pixels of the frame: where the detector looked, which the engine's `push_detections`
+    /// takes with the detections.
+    #[must_use]
+    pub fn looked(&self) -> Vec<f64> {
+        let mut flat = Vec::with_capacity(self.plan.tiles.len() * Tile::FLAT_LEN);
+        for t in &self.plan.tiles {
+            t.push_flat(&mut flat);
+        }
+        flat
     }
 
     /// Writes tile `index`'s network input at [`Detector::tensor_ptr`].
@@ -173,8 +205,8 @@ impl Detector {
     }
 
     /// Ends the frame: the tiles' boxes merged by per-class NMS, as a flat `Float64Array` of
-    /// `[class, score, x1, y1, x2, y2]` per detection, in pixels of the frame — what the
-    /// engine's `push_detections` takes.
+    /// `[class, score, x1, y1, x2, y2, cut]` per detection, in pixels of the frame, `cut` the
+    /// sides its tile cut (`Detection::FLAT_LEN`) — what the engine's `push_detections` takes.
     #[must_use]
     pub fn finish(&mut self) -> Vec<f64> {
         non_max_suppression(&mut self.found, NMS_IOU);

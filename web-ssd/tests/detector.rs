@@ -95,7 +95,7 @@ fn one_confident_anchor_becomes_one_detection_in_frame_pixels() {
         detector.decode_tile(tile, 0.4).expect("decoded");
     }
     let flat = detector.finish();
-    assert_eq!(flat.len(), 6, "{flat:?}");
+    assert_eq!(flat.len(), 7, "{flat:?}");
     assert_eq!(flat[0], 1.0, "the class");
     assert!(
         (flat[1] - 1.0 / (1.0 + (-5.0f64).exp())).abs() < 1e-4,
@@ -122,4 +122,26 @@ fn a_tile_the_plan_does_not_have_is_an_invalid_config() {
     ] {
         assert_eq!(error_name(&err), "InvalidConfig");
     }
+}
+
+#[wasm_bindgen_test]
+fn a_level_frames_tiles_run_two_a_frame_in_turn() {
+    let mut detector = Detector::new(640, 480).expect("valid");
+    let mut seen: Vec<Vec<f64>> = vec![];
+    for _ in 0..4 {
+        assert_eq!(detector.plan(Some(240.0)), 2, "two tiles a frame");
+        assert_eq!(detector.round(), 3, "6 tiles in 3 frames");
+        let looked = detector.looked();
+        assert_eq!(looked.len(), 2 * 3, "{looked:?}");
+        seen.push(looked);
+    }
+    // The first three frames run six different tiles; the fourth starts the round again.
+    let tiles: Vec<&[f64]> = seen[..3].iter().flat_map(|l| l.chunks(3)).collect();
+    for (i, a) in tiles.iter().enumerate() {
+        assert!(tiles[i + 1..].iter().all(|b| b != a), "{tiles:?}");
+    }
+    assert_eq!(seen[3], seen[0]);
+    // Pitched down (no horizon in view): its two tiles every frame.
+    assert_eq!(detector.plan(None), 2);
+    assert_eq!(detector.round(), 1);
 }

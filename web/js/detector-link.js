@@ -30,7 +30,7 @@ export function detectorSize(width, height) {
 export class DetectorLink {
   /**
    * @param {{width_px: number, height_px: number}} config the engine's configuration
-   * @param {{detections: (t_ms: number, flat: Float64Array, scale: number) => void}} engine
+   * @param {{detections: (t_ms: number, flat: Float64Array, looked: Float64Array, scale: number) => void}} engine
    * @param {(state: string) => void} onState told 'loading', 'ready', 'unavailable: …' or, once,
    *   'slow' (its last `LATE_IN_A_ROW` answers all came too late to be used)
    * @param {(medianMs: number) => void} onTiming told the median time of the last frames (ms)
@@ -45,6 +45,8 @@ export class DetectorLink {
     this.state = 'idle';
     this.busy = false;
     this.horizonRow = null;
+    /** In how many detector frames every tile of the last frame's plan runs once. */
+    this.lastRound = 1;
     /** Processing times (ms) of the last detector frames, for the status text. */
     this.times = [];
     /** When the last frame it took was taken (ms). */
@@ -69,12 +71,12 @@ export class DetectorLink {
   }
 
   /** Records one detector frame's reply and announces it. */
-  timed({ t_ms, ms, flat, tiles, networkMs, input }) {
+  timed({ t_ms, ms, flat, tiles, round, networkMs, input }) {
     this.times.push(ms);
     if (this.times.length > TIMES_KEPT) this.times.shift();
     const sorted = [...this.times].sort((a, b) => a - b);
     this.onTiming(sorted[Math.floor(sorted.length / 2)]);
-    const detail = { t_ms, ms, count: flat.length / 6, tiles, networkMs, input };
+    const detail = { t_ms, ms, count: flat.length / 7, tiles, round, networkMs, input };
     globalThis.dispatchEvent?.(new CustomEvent('sightline:detections', { detail }));
   }
 
@@ -104,7 +106,8 @@ export class DetectorLink {
         this.busy = false;
         this.timed(message);
         this.arrived(this.offeredMs, performance.now());
-        this.engine.detections(message.t_ms, message.flat, this.working.width / this.size.width);
+        this.lastRound = message.round;
+        this.engine.detections(message.t_ms, message.flat, message.looked, this.working.width / this.size.width);
       } else if (message.type === 'error') {
         this.fail(`${message.name}: ${message.message}`);
       }

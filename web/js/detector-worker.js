@@ -12,9 +12,11 @@
  * Messages in:
  * - `{type: 'init', width, height, minScore}` → `{type: 'ready', loadMs, build}`
  * - `{type: 'frame', t_ms, bitmap, horizonRow}` (an `ImageBitmap` of `width × height`,
- *   transferred; `horizonRow` in its pixels or null) → `{type: 'detections', t_ms, flat, ms,
- *   networkMs, tiles}` with `flat` = `[class, score, x1, y1, x2, y2]` per detection, in its
- *   pixels; `ms` the whole frame's time, `networkMs` LiteRT's share of it, both in ms;
+ *   transferred; `horizonRow` in its pixels or null) → `{type: 'detections', t_ms, flat,
+ *   looked, ms, networkMs, tiles, round}` with `flat` = `[class, score, x1, y1, x2, y2, cut]`
+ *   per detection (`cut`: the sides its tile cut, bits 1 left, 2 top, 4 right, 8 bottom) and `looked` = `[x0, y0, side]` per tile it ran, in its pixels; `ms` the whole
+ *   frame's time, `networkMs` LiteRT's share of it, both in ms; `tiles` how many it ran (this
+ *   frame's turn of the plan) and `round` in how many frames every tile of the plan runs once;
  *   `input` how the frame went in (`copied` by `VideoFrame.copyTo`, or `drawn`).
  *
  * Any error → `{type: 'error', name, message}`; the page then goes on without it.
@@ -132,7 +134,9 @@ async function detect({ t_ms, bitmap, horizonRow }) {
   let networkMs = 0;
   for (let i = 0; i < tiles; i++) networkMs += await runTile(i);
   const flat = detector.finish();
-  return { type: 'detections', t_ms, flat, ms: performance.now() - started, networkMs, tiles, input: how };
+  const looked = detector.looked();
+  const ms = performance.now() - started;
+  return { type: 'detections', t_ms, flat, looked, ms, networkMs, tiles, round: detector.round(), input: how };
 }
 
 let queue = Promise.resolve();
@@ -141,7 +145,7 @@ self.onmessage = (event) => {
   const message = event.data;
   queue = queue
     .then(() => (message.type === 'init' ? load(message) : detect(message)))
-    .then((reply) => self.postMessage(reply, reply.flat ? [reply.flat.buffer] : []))
+    .then((reply) => self.postMessage(reply, reply.flat ? [reply.flat.buffer, reply.looked.buffer] : []))
     .catch((error) => {
       message.bitmap?.close?.();
       self.postMessage({ type: 'error', name: error?.name ?? 'Error', message: String(error?.message ?? error) });

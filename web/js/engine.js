@@ -104,11 +104,12 @@ export class EngineHandle {
 
   /**
    * Gives the learned detector's detections of the frame taken at `t_ms`.
-   * @param {Float64Array} flat `[class, score, x1, y1, x2, y2]` per detection, detector pixels
+   * @param {Float64Array} flat `[class, score, x1, y1, x2, y2, cut]` per detection, detector pixels
+   * @param {Float64Array} looked `[x0, y0, side]` per tile the detector ran, detector pixels
    * @param {number} scale detector pixels → working-frame pixels
    */
-  pushDetections(t_ms, flat, scale) {
-    this.engine.push_detections(t_ms, flat, scale);
+  pushDetections(t_ms, flat, looked, scale) {
+    this.engine.push_detections(t_ms, flat, looked, scale);
   }
 
   /**

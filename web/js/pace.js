@@ -3,10 +3,11 @@
  * looks 5 times a second (a walker covers under 0.3 m between looks); as soon as something is
  * within `NEAR_FACTOR` × the warning distance it looks 15 times a second, and it stays fast
  * for `SLOW_DOWN_AFTER_MS` after the last near report. The learned detector follows the same
- * state (`detector-link.js`): while nothing is near it waits between frames as long as its
- * answers stay in use (`DETECTIONS_STALE_MS`, less twice its last frame's time, so that the
- * next answer arrives before the last goes stale); while something is near it runs as often as
- * it can. Pure: it is told the time.
+ * state (`detector-link.js`): while nothing is near it runs each tile of its plan as seldom as
+ * the tile's answers stay in use (`DETECTIONS_STALE_MS`, less twice the time a round of the
+ * plan's tiles takes, so that the tile's next answer arrives before its last goes stale), a
+ * frame taking only its turn of the tiles; while something is near it runs as often as it can.
+ * Pure: it is told the time.
  */
 import { nearestM } from './report.js';
 
@@ -57,11 +58,17 @@ export class FramePacer {
 
   /**
    * The shortest interval between two learned-detector frames at `nowMs` (ms), when its last
-   * frame took `lastFrameMs`: 0 while something is near.
+   * frame took `lastFrameMs` and its plan's tiles run once in `round` frames: 0 while
+   * something is near. Each tile runs as often as when a frame ran the whole plan (one round's
+   * time, `round × lastFrameMs`, in the place of that frame's), its budget shared over the
+   * round's frames.
    * @param {number} nowMs
    * @param {number} lastFrameMs
+   * @param {number} [round]
    */
-  detectorPeriodMs(nowMs, lastFrameMs) {
-    return this.near(nowMs) ? 0 : Math.max(0, DETECTIONS_STALE_MS - 2 * lastFrameMs);
+  detectorPeriodMs(nowMs, lastFrameMs, round = 1) {
+    if (this.near(nowMs)) return 0;
+    const frames = Math.max(1, round);
+    return Math.max(0, DETECTIONS_STALE_MS - 2 * lastFrameMs * frames) / frames;
   }
 }

@@ -66,9 +66,12 @@ export class EngineWorker {
     return this.ready && !this.busy;
   }
 
-  /** Sends the learned detector's detections of the frame at `t_ms` (dropped until ready). */
-  detections(t_ms, flat, scale) {
-    if (this.ready) this.worker.postMessage({ type: 'detections', t_ms, flat, scale }, [flat.buffer]);
+  /**
+   * Sends the learned detector's detections of the frame at `t_ms` and the tiles they were
+   * looked for in (dropped until ready).
+   */
+  detections(t_ms, flat, looked, scale) {
+    if (this.ready) this.worker.postMessage({ type: 'detections', t_ms, flat, looked, scale }, [flat.buffer, looked.buffer]);
   }
 
   /** Sends the camera's focus reading at `t_ms` (the core's `FocusReading`; dropped until ready). */

@@ -99,7 +99,7 @@ let queue = Promise.resolve();
 function apply(message) {
   try {
     if (engine && message.type === 'sample') engine.pushSample(message.sample);
-    if (engine && message.type === 'detections') engine.pushDetections(message.t_ms, message.flat, message.scale);
+    if (engine && message.type === 'detections') engine.pushDetections(message.t_ms, message.flat, message.looked, message.scale);
     if (engine && message.type === 'focus') optical = { t_ms: message.t_ms, ...engine.pushFocus(message.t_ms, message.reading) };
   } catch (error) {
     engine = null;

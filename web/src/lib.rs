@@ -15,7 +15,7 @@
 
 use std::sync::Once;
 
-use sightline::detect::ssd::Detection;
+use sightline::detect::ssd::{Detection, Tile, TilePlan};
 use sightline::engine::{Engine as CoreEngine, EngineConfig};
 use sightline::methods::optical::{estimate_from_focus, FocusReading, Lens};
 use sightline::observe::MAX_DETECTIONS;
@@ -57,6 +57,9 @@ pub struct Engine {
     serializer: serde_wasm_bindgen::Serializer,
     /// Scratch for decoding detections (capacity [`MAX_DETECTIONS`]).
     detections: Vec<Detection>,
+    /// Scratch for decoding the tiles they were looked for in (capacity
+    /// [`TilePlan::MAX_TILES`]).
+    tiles: Vec<Tile>,
 }
 
 #[wasm_bindgen]
@@ -80,6 +83,7 @@ impl Engine {
             serializer: serde_wasm_bindgen::Serializer::json_compatible()
                 .serialize_maps_as_objects(true),
             detections: Vec::with_capacity(MAX_DETECTIONS),
+            tiles: Vec::with_capacity(TilePlan::MAX_TILES),
         })
     }
 
@@ -151,17 +155,27 @@ impl Engine {
     }
 
     /// Gives the learned detector's detections of the frame taken at `t_ms`: a flat array of
-    /// `[class, score, x1, y1, x2, y2]` per detection (what the detector module returns), boxes
-    /// in pixels of the detector's frame, multiplied by `scale` to reach the working frame.
-    /// Entries that are not detections are skipped.
-    pub fn push_detections(&mut self, t_ms: f64, flat: &[f64], scale: f64) {
+    /// `[class, score, x1, y1, x2, y2, cut]` per detection (what the detector module's `finish`
+    /// returns), and `tiles`, a flat array of `[x0, y0, side]` per tile the detector ran on that
+    /// frame (its `looked`), all in pixels of the detector's frame, multiplied by `scale` to
+    /// reach the working frame. Entries that are not detections or tiles are skipped.
+    pub fn push_detections(&mut self, t_ms: f64, flat: &[f64], tiles: &[f64], scale: f64) {
         self.detections.clear();
         Detection::each_from_flat(flat, scale, |d| {
             if self.detections.len() < MAX_DETECTIONS {
                 self.detections.push(d);
             }
         });
-        self.inner.push_detections(t_ms, &self.detections);
+        let camera = self.inner.camera();
+        let (width, height) = (f64::from(camera.width_px), f64::from(camera.height_px));
+        self.tiles.clear();
+        Tile::each_from_flat(tiles, scale, width, height, |t| {
+            if self.tiles.len() < TilePlan::MAX_TILES {
+                self.tiles.push(t);
+            }
+        });
+        self.inner
+            .push_detections(t_ms, &self.tiles, &self.detections);
     }
 
     /// Gives the camera's focus as the video track reports it at `t_ms` (ms):

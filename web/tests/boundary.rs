@@ -232,7 +232,9 @@ fn a_valid_frame_returns_a_report_of_the_documented_shape() {
     let mut engine = engine();
     // A person (class 4) standing ahead, seen by the learned detector in five frames 100 ms
     // apart: enough for the tracker to confirm it.
-    let person = [4.0, 0.9, 28.0, 6.0, 36.0, 40.0];
+    let person = [4.0, 0.9, 28.0, 6.0, 36.0, 40.0, 0.0];
+    // Looked for in one tile holding the whole (wide) frame.
+    let tiles = [0.0, 0.0, f64::from(W.max(H))];
     let mut report = JsValue::NULL;
     for frame in 0..5 {
         let t_ms = 10.0 + 100.0 * f64::from(frame);
@@ -241,7 +243,7 @@ fn a_valid_frame_returns_a_report_of_the_documented_shape() {
             "accepted"
         );
         write_frame_in_place(&mut engine);
-        engine.push_detections(t_ms, &person, 1.0);
+        engine.push_detections(t_ms, &person, &tiles, 1.0);
         report = engine.process_frame(t_ms).expect("report");
     }
 

@@ -51,6 +51,7 @@ test('detector budget: while nothing is near, its answers never lapse and no mor
   assert.equal(pacer.detectorPeriodMs(0, 0), DETECTIONS_STALE_MS);
   assert.equal(pacer.detectorPeriodMs(0, 200), DETECTIONS_STALE_MS - 400, 'the next answer is in before the last lapses');
   assert.equal(pacer.detectorPeriodMs(0, 900), 0, 'a slow detector runs back to back');
+  assert.equal(pacer.detectorPeriodMs(0, 100, 3), (DETECTIONS_STALE_MS - 600) / 3, 'a round of 3 frames as one frame of the whole plan');
   pacer.observe(ok({ distance_m: 3, bearing_deg: 0 }), 100);
   assert.equal(pacer.detectorPeriodMs(100, 200), 0, 'something within 1.5 × the warning distance');
   assert.equal(pacer.detectorPeriodMs(100 + SLOW_DOWN_AFTER_MS, 200), DETECTIONS_STALE_MS - 400, 'calm again');

@@ -51,8 +51,9 @@ window.benchSsd = async (rounds, iters) => {
   const size = detectorSize(320, 240);
   const app = await worker(size.width, size.height);
   const one = await worker(300, 300);
-  // The app's frame with a level phone's horizon (mid-height): its square tiles and the
-  // horizon's; the 300 × 300 frame without one: a single tile, one inference.
+  // The app's frame with a level phone's horizon (mid-height): its turn of the plan's square
+  // tiles and the horizon's (`app_frames_a_round` frames run every tile once); the 300 × 300
+  // frame without one: a single tile, one inference.
   const level = size.height / 2;
   await frames(app, 2, level); // warm-up
   await frames(one, 2, null);
@@ -60,6 +61,7 @@ window.benchSsd = async (rounds, iters) => {
   const oneMs = [];
   const networkMs = [];
   let tiles = 0;
+  let round = 1;
   for (let r = 0; r < rounds; r++) {
     const a = await frames(app, iters, level);
     const o = await frames(one, iters, null);
@@ -68,6 +70,7 @@ window.benchSsd = async (rounds, iters) => {
     oneMs.push(median(o.map((x) => x.ms)));
     networkMs.push(median(o.map((x) => x.networkMs)));
     tiles = a[0].tiles;
+    round = a[0].round;
   }
   app.w.terminate();
   one.w.terminate();
@@ -78,6 +81,7 @@ window.benchSsd = async (rounds, iters) => {
     build: one.ready.build,
     app_frame: `${size.width}x${size.height}`,
     app_frame_tiles: tiles,
+    app_frames_a_round: round,
     app_frame_ms: fixed(median(appMs)),
     detector_inference_ms: fixed(median(oneMs)),
     litert_inference_ms: fixed(litert),

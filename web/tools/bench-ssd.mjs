@@ -4,7 +4,8 @@
  * [--rounds 5] [--iters 5]`. In one headless Chromium page (Debian's, `CHROMIUM` to change it),
  * rounds interleaved so that all three see the same machine load, it times:
  * - one app-sized detector frame: the app's own worker (`web/js/detector-worker.js`) at the
- *   detector's frame size (640 × 480) with a level phone's horizon, so the app's tile plan;
+ *   detector's frame size (640 × 480) with a level phone's horizon, so the app's tile plan
+ *   (one frame runs its turn of the plan's tiles; `app_frames_a_round` frames run them all);
  * - one inference through the app's detector: the same worker on a 300 × 300 frame (one tile),
  *   core input and decoding included;
  * - one bare LiteRT.js inference of the same model: the network's share of the previous line.

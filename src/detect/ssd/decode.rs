@@ -31,6 +31,10 @@ const STRIDES: [usize; 6] = [16, 32, 64, 128, 256, 512];
 const ASPECT_RATIOS: [f32; 5] = [1.0, 2.0, 0.5, 3.0, 0.3333];
 const MIN_SCALE: f32 = 0.2;
 const MAX_SCALE: f32 = 0.95;
+/// The smallest anchor's side (fraction of the network's input): the first layer's extra
+/// square anchor. An object much smaller than this in a tile is below what the network was
+/// built to find there ([`super::Tile::sees`]).
+pub const SMALLEST_ANCHOR_SCALE: f32 = 0.1;
 /// Box coding scales (`x_scale`, `y_scale`, `w_scale`, `h_scale`).
 const XY_SCALE: f32 = 10.0;
 const WH_SCALE: f32 = 5.0;
@@ -48,7 +52,7 @@ impl SsdDecoder {
             let scale = layer_scale(layer);
             // (scale, aspect ratio) of each anchor at one feature-map cell.
             let shapes: Vec<(f32, f32)> = if layer == 0 {
-                vec![(0.1, 1.0), (scale, 2.0), (scale, 0.5)]
+                vec![(SMALLEST_ANCHOR_SCALE, 1.0), (scale, 2.0), (scale, 0.5)]
             } else {
                 let next = if layer + 1 == STRIDES.len() {
                     1.0

@@ -27,8 +27,8 @@ mod tiles;
 
 pub use decode::SsdDecoder;
 pub use input::{input_from_rgba, InputLayout};
-pub use nms::{non_max_suppression, DUPLICATE_IOU, NMS_IOU};
-pub use tiles::{Tile, TilePlan};
+pub use nms::{continues, non_max_suppression, DUPLICATE_IOU, NMS_IOU};
+pub use tiles::{tiles_see, Tile, TilePlan, TILES_PER_TURN};
 
 use serde::Serialize;
 
@@ -194,8 +194,9 @@ pub struct Detection {
 }
 
 impl Detection {
-    /// Values per detection in a flat array: class index, score, x1, y1, x2, y2.
-    pub const FLAT_LEN: usize = 6;
+    /// Values per detection in a flat array: class index, score, x1, y1, x2, y2, and the sides
+    /// its tile cut ([`Detection::cut_edges`] as bits: 1 left, 2 top, 4 right, 8 bottom).
+    pub const FLAT_LEN: usize = 7;
 
     /// A detection of `class`, or `None` for a score outside 0–1.
     #[must_use]
@@ -218,15 +219,18 @@ impl Detection {
     /// boxes by `scale` (e.g. from the detector's frame to the working frame); invalid entries
     /// are skipped. Calls `each` per detection, so that nothing is allocated.
     pub fn each_from_flat(flat: &[f64], scale: f64, mut each: impl FnMut(Self)) {
+        let whole =
+            |v: f64, max: f64| v.is_finite() && (0.0..=max).contains(&v) && v.fract() == 0.0;
         for chunk in flat.chunks_exact(Self::FLAT_LEN) {
-            let class = chunk[0];
-            if !(class.is_finite() && class >= 0.0 && class.fract() == 0.0) {
+            let (class, cut) = (chunk[0], chunk[6]);
+            if !(whole(class, f64::from(u16::MAX)) && whole(cut, 15.0)) {
                 continue;
             }
             let box_px = BoxPx::new(chunk[2], chunk[3], chunk[4], chunk[5]).scaled(scale);
             let detection = Class::from_index(class as usize)
                 .and_then(|c| Self::of(c, chunk[1] as f32, box_px));
-            if let Some(d) = detection {
+            if let Some(mut d) = detection {
+                d.cut_edges = std::array::from_fn(|i| (cut as u32) & (1 << i) != 0);
                 each(d);
             }
         }
@@ -236,6 +240,11 @@ impl Detection {
     pub fn push_flat(&self, out: &mut Vec<f64>) {
         out.extend([self.class.index() as f64, f64::from(self.score)]);
         out.extend(self.box_px.to_array());
+        let cut = (0..4)
+            .filter(|&i| self.cut_edges[i])
+            .map(|i| 1 << i)
+            .sum::<u32>();
+        out.push(f64::from(cut));
     }
 }
 
@@ -245,20 +254,23 @@ mod tests {
 
     #[test]
     fn flat_round_trip_skips_what_is_not_a_detection() {
-        let d = Detection::of(Class::Person, 0.8, BoxPx::new(1.0, 2.0, 3.0, 4.0)).unwrap();
+        let mut d = Detection::of(Class::Person, 0.8, BoxPx::new(1.0, 2.0, 3.0, 4.0)).unwrap();
+        d.cut_edges = [false, true, false, true];
         let mut flat = vec![];
         d.push_flat(&mut flat);
-        flat.extend([0.0, 0.9, 0.0, 0.0, 1.0, 1.0]); // background
-        flat.extend([99.0, 0.9, 0.0, 0.0, 1.0, 1.0]); // no such class
-        flat.extend([2.5, 0.9, 0.0, 0.0, 1.0, 1.0]); // not an index
-        flat.extend([f64::NAN, 0.9, 0.0, 0.0, 1.0, 1.0]);
-        flat.extend([23.0, 7.0, 0.0, 0.0, 1.0, 1.0]); // not a score
+        assert_eq!(flat[6], 10.0, "top (2) and bottom (8) cut");
+        flat.extend([0.0, 0.9, 0.0, 0.0, 1.0, 1.0, 0.0]); // background
+        flat.extend([99.0, 0.9, 0.0, 0.0, 1.0, 1.0, 0.0]); // no such class
+        flat.extend([2.5, 0.9, 0.0, 0.0, 1.0, 1.0, 0.0]); // not an index
+        flat.extend([f64::NAN, 0.9, 0.0, 0.0, 1.0, 1.0, 0.0]);
+        flat.extend([23.0, 7.0, 0.0, 0.0, 1.0, 1.0, 0.0]); // not a score
+        flat.extend([1.0, 0.9, 0.0, 0.0, 1.0, 1.0, 16.0]); // no such sides
         let mut back = vec![];
         Detection::each_from_flat(&flat, 2.0, |d| back.push(d));
         assert_eq!(back.len(), 1);
         assert_eq!(
-            (back[0].label(), back[0].box_px),
-            ("Person", BoxPx::new(2.0, 4.0, 6.0, 8.0))
+            (back[0].label(), back[0].box_px, back[0].cut_edges),
+            ("Person", BoxPx::new(2.0, 4.0, 6.0, 8.0), d.cut_edges)
         );
     }
 }

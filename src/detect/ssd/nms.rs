@@ -14,7 +14,7 @@ const CUT_BEYOND: f64 = 0.1;
 
 /// True when `whole` covers most of the tile-cut box `part` and reaches past one of its cut
 /// sides: the object goes on where `part`'s tile stopped.
-fn continues(part: &Detection, whole: &BoxPx) -> bool {
+pub fn continues(part: &Detection, whole: &BoxPx) -> bool {
     let b = &part.box_px;
     let (w, h) = (b.width(), b.height());
     let beyond = [

@@ -1,8 +1,10 @@
-//! Which square crops of a frame the network sees: [`TilePlan`].
+//! Which square crops of a frame the network sees: [`TilePlan`], and which of them one detector
+//! frame runs: [`TilePlan::turn`].
 
 use serde::Serialize;
 
-use crate::box_px::BoxPx;
+use super::decode::SMALLEST_ANCHOR_SCALE;
+use crate::box_px::{BoxPx, MAX_COVERS};
 
 /// A square crop of the frame: origin and side (pixels).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -21,6 +23,9 @@ pub struct Tile {
 
 /// How close to a tile's edge a box must come to count as reaching it (fraction of the side).
 const EDGE_MARGIN: f64 = 0.03;
+
+/// Share of a box's area inside a tile for the tile to have seen it whole.
+const WHOLE_COVERAGE: f64 = 0.9;
 
 impl Tile {
     /// A tile of `side` at `(x0, y0)` in a `width × height` frame (pixels).
@@ -53,7 +58,80 @@ impl Tile {
         ];
         std::array::from_fn(|i| self.inner_edges[i] && reaches[i])
     }
+
+    /// Values per tile in a flat array: x0, y0, side (pixels).
+    pub const FLAT_LEN: usize = 3;
+
+    /// This tile as [`Tile::FLAT_LEN`] values, appended to `out`.
+    pub fn push_flat(&self, out: &mut Vec<f64>) {
+        out.extend([self.x0, self.y0, self.side]);
+    }
+
+    /// Reads tiles from a flat array of [`Tile::FLAT_LEN`] values each, scaled by `scale` into
+    /// a `width × height` frame (e.g. from the detector's frame to the working frame); tiles
+    /// that are not finite or have no side are skipped. Calls `each` per tile, so that nothing
+    /// is allocated.
+    pub fn each_from_flat(
+        flat: &[f64],
+        scale: f64,
+        width: f64,
+        height: f64,
+        mut each: impl FnMut(Self),
+    ) {
+        for chunk in flat.chunks_exact(Self::FLAT_LEN) {
+            let [x0, y0, side] = [chunk[0], chunk[1], chunk[2]].map(|v| v * scale);
+            if x0.is_finite() && y0.is_finite() && side.is_finite() && side > 0.0 {
+                each(Self::in_frame(x0, y0, side, width, height));
+            }
+        }
+    }
+
+    /// The tile's square (pixels).
+    #[must_use]
+    pub fn square(&self) -> BoxPx {
+        BoxPx::new(self.x0, self.y0, self.x0 + self.side, self.y0 + self.side)
+    }
+
+    /// The tile in a frame scaled by `factor` (its pixels times `factor`).
+    #[must_use]
+    pub fn scaled(&self, factor: f64) -> Self {
+        Self {
+            x0: self.x0 * factor,
+            y0: self.y0 * factor,
+            side: self.side * factor,
+            ..*self
+        }
+    }
 }
+
+/// True when the network, given `tiles` (one detector frame's), could have found an object with
+/// box `b` (pixels of the same frame): (almost) all of the box lies inside tiles at whose scale
+/// its longer side is at least the network's smallest anchor. Not finding such an object there
+/// is evidence that it is not there; tiles that hold only part of it, or see it at a scale too
+/// coarse for it (a far pedestrian in the full-frame tile, found by a horizon tile), are not.
+#[must_use]
+pub fn tiles_see(tiles: &[Tile], b: &BoxPx) -> bool {
+    let longer = b.width().max(b.height());
+    let mut squares = [BoxPx::default(); MAX_COVERS];
+    let mut n = 0;
+    for t in tiles
+        .iter()
+        .filter(|t| longer >= f64::from(SMALLEST_ANCHOR_SCALE) * t.side)
+    {
+        if n == MAX_COVERS {
+            break;
+        }
+        squares[n] = t.square();
+        n += 1;
+    }
+    b.coverage_by_union(&squares[..n]) >= WHOLE_COVERAGE
+}
+
+/// Most tiles one detector frame runs; the plan's others wait for their turn. Each inference
+/// costs as much as the next (one 300×300 input), so a detector frame's time is this many
+/// inferences plus the core's input and decoding: two keeps it within issue 14's 3× one
+/// inference, where a level phone's whole plan of 5–6 tiles took 5–6.4×.
+pub const TILES_PER_TURN: usize = 2;
 
 /// The crops fed to the network for one frame size.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -86,6 +164,26 @@ impl TilePlan {
             push_row_of_tiles(&mut tiles, w, h, small, y0, 0.25);
         }
         Self { tiles }
+    }
+
+    /// Keeps only the tiles of detector frame number `turn`: [`TILES_PER_TURN`] tiles, taken in
+    /// the plan's order round the plan, so that every tile runs once in
+    /// [`TilePlan::turns_per_round`] frames (the full-frame tiles first). A plan of at most
+    /// [`TILES_PER_TURN`] tiles runs whole every frame. In place: no allocation.
+    pub fn keep_turn(&mut self, turn: u64) {
+        let n = self.tiles.len();
+        if n <= TILES_PER_TURN {
+            return;
+        }
+        let first = (turn % n as u64) as usize * TILES_PER_TURN % n;
+        self.tiles.rotate_left(first);
+        self.tiles.truncate(TILES_PER_TURN);
+    }
+
+    /// How many detector frames it takes for every tile of the plan to run once.
+    #[must_use]
+    pub fn turns_per_round(&self) -> usize {
+        self.tiles.len().div_ceil(TILES_PER_TURN).max(1)
     }
 }
 
@@ -147,5 +245,67 @@ mod tests {
         let tall = TilePlan::new(240, 320, None, false);
         assert_eq!(tall.tiles.len(), 2);
         assert!((tall.tiles[1].y0 - 80.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn turns_take_every_tile_in_order_two_at_a_time() {
+        // A level 640×480 frame: 2 full-frame tiles and 4 along the horizon, 3 turns a round.
+        let plan = TilePlan::new(640, 480, Some(240.0), true);
+        assert_eq!((plan.tiles.len(), plan.turns_per_round()), (6, 3));
+        let turn = |k| {
+            let mut p = plan.clone();
+            p.keep_turn(k);
+            p.tiles
+        };
+        assert_eq!(turn(0), plan.tiles[0..2]);
+        assert_eq!(turn(1), plan.tiles[2..4]);
+        assert_eq!(turn(2), plan.tiles[4..6]);
+        assert_eq!(turn(3), turn(0));
+        // A portrait frame's 5 tiles: every tile within 3 turns, round the end.
+        let tall = TilePlan::new(480, 640, Some(320.0), true);
+        assert_eq!((tall.tiles.len(), tall.turns_per_round()), (5, 3));
+        let mut p = tall.clone();
+        p.keep_turn(2);
+        assert_eq!(p.tiles, [tall.tiles[4], tall.tiles[0]]);
+        // A plan of two runs whole every turn.
+        let pitched = TilePlan::new(640, 480, None, false);
+        let mut p = pitched.clone();
+        p.keep_turn(7);
+        assert_eq!(p, pitched);
+    }
+
+    #[test]
+    fn tiles_see_what_they_hold_whole_at_their_scale() {
+        let (left, right) = (
+            Tile::in_frame(0.0, 0.0, 480.0, 640.0, 480.0),
+            Tile::in_frame(160.0, 0.0, 480.0, 640.0, 480.0),
+        );
+        // A car of 200 px inside the left tile: seen. Half outside it: not, unless the right
+        // tile holds the rest.
+        assert!(tiles_see(&[left], &BoxPx::new(100.0, 200.0, 300.0, 330.0)));
+        let wide = BoxPx::new(100.0, 200.0, 580.0, 330.0);
+        assert!(!tiles_see(&[left], &wide) && !tiles_see(&[right], &wide));
+        assert!(tiles_see(&[left, right], &wide));
+        // A far pedestrian of 30 px: under the smallest anchor (48 px) of these tiles, but seen
+        // by a horizon tile of half the side (24 px).
+        let far = BoxPx::new(200.0, 220.0, 212.0, 250.0);
+        assert!(!tiles_see(&[left, right], &far));
+        let horizon = Tile::in_frame(100.0, 120.0, 240.0, 640.0, 480.0);
+        assert!(tiles_see(&[left, horizon], &far));
+        // The horizon tile alone does not see the wide car.
+        assert!(!tiles_see(&[horizon], &wide));
+        // Scaled to the working frame, they see the same.
+        assert!(tiles_see(&[horizon.scaled(0.5)], &far.scaled(0.5)));
+    }
+
+    #[test]
+    fn tiles_go_through_a_flat_array_and_bad_ones_are_skipped() {
+        let tile = Tile::in_frame(160.0, 0.0, 480.0, 640.0, 480.0);
+        let mut flat = vec![];
+        tile.push_flat(&mut flat);
+        flat.extend([f64::NAN, 0.0, 10.0, 0.0, 0.0, 0.0, 1.0]);
+        let mut read = vec![];
+        Tile::each_from_flat(&flat, 0.5, 320.0, 240.0, |t| read.push(t));
+        assert_eq!(read, [Tile::in_frame(80.0, 0.0, 240.0, 320.0, 240.0)]);
     }
 }
