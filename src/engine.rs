@@ -370,7 +370,7 @@ impl Engine {
     }
 
     /// Analyses the frame in the input buffer, taken at `t_ms`: (1) the pose at that time, (2)
-    /// the learned detector's latest boxes measured, (3) the ground-plane detector's obstacles
+    /// the learned detector's held boxes measured, (3) the ground-plane detector's obstacles
     /// merged with them, (4) the tracks updated, (5) what to say.
     ///
     /// # Errors

@@ -1,4 +1,5 @@
-//! The learned detector's latest detections, and step 1: each measured as an obstacle.
+//! The learned detector's detections, each held until its tile runs again, and step 1: each
+//! measured as an obstacle.
 
 use crate::box_px::BoxPx;
 use crate::context::FrameContext;

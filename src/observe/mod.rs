@@ -26,10 +26,10 @@
 //!    floor (the SSD's whole-tile false boxes are such), and nothing else vouches for it; nor is
 //!    a box cut off at the top, whose size cannot be checked.
 //!
-//! The parts: [`Detections`] holds the learned detector's latest boxes and measures them
-//! (step 1, `detections`); [`GroundMeasure`] measures the ground-plane detector's runs
-//! (`ground`); [`merge_detections`] merges the two (steps 2–3, `merge`); [`merge_focus`]
-//! refines the obstacle under the focus point (`focus`).
+//! The parts: [`Detections`] holds the learned detector's boxes (each until its tile runs
+//! again) and measures them (step 1, `detections`); [`GroundMeasure`] measures the
+//! ground-plane detector's runs (`ground`); [`merge_detections`] merges the two (steps 2–3,
+//! `merge`); [`merge_focus`] refines the obstacle under the focus point (`focus`).
 
 mod detections;
 mod focus;
