@@ -26,6 +26,11 @@ use crate::warn::Hazard;
 /// Most tracks kept at once.
 pub const MAX_TRACKS: usize = 32;
 
+/// Times in a row the learned detector must look where a named track is without naming it
+/// before the name goes ([`Track::label`]): two, so that a single detector frame in which the
+/// network scored the object under its threshold does not unname it.
+pub const UNNAMED_LOOKS: u32 = 2;
+
 /// Nearest a smoothed distance may be (metres): a fast closing rate can carry the filter's
 /// estimate through zero, and a horizontal distance is never negative.
 pub const MIN_DISTANCE_M: f64 = 0.1;
@@ -86,7 +91,9 @@ pub struct Track {
     pub method: Method,
     /// Sideways offsets of its edges from the walker's heading at its last observation (metres).
     pub lateral_m: [f64; 2],
-    /// The detector's class label, once any observation had one.
+    /// The detector's class label: the last one an observation had, until the learned
+    /// detector has looked where that observation was [`UNNAMED_LOOKS`] times in a row without
+    /// naming it.
     pub label: Option<&'static str>,
     /// True when the methods of its last observation contradicted each other.
     pub methods_disagree: bool,
@@ -99,6 +106,13 @@ pub struct Track {
     hits: u32,
     #[serde(skip)]
     misses: u32,
+    /// The box of the last observation that had its name (pixels).
+    #[serde(skip)]
+    named_box: BoxPx,
+    /// Times in a row the learned detector looked at `named_box` and the observation had no
+    /// name.
+    #[serde(skip)]
+    unnamed_looks: u32,
     #[serde(skip)]
     t_ms: f64,
     /// Covariance of `[distance, rate]` (m², m²/s, m²/s²).
@@ -139,6 +153,8 @@ impl Track {
             sources: o.sources,
             hits: 1,
             misses: 0,
+            named_box: o.box_px,
+            unnamed_looks: 0,
             t_ms,
             // Unknown rate: a walker's 1.5 m/s as one SD.
             cov: [[var, 0.0], [0.0, 2.25]],
@@ -161,8 +177,9 @@ impl Track {
         (self.distance_m + rate * dt, cov)
     }
 
-    /// Step 3: a Kalman update with observation `o` at `t_ms`.
-    fn update(&mut self, o: &Obstacle, t_ms: f64, params: &TrackParams) {
+    /// Step 3: a Kalman update with observation `o` at `t_ms`, made where the detectors
+    /// `looked`.
+    fn update(&mut self, o: &Obstacle, t_ms: f64, params: &TrackParams, looked: Looked<'_>) {
         let q = params.accel_sigma_mps2.powi(2);
         let (d, cov) = self.predicted(t_ms, q);
         let r = o.estimate.sigma_m.powi(2).max(1e-4);
@@ -183,13 +200,37 @@ impl Track {
         self.box_px = o.box_px;
         self.method = o.estimate.method;
         self.lateral_m = o.lateral_m;
-        self.label = o.label.or(self.label);
+        self.rename(o, looked);
         self.methods_disagree = o.methods_disagree;
         self.sources = self.sources.union(o.sources);
         self.t_ms = t_ms;
         self.hits += 1;
         self.misses = 0;
         self.confirmed |= self.hits >= params.confirm_hits;
+    }
+
+    /// Takes observation `o`'s name. A name stays through frames whose observation has none
+    /// (the learned detector runs slower than the camera, and not over the whole frame each
+    /// time) until the learned detector has looked where the named object was
+    /// [`UNNAMED_LOOKS`] times in a row without naming it: else a name, once given, stayed with
+    /// whatever the track matched next — a pedestrian gone from view, the track took a small
+    /// mark on the road behind at the same distance and was called a "Person" for as long as
+    /// that was seen (`scripts/slow-detector.mjs`). Looking at the place counts at any scale:
+    /// the name came from a detection whose box may be larger than the observation it named
+    /// (a ground obstacle's foot), and while that detection is held it names the observation
+    /// anyway, so a look without a name means no detection there is held any more.
+    fn rename(&mut self, o: &Obstacle, looked: Looked<'_>) {
+        if o.label.is_some() {
+            self.label = o.label;
+            self.named_box = o.box_px;
+            self.unnamed_looks = 0;
+        } else if self.label.is_some() && looked.learned_covered(&self.named_box) {
+            self.unnamed_looks += 1;
+            if self.unnamed_looks >= UNNAMED_LOOKS {
+                self.label = None;
+                self.unnamed_looks = 0;
+            }
+        }
     }
 
     /// Step 2's cost of matching `o` at `t_ms`, or `None` outside the gate.
@@ -268,7 +309,7 @@ impl Tracker {
         self.updated.resize(self.tracks.len(), false);
         for &(_, ti, oi) in &self.pairs {
             if !self.updated[ti] && !self.taken[oi] {
-                self.tracks[ti].update(&observations[oi], t_ms, &self.params);
+                self.tracks[ti].update(&observations[oi], t_ms, &self.params, looked);
                 self.updated[ti] = true;
                 self.taken[oi] = true;
             }
@@ -459,6 +500,50 @@ mod tests {
         learned_every_third(&mut t, 12, &FULL, |i| i == 0);
         assert_eq!(t.confirmed().count(), 0);
         assert!(t.tracks().is_empty());
+    }
+
+    #[test]
+    fn a_name_goes_once_the_detector_has_looked_twice_without_it() {
+        // A person, named; then the ground detector alone sees a small mark on the road at its
+        // place and distance (the person has gone). The name stays through frames the learned
+        // detector did not look at, and through one look without it; the second look where the
+        // person stood unnames it — though the mark itself is too small for the network.
+        let named = Obstacle {
+            label: Some("Person"),
+            ..obs(7.0, 0.0, 100.0)
+        };
+        let mark = Obstacle {
+            box_px: BoxPx::new(112.0, 190.0, 122.0, 200.0),
+            ..obs(7.0, 0.0, 100.0)
+        };
+        let looked = Looked {
+            ground: true,
+            learned: &FULL,
+        };
+        assert!(
+            !looked.learned_saw(&mark.box_px) && looked.learned_covered(&mark.box_px),
+            "under the smallest anchor, but looked at"
+        );
+        let mut t = Tracker::new(TrackParams::default(), 8);
+        for i in 0..3 {
+            t.update(f64::from(i) * 200.0, &[named], looked);
+        }
+        let label = |t: &Tracker| t.tracks()[0].label;
+        t.update(600.0, &[mark], GROUND);
+        t.update(800.0, &[mark], GROUND);
+        assert_eq!(label(&t), Some("Person"), "the detector did not look");
+        t.update(1000.0, &[mark], looked);
+        assert_eq!(label(&t), Some("Person"), "one look without it");
+        t.update(1200.0, &[named], looked);
+        t.update(1400.0, &[mark], looked);
+        assert_eq!(
+            label(&t),
+            Some("Person"),
+            "named again in between: counted afresh"
+        );
+        t.update(1600.0, &[mark], looked);
+        assert_eq!(label(&t), None, "two looks in a row without it");
+        assert_eq!(t.tracks().len(), 1, "the obstacle itself is still there");
     }
 
     #[test]

@@ -66,7 +66,21 @@ impl Looked<'_> {
     /// able to see it ([`ssd::tiles_see`]): only then is not finding it evidence of its absence.
     #[must_use]
     pub fn all_saw(&self, sources: Sources, b: &BoxPx) -> bool {
-        (!sources.ground || self.ground) && (!sources.learned || ssd::tiles_see(self.learned, b))
+        (!sources.ground || self.ground) && (!sources.learned || self.learned_saw(b))
+    }
+
+    /// True when the learned detector looked where box `b` (working-frame pixels) is, able to
+    /// see it ([`ssd::tiles_see`]).
+    #[must_use]
+    pub fn learned_saw(&self, b: &BoxPx) -> bool {
+        ssd::tiles_see(self.learned, b)
+    }
+
+    /// True when the learned detector looked at the place of box `b` (working-frame pixels), at
+    /// whatever scale ([`ssd::tiles_cover`]).
+    #[must_use]
+    pub fn learned_covered(&self, b: &BoxPx) -> bool {
+        ssd::tiles_cover(self.learned, b)
     }
 }
 

@@ -338,7 +338,7 @@ const STAMP = { bits: 10, px: 8, light: 230, dark: 25 };
  * machine, so the media time of a frame does not say which frame of the clip it is: its
  * number does.
  */
-function stampFrame(rgba, width, n) {
+export function stampFrame(rgba, width, n) {
   for (let bit = 0; bit < STAMP.bits; bit++) {
     const value = (n >> bit) & 1 ? STAMP.light : STAMP.dark;
     for (let y = 0; y < STAMP.px; y++) {

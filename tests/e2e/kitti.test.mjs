@@ -13,10 +13,11 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { existsSync, mkdirSync, readFileSync, statSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdirSync, statSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { ROOT, OUT, setUp, launch, spiedContext, openPage, reports, holdOrientation, waitFor, withSensorNoise } from './helpers.mjs';
 import { encodeY4m } from '../../web/sample/render.mjs';
+import { KITTI, labels, cropRect, cropPixels, imageSize } from './kitti-frames.mjs';
 
 /** The median of numbers. */
 const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
@@ -53,8 +54,6 @@ const JUDGED_WITHIN_M = 20;
 /** How long the page is watched once its learned detector is ready (ms): the CLI holds 3 s. */
 const HOLD_MS = 4000;
 
-const DATA = process.env.SIGHTLINE_DATA ?? join(ROOT, '../shared/data');
-const KITTI = join(DATA, 'kitti_object_tiny');
 
 const env = setUp();
 
@@ -63,53 +62,6 @@ function cli() {
   const found = ['debug', 'release'].map((p) => join(ROOT, 'target', p, 'sightline')).filter((p) => existsSync(p));
   if (!found.length) throw new Error('target/{debug,release}/sightline is missing: run `cargo build -p sightline-cli` first');
   return found.sort((a, b) => statSync(b).mtimeMs - statSync(a).mtimeMs)[0];
-}
-
-/** The labelled objects of `frames` (rows of kitti_objects_gt.csv as objects of strings). */
-function labels(frames) {
-  const [header, ...lines] = readFileSync(join(KITTI, 'kitti_objects_gt.csv'), 'utf8').trim().split('\n');
-  const keys = header.split(',');
-  return lines
-    .map((line) => Object.fromEntries(line.split(',').map((v, i) => [keys[i], v])))
-    .filter((row) => frames.includes(row.frame));
-}
-
-/**
- * The 4:3 view of a `w × h` frame around its principal point, as the CLI's `View::Crop`
- * (cli/src/eval/through_app.rs); the width made even for 4:2:0 (at most one column less).
- */
-function cropRect(w, h, cx, cy) {
-  const halfH0 = Math.floor(Math.min(cy, h - cy));
-  const halfW = Math.floor(Math.min(cx, w - cx));
-  const halfH = Math.min(halfH0, halfW * 0.75);
-  const ch = 2 * halfH;
-  const cw = Math.round((ch * 4) / 3);
-  const x = Math.max(0, Math.round(cx - cw / 2));
-  const y = Math.max(0, Math.round(cy - ch / 2));
-  return { x, y, w: cw - (cw % 2), h: ch };
-}
-
-/** Decodes `file` (a JPEG) in the browser and returns the RGBA of `rect`. */
-async function cropPixels(browser, file, rect) {
-  const page = await browser.newPage();
-  try {
-    const url = `data:image/jpeg;base64,${readFileSync(file).toString('base64')}`;
-    const b64 = await page.evaluate(async ({ url, rect }) => {
-      const image = new Image();
-      image.src = url;
-      await image.decode();
-      const canvas = new OffscreenCanvas(rect.w, rect.h);
-      const g = canvas.getContext('2d');
-      g.drawImage(image, rect.x, rect.y, rect.w, rect.h, 0, 0, rect.w, rect.h);
-      const data = g.getImageData(0, 0, rect.w, rect.h).data;
-      let s = '';
-      for (let i = 0; i < data.length; i += 0x8000) s += String.fromCharCode(...data.subarray(i, i + 0x8000));
-      return btoa(s);
-    }, { url, rect });
-    return Buffer.from(b64, 'base64');
-  } finally {
-    await page.close();
-  }
 }
 
 /** Share of the narrower of two boxes' columns that they share (`observe::column_overlap`). */
@@ -223,16 +175,7 @@ test('three KITTI frames as the camera: the page reports what the CLI reports, w
     const { fx_px: fx, cx_px: cx, cy_px: cy } = own[0];
     const image = join(KITTI, own[0].image);
     // KITTI's frames are about 1242 × 375; the browser's decoder tells exactly.
-    const { width, height } = await env.browser.newPage().then(async (p) => {
-      const dims = await p.evaluate(async (url) => {
-        const i = new Image();
-        i.src = url;
-        await i.decode();
-        return { width: i.naturalWidth, height: i.naturalHeight };
-      }, `data:image/jpeg;base64,${readFileSync(image).toString('base64')}`);
-      await p.close();
-      return dims;
-    });
+    const { width, height } = await imageSize(env.browser, image);
     const rect = cropRect(width, height, Number(cx), Number(cy));
     const rgba = await cropPixels(env.browser, image, rect);
     const clip = join(OUT, `kitti-${frame}.y4m`);

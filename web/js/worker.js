@@ -4,7 +4,7 @@
  * Messages in:
  * - `{type: 'init', config}` → `{type: 'ready', accepts: 'bitmap' | 'pixels'}`
  * - `{type: 'sample', sample}` (the core's `OrientationSample` JSON)
- * - `{type: 'detections', t_ms, flat, scale}` (the learned detector's output, see
+ * - `{type: 'detections', t_ms, flat, looked, scale}` (the learned detector's output and the tiles it ran, see
  *   `detector-worker.js`; boxes × `scale` give working-frame pixels)
  * - `{type: 'focus', t_ms, reading}` (the camera's focus, the core's `FocusReading`); what the
  *   optical cue made of the latest one rides on the next reports as `report.optical`

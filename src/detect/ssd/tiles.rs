@@ -112,15 +112,27 @@ impl Tile {
 #[must_use]
 pub fn tiles_see(tiles: &[Tile], b: &BoxPx) -> bool {
     let longer = b.width().max(b.height());
+    covered(
+        tiles
+            .iter()
+            .filter(|t| longer >= f64::from(SMALLEST_ANCHOR_SCALE) * t.side),
+        b,
+    )
+}
+
+/// True when box `b` (pixels) lies (almost) wholly inside `tiles`, whatever its size: the
+/// network looked at that place, at some scale.
+#[must_use]
+pub fn tiles_cover(tiles: &[Tile], b: &BoxPx) -> bool {
+    covered(tiles.iter(), b)
+}
+
+/// True when (almost) all of `b` lies inside the squares of `tiles` (the first
+/// [`MAX_COVERS`]).
+fn covered<'a>(tiles: impl Iterator<Item = &'a Tile>, b: &BoxPx) -> bool {
     let mut squares = [BoxPx::default(); MAX_COVERS];
     let mut n = 0;
-    for t in tiles
-        .iter()
-        .filter(|t| longer >= f64::from(SMALLEST_ANCHOR_SCALE) * t.side)
-    {
-        if n == MAX_COVERS {
-            break;
-        }
+    for t in tiles.take(MAX_COVERS) {
         squares[n] = t.square();
         n += 1;
     }
@@ -294,6 +306,8 @@ mod tests {
         assert!(tiles_see(&[left, horizon], &far));
         // The horizon tile alone does not see the wide car.
         assert!(!tiles_see(&[horizon], &wide));
+        // The full-frame tiles cover the far pedestrian's place, though they cannot see it.
+        assert!(tiles_cover(&[left, right], &far) && !tiles_cover(&[horizon], &wide));
         // Scaled to the working frame, they see the same.
         assert!(tiles_see(&[horizon.scaled(0.5)], &far.scaled(0.5)));
     }
