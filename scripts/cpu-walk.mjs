@@ -6,8 +6,8 @@
  * 8 m ahead (nothing near: the calm budget) and a box 2 m ahead (something near: the detector
  * as fast as it runs). Also counts the detector frames and the reports in the window.
  *
- * (No throttled figure: CDP's CPU throttling does not reach workers, see
- * tests/e2e/throttle.test.mjs, and the engine and the detector run in workers.)
+ * (No throttled figure here: CDP's CPU throttling does not reach workers, see
+ * tests/e2e/throttle.test.mjs; scripts/slow-detector.mjs slows them with cgroups instead.)
  *
  * Run after `cargo xtask build`: `node scripts/cpu-walk.mjs [--seconds 20] [--pitch 35]`.
  * Prints one JSON line per measurement. A measurement, not a test: the machine's load changes it.
