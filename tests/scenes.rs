@@ -237,3 +237,74 @@ fn a_chequered_floor_with_nothing_on_it_is_all_floor() {
         "phantom obstacle at {nearest:?} m on an empty chequered floor"
     );
 }
+
+#[test]
+fn a_name_goes_once_the_learned_detector_has_looked_where_it_was_and_named_nothing() {
+    // A box 3 m ahead, named "Box" by the learned detector. Then the box is gone and a flat
+    // board lies where it stood: the ground-plane detector sees the board at the same place and
+    // distance, and its track carries on. The learned detector, looking there every third
+    // frame, names nothing; its second look unnames the track (a name used to stay with
+    // whatever its track matched, for as long as that was seen).
+    use sightline::detect::ssd::{Class, Detection, TilePlan};
+    use sightline::track::UNNAMED_LOOKS;
+    let cfg = config();
+    let camera = CameraModel::new(&cfg.camera, W, H).unwrap();
+    let pose = Pose::from_pitch_roll(20f64.to_radians(), 0.0);
+    let named = BoxObstacle::standard(0.0, 3.0);
+    let board = BoxObstacle {
+        height_m: 0.05,
+        ..named
+    };
+    let frame_of = |b: BoxObstacle| {
+        Scene {
+            camera_height_m: cfg.camera_height_m,
+            boxes: vec![b],
+            wall_y_m: 10.0,
+        }
+        .render(&camera, &pose)
+    };
+    let (with_box, with_board) = (frame_of(named), frame_of(board));
+    let detection = Detection::of(
+        Class::Box,
+        0.9,
+        box_in_image(&named, &camera, &pose, cfg.camera_height_m),
+    )
+    .unwrap();
+    let tiles = TilePlan::new(W as usize, H as usize, None, false).tiles;
+    let mut engine = Engine::new(cfg.clone()).unwrap();
+    // The label of the obstacle reported 3 m ahead (None: nothing there).
+    let mut step = |i: u32, frame: &[u8], found: &[Detection]| {
+        let t = f64::from(i) * 100.0;
+        let _ = engine.push_orientation(&OrientationSample::portrait_pitched(t, 20.0));
+        if i % 3 == 0 {
+            engine.push_detections(t, &tiles, found);
+        }
+        engine.set_input_rgba(frame).unwrap();
+        let report = engine.process_frame(t).unwrap();
+        report
+            .obstacles
+            .iter()
+            .find(|o| o.track.bearing_deg.abs() < 8.0 && (o.track.distance_m - 3.0).abs() < 0.6)
+            .map(|o| o.track.label)
+    };
+    let mut last = None;
+    for i in 0..9 {
+        last = step(i, &with_box, &[detection]);
+    }
+    assert_eq!(last, Some(Some("Box")), "named while the box is there");
+    let mut looks = 0;
+    let mut unnamed_after = None;
+    for i in 9..24 {
+        looks += u32::from(i % 3 == 0);
+        let label = step(i, &with_board, &[]);
+        assert!(label.is_some(), "frame {i}: the board is an obstacle there");
+        if label == Some(None) && unnamed_after.is_none() {
+            unnamed_after = Some(looks);
+        }
+    }
+    assert_eq!(
+        unnamed_after,
+        Some(UNNAMED_LOOKS),
+        "unnamed after that many looks"
+    );
+}
