@@ -93,46 +93,44 @@ impl BoxPx {
     #[must_use]
     pub fn coverage_by_union(&self, covers: &[Self]) -> f64 {
         let covers = &covers[..covers.len().min(MAX_COVERS)];
-        // The union's area inside the box, slab by slab between the covers' vertical edges
-        // (allocation-free: at most 2 + 2 × MAX_COVERS edges).
-        let mut xs = [0.0; 2 + 2 * MAX_COVERS];
-        let mut n = 0;
-        for x in [self.left, self.right]
-            .into_iter()
-            .chain(covers.iter().flat_map(|c| [c.left, c.right]))
-        {
-            xs[n] = x.clamp(self.left, self.right);
-            n += 1;
-        }
-        let xs = &mut xs[..n];
-        xs.sort_unstable_by(f64::total_cmp);
+        // The union's area inside the box, slab by slab between the covers' vertical edges,
+        // each next edge found by a scan: a few dozen edges at most, and no sort, whose code
+        // would weigh on the walk's WASM module (a sort of each element type is kilobytes).
+        let edges = || covers.iter().flat_map(|c| [c.left, c.right]);
         let mut covered = 0.0;
-        for slab in xs.windows(2).filter(|w| w[1] > w[0]) {
-            let mid = (slab[0] + slab[1]) / 2.0;
-            covered += (slab[1] - slab[0]) * self.rows_covered_at(mid, covers);
+        let mut x = self.left;
+        while x < self.right {
+            let next = edges().filter(|&e| e > x).fold(self.right, f64::min);
+            covered += (next - x) * self.rows_covered_at((x + next) / 2.0, covers);
+            x = next;
         }
         ratio(covered, self.area())
     }
 
-    /// How many of its rows (pixels) the `covers` spanning column `x` hold, together.
+    /// How many of its rows (pixels) the `covers` spanning column `x` hold, together: from its
+    /// top down, each covered run is taken to the farthest bottom of the covers holding its
+    /// start, and a gap is skipped to the nearest top below it.
     fn rows_covered_at(&self, x: f64, covers: &[Self]) -> f64 {
-        let mut spans = [(0.0, 0.0); MAX_COVERS];
-        let mut n = 0;
-        for c in covers.iter().filter(|c| c.left <= x && x <= c.right) {
-            let (top, bottom) = (c.top.max(self.top), c.bottom.min(self.bottom));
-            if bottom > top {
-                spans[n] = (top, bottom);
-                n += 1;
-            }
-        }
-        let spans = &mut spans[..n];
-        spans.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
-        let (mut rows, mut reach) = (0.0, f64::NEG_INFINITY);
-        for &(top, bottom) in spans.iter() {
-            let from = top.max(reach);
-            if bottom > from {
-                rows += bottom - from;
-                reach = bottom;
+        let spanning = || {
+            covers
+                .iter()
+                .filter(move |c| c.left <= x && x <= c.right)
+                .map(|c| (c.top.max(self.top), c.bottom.min(self.bottom)))
+                .filter(|(top, bottom)| bottom > top)
+        };
+        let (mut rows, mut y) = (0.0, self.top);
+        while y < self.bottom {
+            let reach = spanning()
+                .filter(|&(top, bottom)| top <= y && bottom > y)
+                .fold(y, |r, (_, bottom)| r.max(bottom));
+            if reach > y {
+                rows += reach - y;
+                y = reach;
+            } else {
+                y = spanning()
+                    .map(|(top, _)| top)
+                    .filter(|&top| top > y)
+                    .fold(f64::INFINITY, f64::min);
             }
         }
         rows
