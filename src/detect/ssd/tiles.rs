@@ -111,30 +111,27 @@ impl Tile {
 /// coarse for it (a far pedestrian in the full-frame tile, found by a horizon tile), are not.
 #[must_use]
 pub fn tiles_see(tiles: &[Tile], b: &BoxPx) -> bool {
-    let longer = b.width().max(b.height());
-    covered(
-        tiles
-            .iter()
-            .filter(|t| longer >= f64::from(SMALLEST_ANCHOR_SCALE) * t.side),
-        b,
-    )
+    covered(tiles, b, b.width().max(b.height()))
 }
 
 /// True when box `b` (pixels) lies (almost) wholly inside `tiles`, whatever its size: the
 /// network looked at that place, at some scale.
 #[must_use]
 pub fn tiles_cover(tiles: &[Tile], b: &BoxPx) -> bool {
-    covered(tiles.iter(), b)
+    covered(tiles, b, f64::INFINITY)
 }
 
-/// True when (almost) all of `b` lies inside the squares of `tiles` (the first
-/// [`MAX_COVERS`]).
-fn covered<'a>(tiles: impl Iterator<Item = &'a Tile>, b: &BoxPx) -> bool {
+/// True when (almost) all of `b` lies inside the squares of those of `tiles` (the first
+/// [`MAX_COVERS`]) whose smallest anchor is at most `longer_px` (one function for both
+/// questions: a copy for each would weigh on the walk's WASM module).
+fn covered(tiles: &[Tile], b: &BoxPx, longer_px: f64) -> bool {
     let mut squares = [BoxPx::default(); MAX_COVERS];
     let mut n = 0;
-    for t in tiles.take(MAX_COVERS) {
-        squares[n] = t.square();
-        n += 1;
+    for t in tiles {
+        if n < MAX_COVERS && longer_px >= f64::from(SMALLEST_ANCHOR_SCALE) * t.side {
+            squares[n] = t.square();
+            n += 1;
+        }
     }
     b.coverage_by_union(&squares[..n]) >= WHOLE_COVERAGE
 }
