@@ -29,7 +29,7 @@
 import { existsSync, mkdirSync, readdirSync, readFileSync, rmdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { requireBuild, serveRoot, launch, spiedContext, openPage, holdOrientation, reports, waitFor, withSensorNoise, stampFrame, recordGrabs, grabs, OUT } from '../tests/e2e/helpers.mjs';
-import { KITTI, labels, cropRect, cropPixels, imageSize } from '../tests/e2e/kitti-frames.mjs';
+import { KITTI, labels, cropRect, cropPixels, imageSize, columnOverlap } from '../tests/e2e/kitti-frames.mjs';
 import { encodeY4m } from '../web/sample/render.mjs';
 
 const arg = (name, fallback) => {
@@ -153,13 +153,6 @@ async function clip(browser) {
   const box = [Number(row.x1) - rect.x, Number(row.y1) - rect.y, Number(row.x2) - rect.x, Number(row.y2) - rect.y].map((v) => v * scale);
   const hfov = (2 * Math.atan(rect.w / 2 / Number(row.fx_px)) * 180) / Math.PI;
   return { path, box, hfov, firstPedestrianFrame: count(EMPTY.ms) };
-}
-
-/** Share of the narrower of two boxes' columns that they share (`observe::column_overlap`). */
-function columnOverlap(a, b) {
-  const shared = Math.max(0, Math.min(a[2], b[2]) - Math.max(a[0], b[0]));
-  const narrower = Math.min(a[2] - a[0], b[2] - b[0]);
-  return narrower > 0 ? shared / narrower : 0;
 }
 
 /** True when report `r` has a Person at the bearing of `box`. */

@@ -77,3 +77,10 @@ export async function cropPixels(browser, file, rect, out = rect) {
     await page.close();
   }
 }
+
+/** Share of the narrower of two boxes' columns that they share (`observe::column_overlap`). */
+export function columnOverlap(a, b) {
+  const shared = Math.max(0, Math.min(a[2], b[2]) - Math.max(a[0], b[0]));
+  const narrower = Math.min(a[2] - a[0], b[2] - b[0]);
+  return narrower > 0 ? shared / narrower : 0;
+}

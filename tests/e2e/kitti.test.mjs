@@ -17,7 +17,7 @@ import { existsSync, mkdirSync, statSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { ROOT, OUT, setUp, launch, spiedContext, openPage, reports, holdOrientation, waitFor, withSensorNoise } from './helpers.mjs';
 import { encodeY4m } from '../../web/sample/render.mjs';
-import { KITTI, labels, cropRect, cropPixels, imageSize } from './kitti-frames.mjs';
+import { KITTI, labels, cropRect, cropPixels, imageSize, columnOverlap } from './kitti-frames.mjs';
 
 /** The median of numbers. */
 const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
@@ -62,13 +62,6 @@ function cli() {
   const found = ['debug', 'release'].map((p) => join(ROOT, 'target', p, 'sightline')).filter((p) => existsSync(p));
   if (!found.length) throw new Error('target/{debug,release}/sightline is missing: run `cargo build -p sightline-cli` first');
   return found.sort((a, b) => statSync(b).mtimeMs - statSync(a).mtimeMs)[0];
-}
-
-/** Share of the narrower of two boxes' columns that they share (`observe::column_overlap`). */
-function columnOverlap(a, b) {
-  const shared = Math.max(0, Math.min(a[2], b[2]) - Math.max(a[0], b[0]));
-  const narrower = Math.min(a[2] - a[0], b[2] - b[0]);
-  return narrower > 0 ? shared / narrower : 0;
 }
 
 /** Intersection over union of two boxes. */
