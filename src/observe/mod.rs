@@ -39,7 +39,7 @@ mod merge;
 mod tests;
 
 pub use detections::{
-    Detections, DETECTIONS_STALE_MS, MAX_DETECTIONS, NAMING_MIN_SCORE, WALKER_SPEED_MPS,
+    Detections, Held, DETECTIONS_STALE_MS, MAX_DETECTIONS, NAMING_MIN_SCORE, WALKER_SPEED_MPS,
     WORN_CLASSES,
 };
 pub use focus::{merge_focus, Focus, FOCUS_STALE_MS};
