@@ -135,7 +135,7 @@ impl Detections {
     /// obstacle, `disnet`, where given, joining the fusion of each. A measured size distance
     /// is made less certain by how far the walker may have moved since the detection's frame
     /// ([`WALKER_SPEED_MPS`]). Call before the ground detector, which is told
-    /// [`Detections::believed_boxes`], and before [`merge_detections`].
+    /// [`Detections::believed_boxes`], and before [`super::merge_detections`].
     pub fn measure(&mut self, t_ms: f64, ctx: &FrameContext<'_>, mut disnet: Option<&mut DisNet>) {
         let Self {
             items, measured, ..
@@ -166,7 +166,7 @@ impl Detections {
     }
 
     /// Marks every detection held as used, and the tiles looked at as past: call once a frame
-    /// has merged them ([`merge_detections`]) and its tracks are updated.
+    /// has merged them ([`super::merge_detections`]) and its tracks are updated.
     pub fn used(&mut self) {
         for h in &mut self.items {
             h.fresh = false;
