@@ -12,7 +12,7 @@
  * Run after `cargo xtask build`: `node scripts/cpu-walk.mjs [--seconds 20] [--pitch 35]`.
  * Prints one JSON line per measurement. A measurement, not a test: the machine's load changes it.
  */
-import { readFileSync, readdirSync } from 'node:fs';
+import { descendants } from './processes.mjs';
 import { requireBuild, serveRoot, launch, spiedContext, openPage, holdOrientation, writeClip, boxAt, waitFor } from '../tests/e2e/helpers.mjs';
 
 const arg = (name, fallback) => {
@@ -27,30 +27,7 @@ const TICKS_PER_S = 100;
 
 /** CPU time (s) of every process under this one (Chromium and its helpers). */
 function childrenCpuS() {
-  const stats = [];
-  for (const entry of readdirSync('/proc')) {
-    if (!/^\d+$/.test(entry)) continue;
-    try {
-      const stat = readFileSync(`/proc/${entry}/stat`, 'utf8');
-      const fields = stat.slice(stat.lastIndexOf(')') + 2).split(' ');
-      stats.push({ pid: Number(entry), ppid: Number(fields[1]), ticks: Number(fields[11]) + Number(fields[12]) });
-    } catch {
-      // It ended meanwhile.
-    }
-  }
-  const under = new Set([process.pid]);
-  let total = 0;
-  for (let grew = true; grew; ) {
-    grew = false;
-    for (const s of stats) {
-      if (!under.has(s.pid) && under.has(s.ppid)) {
-        under.add(s.pid);
-        total += s.ticks;
-        grew = true;
-      }
-    }
-  }
-  return total / TICKS_PER_S;
+  return descendants().reduce((sum, p) => sum + p.ticks, 0) / TICKS_PER_S;
 }
 
 /**

@@ -28,6 +28,7 @@
  */
 import { existsSync, mkdirSync, readdirSync, readFileSync, rmdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
+import { descendants } from './processes.mjs';
 import { requireBuild, serveRoot, launch, spiedContext, openPage, holdOrientation, reports, waitFor, withSensorNoise, stampFrame, recordGrabs, grabs, OUT } from '../tests/e2e/helpers.mjs';
 import { KITTI, labels, cropRect, cropPixels, imageSize, columnOverlap } from '../tests/e2e/kitti-frames.mjs';
 import { encodeY4m } from '../web/sample/render.mjs';
@@ -49,37 +50,10 @@ const WORKING_W = 320;
 const CGROUP = '/sys/fs/cgroup/cpu';
 const PERIOD_US = 10000;
 
-/** Every process under this one (Chromium and its helpers): their pids. */
-function descendants() {
-  const parent = new Map();
-  for (const entry of readdirSync('/proc')) {
-    if (!/^\d+$/.test(entry)) continue;
-    try {
-      const stat = readFileSync(`/proc/${entry}/stat`, 'utf8');
-      parent.set(Number(entry), Number(stat.slice(stat.lastIndexOf(')') + 2).split(' ')[1]));
-    } catch {
-      // It ended meanwhile.
-    }
-  }
-  const mine = new Set([process.pid]);
-  let grew = true;
-  while (grew) {
-    grew = false;
-    for (const [pid, ppid] of parent) {
-      if (!mine.has(pid) && mine.has(ppid)) {
-        mine.add(pid);
-        grew = true;
-      }
-    }
-  }
-  mine.delete(process.pid);
-  return [...mine];
-}
-
 /** The worker threads of Chromium's processes: `{pid, tid}`. */
 function workerThreads() {
   const threads = [];
-  for (const pid of descendants()) {
+  for (const { pid } of descendants()) {
     try {
       for (const tid of readdirSync(`/proc/${pid}/task`)) {
         const name = readFileSync(`/proc/${pid}/task/${tid}/comm`, 'utf8').trim();
