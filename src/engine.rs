@@ -12,7 +12,8 @@ use crate::detect::ground::{FootRun, GroundParams, GroundPlaneDetector};
 use crate::detect::ssd::{Detection, Tile};
 use crate::detect::{Looked, Obstacle, MAX_OBSTACLES};
 use crate::error::{check_range, SightlineError};
-use crate::methods::disnet::{DisNet, DisNetModel};
+use crate::heapsort::sort_by_key_f64;
+use crate::methods::disnet::DisNet;
 use crate::methods::optical::FocusReading;
 use crate::methods::tilt::TiltNoise;
 use crate::observe::{merge_detections, merge_focus, Detections, Focus, GroundMeasure};
@@ -55,10 +56,6 @@ pub struct EngineConfig {
     /// The language of the phrases (a BCP 47 tag of [`crate::phrase::LOCALES`]: "en", "de").
     #[serde(default = "default_language")]
     pub language: String,
-    /// DisNet weights (seed 002 §3.5) for the learned detector's boxes; none: DisNet does not
-    /// apply. The app passes the shipped ones ([`crate::methods::disnet::SHIPPED_JSON`]).
-    #[serde(default)]
-    pub disnet: Option<DisNetModel>,
 }
 
 fn default_language() -> String {
@@ -94,7 +91,6 @@ impl EngineConfig {
             warn: WarnSettings::default(),
             language: default_language(),
             size_priors: SizeTable::default(),
-            disnet: None,
         }
     }
 
@@ -136,9 +132,6 @@ impl EngineConfig {
         self.warn.validate()?;
         self.locale()?;
         self.size_priors.validate()?;
-        if let Some(model) = &self.disnet {
-            model.validate()?;
-        }
         CameraModel::new(&self.intrinsics()?, self.width_px, self.height_px)
     }
 
@@ -272,11 +265,24 @@ pub struct Engine {
 }
 
 impl Engine {
-    /// An engine for `config`.
+    /// An engine for `config`, without DisNet.
     ///
     /// # Errors
     /// [`SightlineError::InvalidConfig`] naming the first invalid field.
     pub fn new(config: EngineConfig) -> Result<Self, SightlineError> {
+        Self::with_disnet(config, None)
+    }
+
+    /// An engine for `config` that measures the learned detector's boxes with `disnet` too
+    /// (seed 002 §3.5; none: DisNet does not apply). The app passes the shipped weights
+    /// ([`crate::methods::disnet::SHIPPED_JSON`], as [`DisNet::from_flat`] reads them).
+    ///
+    /// # Errors
+    /// [`SightlineError::InvalidConfig`] naming the first invalid field.
+    pub fn with_disnet(
+        config: EngineConfig,
+        disnet: Option<DisNet>,
+    ) -> Result<Self, SightlineError> {
         let camera = config.validate()?;
         let (w, h) = (config.width_px as usize, config.height_px as usize);
         Ok(Self {
@@ -293,7 +299,7 @@ impl Engine {
             observations: Vec::with_capacity(MAX_OBSTACLES),
             detections: Detections::default(),
             known_boxes: Vec::with_capacity(crate::observe::MAX_DETECTIONS),
-            disnet: config.disnet.clone().map(DisNet::new).transpose()?,
+            disnet,
             focus: None,
             tracker: Tracker::new(TrackParams::default(), MAX_OBSTACLES),
             policy: WarnPolicy::new(config.warn, config.locale()?)?,
@@ -465,9 +471,7 @@ impl Engine {
         report.has_warning = self
             .policy
             .decide(t_ms, urgent.as_ref(), &mut report.warning_slot);
-        report
-            .obstacles
-            .sort_unstable_by(|a, b| a.track.distance_m.total_cmp(&b.track.distance_m));
+        sort_by_key_f64(&mut report.obstacles, |o| o.track.distance_m);
         let position =
             urgent.and_then(|u| report.obstacles.iter().position(|o| o.track.hazard() == u));
         if let Some(i) = position {

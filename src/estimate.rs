@@ -199,11 +199,13 @@ pub fn estimate_box(
         (None, _) => Err(NotApplicable::NoKnownSize),
         (Some(_), None) => Err(NotApplicable::Unsupported),
     };
-    // The estimates that applied, gathered without allocating.
-    let mut applied = [tilt, pinhole, disnet].map(|r| r.ok());
-    applied.sort_by_key(Option::is_none);
-    let count = applied.iter().flatten().count();
-    let estimates = applied.map(|e| e.unwrap_or(PLACEHOLDER));
+    // The estimates that applied, in this order, gathered without allocating.
+    let mut estimates = [PLACEHOLDER; 3];
+    let mut count = 0;
+    for e in [tilt, pinhole, disnet].into_iter().flatten() {
+        estimates[count] = e;
+        count += 1;
+    }
     BoxEstimates {
         tilt,
         rule57,

@@ -37,6 +37,7 @@ pub mod phrase;
 pub mod box_px;
 pub mod camera;
 pub mod context;
+pub mod heapsort;
 pub mod pose;
 pub mod priors;
 // Beside the walk: calibration, the page's settings and words, recordings, errors.

@@ -20,6 +20,7 @@ use serde::Serialize;
 
 use crate::box_px::BoxPx;
 use crate::detect::{Looked, Obstacle, Sources};
+use crate::heapsort::sort_by_key_f64;
 use crate::methods::Method;
 use crate::warn::Hazard;
 
@@ -302,7 +303,7 @@ impl Tracker {
                 }
             }
         }
-        self.pairs.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+        sort_by_key_f64(&mut self.pairs, |pair| pair.0);
         self.taken.clear();
         self.taken.resize(observations.len(), false);
         self.updated.clear();

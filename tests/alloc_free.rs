@@ -9,7 +9,7 @@ use sightline::box_px::BoxPx;
 use sightline::camera::{CameraIntrinsics, CameraModel};
 use sightline::detect::ssd::{Class, Detection, TilePlan};
 use sightline::engine::{Engine, EngineConfig};
-use sightline::methods::disnet::DisNetModel;
+use sightline::methods::disnet::{DisNet, DisNetModel};
 use sightline::pose::{OrientationSample, Pose, Reading};
 use sightline::warn::WarnSettings;
 use std::sync::atomic::Ordering;
@@ -28,7 +28,6 @@ fn process_frame_allocates_nothing_after_warm_up() {
             repeat_interval_ms: 1000.0,
             ..WarnSettings::default()
         },
-        disnet: Some(DisNetModel::shipped().unwrap()),
         ..EngineConfig::new(160, 120)
     };
     let camera = CameraModel::new(&config.camera, 160, 120).unwrap();
@@ -45,7 +44,11 @@ fn process_frame_allocates_nothing_after_warm_up() {
             scene.render(&camera, &pose)
         })
         .collect();
-    let mut engine = Engine::new(config).unwrap();
+    let mut engine = Engine::with_disnet(
+        config,
+        Some(DisNet::new(DisNetModel::shipped().unwrap()).unwrap()),
+    )
+    .unwrap();
     let mut warnings = 0;
     // The learned detector looks at the whole frame (its two full-frame tiles).
     let tiles = TilePlan::new(160, 120, None, false).tiles;

@@ -1,6 +1,7 @@
 //! The page's copies of the core's tables: `web/js/settings-schema.js` is
 //! [`sightline::settings::schema`] (and every range in it one the engine accepts), and
-//! `web/js/messages.js` is [`sightline::messages::all`] (the page's messages and labels).
+//! `web/js/messages.js` is [`sightline::messages::all`] (the page's messages and labels), and
+//! `web/js/disnet-weights.js` the shipped DisNet weights in the engine's flat layout.
 //!
 //! `REGENERATE=1 cargo test --test page_tables` rewrites the page's files.
 #![allow(clippy::expect_used, reason = "tests fail loudly")]
@@ -10,6 +11,7 @@ use std::path::Path;
 use sightline::camera::StatedFocal;
 use sightline::engine::EngineConfig;
 use sightline::messages;
+use sightline::methods::disnet::DisNetModel;
 use sightline::phrase::{DirectionStyle, Units, LOCALES};
 use sightline::settings::{schema, Values};
 
@@ -65,6 +67,20 @@ fn the_page_reads_the_cores_messages() {
         &serde_json::Value::Object(by_locale),
     );
     check_page_file("messages.js", &module);
+}
+
+#[test]
+fn the_page_passes_the_shipped_disnet_weights() {
+    // The shipped file's weights in the core's flat layout, the form the engine's module reads.
+    let flat = DisNetModel::shipped()
+        .expect("the shipped weights")
+        .to_flat();
+    let module = page_module(
+        "DisNet weights, flat (models/disnet.json; licence: models/README.md)",
+        "DISNET_WEIGHTS",
+        &serde_json::Value::from(flat),
+    );
+    check_page_file("disnet-weights.js", &module);
 }
 
 /// The engine configuration of the page with one numeric setting at `value`.

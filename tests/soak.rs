@@ -14,7 +14,7 @@ use sightline::box_px::BoxPx;
 use sightline::camera::{CameraIntrinsics, CameraModel};
 use sightline::detect::ssd::{Class, Detection, TilePlan};
 use sightline::engine::{Engine, EngineConfig};
-use sightline::methods::disnet::DisNetModel;
+use sightline::methods::disnet::{DisNet, DisNetModel};
 use sightline::pose::{OrientationSample, Pose, Reading};
 use sightline::warn::WarnSettings;
 use std::sync::atomic::Ordering;
@@ -53,7 +53,6 @@ fn memory_stays_flat_over_a_long_walk() {
             repeat_interval_ms: 2000.0,
             ..WarnSettings::default()
         },
-        disnet: Some(DisNetModel::shipped().unwrap()),
         ..EngineConfig::new(w, h)
     };
     let camera = CameraModel::new(&config.camera, w, h).unwrap();
@@ -74,7 +73,11 @@ fn memory_stays_flat_over_a_long_walk() {
             scene.render(&camera, &pose)
         })
         .collect();
-    let mut engine = Engine::new(config).unwrap();
+    let mut engine = Engine::with_disnet(
+        config,
+        Some(DisNet::new(DisNetModel::shipped().unwrap()).unwrap()),
+    )
+    .unwrap();
     let person = Detection::of(Class::Person, 0.9, BoxPx::new(40.0, 20.0, 60.0, 80.0)).unwrap();
     // The learned detector looks at the whole frame (its two full-frame tiles).
     let tiles = TilePlan::new(w as usize, h as usize, None, false).tiles;

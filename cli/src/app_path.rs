@@ -25,6 +25,7 @@ use image::imageops::{self, FilterType};
 use image::RgbaImage;
 use sightline::detect::ssd::{Detection, Tile, TilePlan};
 use sightline::engine::{Engine, EngineConfig, FrameReport};
+use sightline::methods::disnet::DisNet;
 use sightline::observe::DETECTIONS_STALE_MS;
 use sightline::pose::OrientationSample;
 use sightline::settings::WORKING_LONG_SIDE_PX;
@@ -208,12 +209,14 @@ pub struct AppPath {
 
 impl AppPath {
     /// The page's pipeline for camera frames of `camera` size: `config` is the engine's, for the
-    /// working size of `camera`; `detector`, when given, runs with `cadence`.
+    /// working size of `camera`, and `disnet` its DisNet (the page's: the shipped weights);
+    /// `detector`, when given, runs with `cadence`.
     ///
     /// # Errors
     /// A one-line reason when `config` is invalid or not for the working size.
     pub fn new(
         config: EngineConfig,
+        disnet: Option<DisNet>,
         camera: (u32, u32),
         detector: Option<SsdDetector>,
         cadence: Cadence,
@@ -226,7 +229,7 @@ impl AppPath {
             ));
         }
         let near_m = config.warn.warn_distance_m * NEAR_FACTOR;
-        let engine = Engine::new(config).map_err(|e| e.to_string())?;
+        let engine = Engine::with_disnet(config, disnet).map_err(|e| e.to_string())?;
         Ok(Self {
             engine,
             working,

@@ -13,6 +13,7 @@ use serde::Serialize;
 use crate::app_path::{AppPath, Cadence, CameraFrame};
 use crate::detect::{load_detector, model_path};
 use crate::flags::Flags;
+use sightline::methods::disnet::{DisNet, SHIPPED_JSON};
 use sightline::record::{FrameEntry, Recording};
 use sightline::warn::Urgency;
 
@@ -70,8 +71,10 @@ pub fn run(args: &[String]) -> Result<String, String> {
         .first()
         .ok_or_else(|| format!("{}: no frames", manifest.display()))?;
     let camera = load_png(&dir, first)?.dimensions();
+    let disnet = DisNet::from_json(SHIPPED_JSON).map_err(|e| e.to_string())?;
     let mut app = AppPath::new(
         recording.config.clone(),
+        Some(disnet),
         camera,
         detector,
         Cadence::default(),

@@ -14,6 +14,7 @@ use serde::{Deserialize, Serialize};
 use super::robust::{inliers, keep, mean_sd, median};
 use super::{check, CalibrationError};
 use crate::camera::{CameraIntrinsics, CameraModel};
+use crate::heapsort::sort_by_key_f64;
 use crate::methods::pinhole::{estimate_known_size, focal_px_from_shot};
 
 /// A reference object whose size the user knows.
@@ -125,11 +126,7 @@ fn around_centroid(quad: &Quad) -> Quad {
     let cx = quad.iter().map(|p| p[0]).sum::<f64>() / 4.0;
     let cy = quad.iter().map(|p| p[1]).sum::<f64>() / 4.0;
     let mut sorted = *quad;
-    sorted.sort_by(|a, b| {
-        (a[1] - cy)
-            .atan2(a[0] - cx)
-            .total_cmp(&(b[1] - cy).atan2(b[0] - cx))
-    });
+    sort_by_key_f64(&mut sorted, |p| (p[1] - cy).atan2(p[0] - cx));
     sorted
 }
 

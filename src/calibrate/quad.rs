@@ -20,6 +20,7 @@
 //! second, not on the walking path.
 
 use super::known_width::Quad;
+use crate::heapsort::sort_by;
 use crate::vision::blur::gaussian_blur5;
 use crate::vision::Plane;
 
@@ -298,7 +299,9 @@ fn cross(o: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
 /// `cross`, without collinear points.
 fn convex_hull(points: &[[f64; 2]]) -> Vec<[f64; 2]> {
     let mut sorted = points.to_vec();
-    sorted.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
+    sort_by(&mut sorted, |a, b| {
+        a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])).is_lt()
+    });
     sorted.dedup();
     if sorted.len() < 3 {
         return sorted;

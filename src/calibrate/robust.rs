@@ -1,6 +1,8 @@
 //! Robust statistics shared by the calibration flows: median / MAD outlier rejection, mean and
 //! standard deviation of what remains.
 
+use crate::heapsort::sort_by_key_f64;
+
 /// Scale from the median absolute deviation to the SD of a normal distribution.
 const MAD_TO_SD: f64 = 1.4826;
 /// Values farther than this many robust SDs from the median are outliers.
@@ -9,7 +11,7 @@ const OUTLIER_SDS: f64 = 3.0;
 /// The median of `values` (`None` when empty). NaNs must have been rejected by the caller.
 pub fn median(values: &[f64]) -> Option<f64> {
     let mut sorted = values.to_vec();
-    sorted.sort_by(f64::total_cmp);
+    sort_by_key_f64(&mut sorted, |&v| v);
     let n = sorted.len();
     match n {
         0 => None,

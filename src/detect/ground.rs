@@ -29,6 +29,7 @@ use crate::camera::CameraModel;
 use crate::context::FrameContext;
 use crate::detect::MAX_OBSTACLES;
 use crate::error::SightlineError;
+use crate::heapsort::sort_by_key_f64;
 use crate::pose::Pose;
 use crate::vision::{blur::gaussian_blur5, color::ycbcr_from_rgba, Plane};
 
@@ -277,7 +278,7 @@ impl GroundPlaneDetector {
             self.previous_foot[x] = self.columns[x].map(|c| c.foot_row);
         }
         self.group_columns(out);
-        out.sort_unstable_by(|a, b| a.floor_m.total_cmp(&b.floor_m));
+        sort_by_key_f64(out, |run| run.floor_m);
         Ok(())
     }
 
@@ -470,8 +471,8 @@ impl GroundPlaneDetector {
 /// robust to a stray column.
 #[must_use]
 pub fn nearest_fifth(distances: &mut [f64]) -> f64 {
-    let k = distances.len() / 5;
-    *distances.select_nth_unstable_by(k, f64::total_cmp).1
+    sort_by_key_f64(distances, |&d| d);
+    distances[distances.len() / 5]
 }
 
 /// Keeps `out` at most [`MAX_OBSTACLES`] long, dropping the farthest.

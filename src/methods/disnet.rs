@@ -9,7 +9,8 @@
 //! 82° across) serve another (a phone, 60–70°) through the camera model instead of silently
 //! scaling every distance by the ratio of the fields of view.
 //!
-//! Inference runs plain loops over weights loaded once from JSON ([`DisNetModel`]), into
+//! Inference runs plain loops over weights loaded once from JSON, or from the flat list the page
+//! passes ([`DisNetModel::from_flat`]), into
 //! activations allocated once ([`DisNet`]), so a call allocates nothing. Training lives in the lab
 //! crate (`sightline_lab::train`, run by `sightline train disnet`), which uses
 //! [`DisNetModel::forward_into`] too.
@@ -19,6 +20,9 @@ use serde::{Deserialize, Serialize};
 use crate::error::SightlineError;
 use crate::methods::{estimate, positive, Method, MethodResult, NotApplicable};
 use crate::priors::SizePrior;
+
+mod flat;
+pub use flat::{FLAT_VERSION, MAX_LAYERS};
 
 /// Number of input features.
 pub const FEATURES: usize = 6;
@@ -256,12 +260,17 @@ impl DisNet {
     /// As [`DisNetModel::validate`].
     pub fn new(model: DisNetModel) -> Result<Self, SightlineError> {
         model.validate()?;
+        Ok(Self::ready(model))
+    }
+
+    /// Wraps a valid model, allocating its activations.
+    fn ready(model: DisNetModel) -> Self {
         let activations = model
             .layers
             .iter()
             .map(|l| vec![0.0; l.bias.len()])
             .collect();
-        Ok(Self { model, activations })
+        Self { model, activations }
     }
 
     /// Loads a weights file's JSON text.

@@ -22,6 +22,7 @@ pub mod pixel_constant;
 pub mod two_shot;
 
 use crate::error::{check_range, SightlineError};
+use crate::heapsort::sort_by_key_f64;
 use crate::methods::{estimate, Estimate, Method, MethodResult, NotApplicable};
 use crate::vision::hsv::{mask_from_rgba, HsvRange};
 use crate::vision::moments::Moments;
@@ -253,10 +254,10 @@ fn keep_inliers(values: &mut Vec<f64>) {
     if values.is_empty() {
         return;
     }
-    values.sort_by(f64::total_cmp);
+    sort_by_key_f64(values, |&v| v);
     let median = values[values.len() / 2];
     let mut deviations: Vec<f64> = values.iter().map(|v| (v - median).abs()).collect();
-    deviations.sort_by(f64::total_cmp);
+    sort_by_key_f64(&mut deviations, |&v| v);
     let mad = deviations[deviations.len() / 2];
     let window = (OUTLIER_SDS * 1.4826 * mad).max(OUTLIER_FLOOR_PX);
     values.retain(|v| (v - median).abs() <= window);

@@ -6,6 +6,7 @@ use crate::context::FrameContext;
 use crate::detect::ssd::{continues, tiles_see, Class, Detection, Tile, TilePlan};
 use crate::detect::{Obstacle, Sources};
 use crate::estimate::{estimate_box, BoxReading, SizeAxis};
+use crate::heapsort::sort_by;
 use crate::methods::disnet::DisNet;
 use crate::methods::Estimate;
 use crate::pose::{angle_below_horizontal, Pose};
@@ -159,9 +160,9 @@ impl Detections {
             Some(_) => (0, -m.obstacle.box_px.area()),
             None => (1, -f64::from(m.score)),
         };
-        measured.sort_unstable_by(|a, b| {
+        sort_by(measured, |a, b| {
             let (ra, rb) = (rank(a), rank(b));
-            ra.0.cmp(&rb.0).then(ra.1.total_cmp(&rb.1))
+            ra.0.cmp(&rb.0).then(ra.1.total_cmp(&rb.1)).is_lt()
         });
     }
 

@@ -8,5 +8,13 @@
 mod error;
 mod frame;
 
+/// The allocator of every module that links this crate, in place of Rust's default for wasm32,
+/// dlmalloc: Talc is a smaller drop-in (about 11 KB less code in the engine's module, whose
+/// walking path has a size budget) and no slower. The modules are single-threaded (no
+/// `atomics`), which the dynamic allocator requires.
+#[cfg(all(not(target_feature = "atomics"), target_family = "wasm"))]
+#[global_allocator]
+static ALLOCATOR: talc::wasm::WasmDynamicTalc = talc::wasm::new_wasm_dynamic_allocator();
+
 pub use error::{core_error, named_error};
 pub use frame::{copy_rgba, CopyError};

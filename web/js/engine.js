@@ -5,34 +5,17 @@
  * may grow the memory and detach an older view (STYLE.md #9).
  */
 import init, { Engine } from '../pkg/sightline_web.js';
+import { DISNET_WEIGHTS } from './disnet-weights.js';
 
 /** The instantiated module's exports (memory), once loaded. */
 let wasm = null;
 
-/** The shipped DisNet weights (`models/disnet.json`), or null where they could not be read. */
-let disnet = null;
-
-/** Loads and instantiates the WASM module and reads the DisNet weights (once). */
+/** Loads and instantiates the WASM module (once). */
 export async function loadWasm() {
   if (!wasm) {
-    const [module, weights] = await Promise.all([
-      init({ module_or_path: new URL('../pkg/sightline_web_bg.wasm', import.meta.url) }),
-      readDisnet(),
-    ]);
-    wasm = module;
-    disnet = weights;
+    wasm = await init({ module_or_path: new URL('../pkg/sightline_web_bg.wasm', import.meta.url) });
   }
   return wasm;
-}
-
-/** The DisNet weights file, or null: without it DisNet does not apply and the rest goes on. */
-async function readDisnet() {
-  try {
-    const response = await fetch(new URL('../../models/disnet.json', import.meta.url));
-    return response.ok ? await response.json() : null;
-  } catch {
-    return null;
-  }
 }
 
 /** One engine instance. Any exception it throws means the instance is dead: make a new one. */
@@ -45,7 +28,8 @@ export class EngineHandle {
     if (!wasm) throw new Error('loadWasm() must finish before an engine is made');
     this.width = config.width_px;
     this.height = config.height_px;
-    this.engine = new Engine(disnet && !config.disnet ? { ...config, disnet } : config);
+    // The shipped DisNet weights, in the core's flat layout (generated from models/disnet.json).
+    this.engine = new Engine(config, DISNET_WEIGHTS);
   }
 
   /**

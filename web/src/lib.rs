@@ -17,6 +17,7 @@ use std::sync::Once;
 
 use sightline::detect::ssd::{Detection, Tile, TilePlan};
 use sightline::engine::{Engine as CoreEngine, EngineConfig};
+use sightline::methods::disnet::DisNet;
 use sightline::methods::optical::{estimate_from_focus, FocusReading, Lens};
 use sightline::observe::MAX_DETECTIONS;
 use sightline::pose::{OrientationSample, Reading, SampleOutcome};
@@ -65,19 +66,23 @@ pub struct Engine {
 #[wasm_bindgen]
 impl Engine {
     /// Makes an engine from a configuration object shaped like the core's `EngineConfig`
-    /// (`{ width_px, height_px, camera?, camera_height_m?, warn?, disnet? }`); `disnet` is a
-    /// DisNet weights file's object (the page passes `models/disnet.json`), without it DisNet
-    /// does not apply.
+    /// (`{ width_px, height_px, camera?, camera_height_m?, warn? }`) and DisNet weights as the
+    /// core's flat list (`DisNetModel::from_flat`; the page passes the shipped ones,
+    /// `web/js/disnet-weights.js`); without them DisNet does not apply.
     ///
     /// # Errors
-    /// A JS `Error` named `InvalidConfig` when the object does not deserialize or a value is
-    /// out of range.
+    /// A JS `Error` named `InvalidConfig` when the object does not deserialize, a value is out
+    /// of range, or the weights are malformed.
     #[wasm_bindgen(constructor)]
-    pub fn new(config: JsValue) -> Result<Engine, JsValue> {
+    pub fn new(config: JsValue, disnet: Option<Vec<f64>>) -> Result<Engine, JsValue> {
         PANIC_HOOK.call_once(console_error_panic_hook::set_once);
         let config: EngineConfig = serde_wasm_bindgen::from_value(config)
             .map_err(|err| named_error("InvalidConfig", &format!("configuration: {err}")))?;
-        let inner = CoreEngine::new(config).map_err(|err| core_error(&err))?;
+        let disnet = disnet
+            .map(|flat| DisNet::from_flat(&flat))
+            .transpose()
+            .map_err(|err| core_error(&err))?;
+        let inner = CoreEngine::with_disnet(config, disnet).map_err(|err| core_error(&err))?;
         Ok(Engine {
             inner,
             serializer: serde_wasm_bindgen::Serializer::json_compatible()

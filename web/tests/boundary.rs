@@ -10,6 +10,7 @@
 #![allow(clippy::expect_used, reason = "tests fail loudly")]
 
 use js_sys::{Array, Object, Reflect, Uint8Array, JSON};
+use sightline::methods::disnet::DisNetModel;
 use sightline_web::Engine;
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::{wasm_bindgen_test, wasm_bindgen_test_configure};
@@ -26,9 +27,12 @@ fn config_json(json: &str) -> JsValue {
 
 /// A small valid engine.
 fn engine() -> Engine {
-    Engine::new(config_json(&format!(
-        r#"{{"width_px": {W}, "height_px": {H}, "camera_height_m": 1.4}}"#
-    )))
+    Engine::new(
+        config_json(&format!(
+            r#"{{"width_px": {W}, "height_px": {H}, "camera_height_m": 1.4}}"#
+        )),
+        None,
+    )
     .expect("valid config")
 }
 
@@ -204,7 +208,7 @@ fn bad_config_is_invalid_config() {
         r#"{"width_px": "wide", "height_px": 240}"#,
         r#"null"#,
     ] {
-        let err = Engine::new(config_json(json))
+        let err = Engine::new(config_json(json), None)
             .err()
             .expect("bad config refused");
         assert_eq!(error_name(&err), "InvalidConfig", "{json}");
@@ -212,7 +216,7 @@ fn bad_config_is_invalid_config() {
     // NaN cannot be written in JSON: set it on the object.
     let config = config_json(r#"{"width_px": 320, "height_px": 240}"#);
     Reflect::set(&config, &"height_px".into(), &JsValue::from_f64(f64::NAN)).expect("set");
-    let err = Engine::new(config).err().expect("NaN height refused");
+    let err = Engine::new(config, None).err().expect("NaN height refused");
     assert_eq!(error_name(&err), "InvalidConfig");
     let config = config_json(r#"{"width_px": 320, "height_px": 240}"#);
     Reflect::set(
@@ -221,7 +225,7 @@ fn bad_config_is_invalid_config() {
         &JsValue::from_f64(f64::NAN),
     )
     .expect("set");
-    let err = Engine::new(config)
+    let err = Engine::new(config, None)
         .err()
         .expect("NaN camera height refused");
     assert_eq!(error_name(&err), "InvalidConfig");
@@ -330,19 +334,22 @@ fn a_valid_frame_returns_a_report_of_the_documented_shape() {
 }
 
 #[wasm_bindgen_test]
-fn disnet_weights_pass_as_the_page_reads_them_and_broken_ones_are_refused() {
-    // What the page does: the weights file's JSON as an object in the configuration.
-    let config = config_json(&format!(r#"{{"width_px": {W}, "height_px": {H}}}"#));
-    let weights = config_json(sightline::methods::disnet::SHIPPED_JSON);
-    Reflect::set(&config, &"disnet".into(), &weights).expect("set");
-    assert!(Engine::new(config).is_ok());
-    // The same file with its layers removed.
-    let config = config_json(&format!(r#"{{"width_px": {W}, "height_px": {H}}}"#));
-    let broken = config_json(sightline::methods::disnet::SHIPPED_JSON);
-    Reflect::set(&broken, &"layers".into(), &Array::new()).expect("set");
-    Reflect::set(&config, &"disnet".into(), &broken).expect("set");
-    let err = Engine::new(config).err().expect("broken weights refused");
-    assert_eq!(error_name(&err), "InvalidConfig");
+fn disnet_weights_pass_as_the_page_passes_them_and_broken_ones_are_refused() {
+    // What the page does: the shipped weights as the core's flat list (`disnet-weights.js`).
+    let config = || config_json(&format!(r#"{{"width_px": {W}, "height_px": {H}}}"#));
+    let flat = DisNetModel::shipped()
+        .expect("the shipped weights")
+        .to_flat();
+    assert!(Engine::new(config(), Some(flat.clone())).is_ok());
+    // The same list without its last bias, and with a NaN weight.
+    let mut nan = flat.clone();
+    nan[40] = f64::NAN;
+    for broken in [flat[..flat.len() - 1].to_vec(), nan] {
+        let err = Engine::new(config(), Some(broken))
+            .err()
+            .expect("broken weights refused");
+        assert_eq!(error_name(&err), "InvalidConfig");
+    }
 }
 
 /// A `VideoFrame` of `w × h` RGBA pixels, all zero.

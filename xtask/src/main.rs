@@ -104,7 +104,6 @@ fn app_files() -> Result<Vec<String>, Failure> {
         "web/pkg-tools/sightline_web_tools.js".into(),
         "web/pkg-tools/sightline_web_tools_bg.wasm".into(),
         "web/sample/walk/recording.json".into(),
-        "models/disnet.json".into(),
     ];
     for (dir, ext) in [
         ("icons", "png"),

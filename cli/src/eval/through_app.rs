@@ -283,8 +283,15 @@ fn run_frame(
         .view
         .rect(image.width(), image.height(), first.cx_px, first.cy_px);
     let view = image::imageops::crop_imm(&image, x0, y0, w, h).to_image();
-    let config = config_for(first, (w, h), models)?;
-    let mut app = AppPath::new(config, (w, h), detector.take(), options.cadence)?;
+    let config = config_for(first, (w, h))?;
+    let disnet = models.for_fold(first.fold()).clone();
+    let mut app = AppPath::new(
+        config,
+        Some(disnet),
+        (w, h),
+        detector.take(),
+        options.cadence,
+    )?;
     let obstacles: Vec<ReportedObstacle> =
         hold_still(&mut app, &view, options.hold_ms, MIN_FRAMES)?
             .obstacles
@@ -337,11 +344,7 @@ fn run_frame(
 
 /// The engine's configuration for a KITTI view, as the page makes it from
 /// `?height=1.65&hfov=<the view's field of view>`.
-fn config_for(
-    object: &KittiObject,
-    view: (u32, u32),
-    models: &mut Models,
-) -> Result<EngineConfig, String> {
+fn config_for(object: &KittiObject, view: (u32, u32)) -> Result<EngineConfig, String> {
     let (w, h) = working_size(view.0, view.1);
     let camera = CameraIntrinsics {
         focal_per_long_side: object.fx_px / f64::from(view.0.max(view.1)),
@@ -352,7 +355,6 @@ fn config_for(
     let config = EngineConfig {
         camera,
         camera_height_m: NOMINAL_CAMERA_HEIGHT_M,
-        disnet: Some(models.for_fold(object.fold()).model().clone()),
         ..EngineConfig::new(w, h)
     };
     config.validate().map_err(|e| e.to_string())?;

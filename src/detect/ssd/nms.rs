@@ -2,6 +2,7 @@
 
 use super::Detection;
 use crate::box_px::BoxPx;
+use crate::heapsort::sort_by_key_f64;
 
 /// Boxes of one class overlapping by more than this (IoU, 0–1) are one object.
 pub const NMS_IOU: f64 = 0.45;
@@ -33,7 +34,7 @@ pub fn continues(part: &Detection, whole: &BoxPx) -> bool {
 /// mean of itself and the dropped near-duplicates it suppressed ([`DUPLICATE_IOU`]).
 pub fn non_max_suppression(detections: &mut Vec<Detection>, iou_threshold: f64) {
     drop_continued_cuts(detections);
-    detections.sort_unstable_by(|a, b| b.score.total_cmp(&a.score));
+    sort_by_key_f64(detections, |d| -f64::from(d.score));
     let suppresses = |k: &Detection, d: &Detection| {
         k.class == d.class && k.box_px.iou(&d.box_px) > iou_threshold
     };
