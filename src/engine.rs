@@ -193,6 +193,9 @@ pub struct FrameReport {
     pub obstacles: Vec<ReportedObstacle>,
     /// How many obstacles were observed in this frame (before tracking).
     pub observed: usize,
+    /// How many tracks are begun and not yet confirmed: the page runs the learned detector as
+    /// often as it can while there are any, to confirm or drop them (and name them) soon.
+    pub pending: usize,
     has_warning: bool,
     warning_slot: Warning,
 }
@@ -205,6 +208,7 @@ impl FrameReport {
         self.has_warning = false;
         self.pose = None;
         self.observed = 0;
+        self.pending = 0;
     }
 
     /// The warning to give now, if any.
@@ -224,6 +228,7 @@ impl Serialize for FrameReport {
             pose: Option<PoseSummary>,
             obstacles: &'a [ReportedObstacle],
             observed: usize,
+            pending: usize,
             warning: Option<&'a Warning>,
         }
         View {
@@ -233,6 +238,7 @@ impl Serialize for FrameReport {
             pose: self.pose,
             obstacles: &self.obstacles,
             observed: self.observed,
+            pending: self.pending,
             warning: self.warning(),
         }
         .serialize(serializer)
@@ -311,6 +317,7 @@ impl Engine {
                 pose: None,
                 obstacles: Vec::with_capacity(MAX_TRACKS),
                 observed: 0,
+                pending: 0,
                 has_warning: false,
                 warning_slot: Warning::default(),
             },
@@ -431,7 +438,9 @@ impl Engine {
             tilt_noise: self.noise,
             sizes: &self.config.size_priors,
         };
-        self.detections.measure(t_ms, &ctx, self.disnet.as_mut());
+        let tracker = &self.tracker;
+        self.detections
+            .measure(t_ms, &ctx, self.disnet.as_mut(), |b| tracker.motion_at(b));
         self.known_boxes.clear();
         self.known_boxes.extend(self.detections.believed_boxes());
         self.detector
@@ -453,6 +462,12 @@ impl Engine {
     /// most urgent obstacle first and the rest by distance.
     fn speak(&mut self, t_ms: f64) {
         let report = &mut self.report;
+        report.pending = self
+            .tracker
+            .tracks()
+            .iter()
+            .filter(|t| !t.confirmed)
+            .count();
         for track in self.tracker.confirmed() {
             let mut phrase = Phrase::default();
             self.wording.write_phrase(

@@ -64,7 +64,9 @@ impl Direction {
 /// The clock hour of a bearing (degrees, positive right): 12 ahead, 30° an hour, 1–12.
 #[must_use]
 pub fn clock_hour(bearing_deg: f64) -> u32 {
-    let hours = (bearing_deg / 30.0).round().rem_euclid(12.0) as u32;
+    // In whole hours, so that the remainder is an integer's: a float remainder (`fmod`) is
+    // 2.6 KB of the page's module.
+    let hours = ((bearing_deg / 30.0).round() as i64).rem_euclid(12) as u32;
     if hours == 0 {
         12
     } else {

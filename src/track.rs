@@ -52,7 +52,9 @@ pub struct TrackParams {
     /// Closing speeds below this (m/s) give no time to contact.
     pub min_closing_mps: f64,
     /// Longest time a track lives unseen (ms), whoever looked: bounds how long a track of a
-    /// detector that stopped looking is kept.
+    /// detector that stopped looking is kept. At least as long as a learned detection is held
+    /// ([`crate::observe::DETECTIONS_STALE_MS`]): an object only the learned detector sees is
+    /// seen again only when its tile runs again.
     pub max_coast_ms: f64,
 }
 
@@ -65,10 +67,23 @@ impl Default for TrackParams {
             min_gate_m: 0.3,
             max_bearing_gap_deg: 8.0,
             min_closing_mps: 0.1,
-            max_coast_ms: 2000.0,
+            max_coast_ms: crate::observe::DETECTIONS_STALE_MS,
         }
     }
 }
+
+/// How fast a tracked obstacle's distance is closing, and how well that is known.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Motion {
+    /// Speed at which the distance shrinks (m/s; negative when it grows).
+    pub closing_mps: f64,
+    /// SD of that speed (m/s).
+    pub sigma_mps: f64,
+}
+
+/// Least overlap (intersection over union) of a box with a track's last box for the box to be
+/// taken as that track's object ([`Tracker::motion_at`]).
+const MOTION_MIN_IOU: f64 = 0.3;
 
 /// One tracked obstacle.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -284,6 +299,21 @@ impl Tracker {
     /// The confirmed tracks.
     pub fn confirmed(&self) -> impl Iterator<Item = &Track> {
         self.tracks.iter().filter(|t| t.confirmed)
+    }
+
+    /// The motion of the track whose last box overlaps `b` (pixels) most, by at least
+    /// [`MOTION_MIN_IOU`]; none when no track does.
+    #[must_use]
+    pub fn motion_at(&self, b: &BoxPx) -> Option<Motion> {
+        self.tracks
+            .iter()
+            .map(|t| (t.box_px.iou(b), t))
+            .filter(|(iou, _)| *iou >= MOTION_MIN_IOU)
+            .max_by(|a, b| a.0.total_cmp(&b.0))
+            .map(|(_, t)| Motion {
+                closing_mps: t.closing_speed_mps,
+                sigma_mps: t.cov[1][1].max(0.0).sqrt(),
+            })
     }
 
     /// Forgets every track (e.g. when the pose was lost for long).

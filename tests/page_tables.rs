@@ -12,6 +12,7 @@ use sightline::camera::StatedFocal;
 use sightline::engine::EngineConfig;
 use sightline::messages;
 use sightline::methods::disnet::DisNetModel;
+use sightline::observe::DETECTIONS_STALE_MS;
 use sightline::phrase::{DirectionStyle, Units, LOCALES};
 use sightline::settings::{schema, Values};
 
@@ -81,6 +82,15 @@ fn the_page_passes_the_shipped_disnet_weights() {
         &serde_json::Value::from(flat),
     );
     check_page_file("disnet-weights.js", &module);
+}
+
+#[test]
+fn the_pacer_holds_the_detectors_answers_as_long_as_the_engine_uses_them() {
+    // `pace.js` budgets the detector by how long the engine uses its answers.
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("web/js/pace.js");
+    let pace = std::fs::read_to_string(&path).expect("read pace.js");
+    let line = format!("export const DETECTIONS_STALE_MS = {DETECTIONS_STALE_MS};");
+    assert!(pace.contains(&line), "{} lacks `{line}`", path.display());
 }
 
 /// The engine configuration of the page with one numeric setting at `value`.

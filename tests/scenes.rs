@@ -105,6 +105,31 @@ fn the_box_in_the_path_comes_before_a_nearer_one_beside_it() {
 }
 
 #[test]
+fn a_new_obstacle_is_pending_until_its_track_is_confirmed() {
+    // The page runs the learned detector at its fastest while a report says tracks are pending.
+    let cfg = config();
+    let camera = CameraModel::new(&cfg.camera, W, H).unwrap();
+    let scene = Scene {
+        camera_height_m: cfg.camera_height_m,
+        boxes: vec![BoxObstacle::standard(0.0, 3.0)],
+        wall_y_m: 10.0,
+    };
+    let pitch_deg: f64 = 30.0;
+    let frame = scene.render(&camera, &Pose::from_pitch_roll(pitch_deg.to_radians(), 0.0));
+    let mut engine = Engine::new(cfg).unwrap();
+    let mut seen = Vec::new();
+    for i in 0..4 {
+        let t = f64::from(i) * 100.0;
+        let _ = engine.push_orientation(&OrientationSample::portrait_pitched(t, pitch_deg));
+        engine.set_input_rgba(&frame).unwrap();
+        let report = engine.process_frame(t).unwrap();
+        seen.push((report.pending, report.obstacles.len()));
+    }
+    // Confirmed at the third hit (`TrackParams::confirm_hits`): pending until then, not after.
+    assert_eq!(seen, [(1, 0), (1, 0), (0, 1), (0, 1)]);
+}
+
+#[test]
 fn no_pose_means_no_obstacles_and_silence() {
     let mut engine = Engine::new(config()).unwrap();
     let report = engine.process_frame(0.0).unwrap();

@@ -8,8 +8,9 @@
 //!    in the last [`SLOW_DOWN_AFTER_MS`] had an obstacle within [`NEAR_FACTOR`] × the warning
 //!    distance, every [`SLOW_FRAME_MS`] otherwise.
 //! 3. After each frame, the learned detector, when idle and within its budget (while nothing was
-//!    near, no sooner than [`DETECTIONS_STALE_MS`] less twice the time a round of its tiles
-//!    takes, shared over the round's frames, after its last frame, `pace.js`), takes the
+//!    near and the latest report had no track pending confirmation, no sooner than
+//!    [`DETECTIONS_STALE_MS`] less twice the time a round of its tiles takes, shared over the
+//!    round's frames, after its last frame, `pace.js`), takes the
 //!    same camera frame scaled to the detector size (long side [`DETECTOR_LONG_SIDE`],
 //!    `detector-link.js`), with the horizon row of the latest report, and runs this frame's
 //!    turn of its tile plan ([`TilePlan::keep_turn`], `sightline-web-ssd`); its detections
@@ -124,7 +125,8 @@ struct PageDetector {
 
 impl PageDetector {
     /// Runs the detector on `frame` (taken at `t_ms`) with `horizon_row` in working-frame
-    /// pixels, unless it is busy or, when `calm` (nothing near), its budget says wait.
+    /// pixels, unless it is busy or, when `calm` (nothing near, nothing pending), its budget
+    /// says wait.
     fn offer(
         &mut self,
         frame: &CameraFrame<'_>,
@@ -203,6 +205,8 @@ pub struct AppPath {
     detector: Option<PageDetector>,
     near_m: f64,
     last_near_ms: f64,
+    /// Whether the latest report had tracks pending confirmation.
+    tracks_pending: bool,
     horizon_row: Option<f64>,
     scaled: RgbaImage,
 }
@@ -246,6 +250,7 @@ impl AppPath {
             }),
             near_m,
             last_near_ms: f64::NEG_INFINITY,
+            tracks_pending: false,
             horizon_row: None,
             scaled: RgbaImage::new(working.0, working.1),
         })
@@ -292,7 +297,7 @@ impl AppPath {
             ));
         }
         // The page offers the frame to the detector before this frame's report is in.
-        let calm = t_ms - self.last_near_ms >= SLOW_DOWN_AFTER_MS;
+        let calm = t_ms - self.last_near_ms >= SLOW_DOWN_AFTER_MS && !self.tracks_pending;
         self.deliver(t_ms);
         if (fw, fh) == (w, h) {
             self.scaled.copy_from_slice(frame.image.as_raw());
@@ -314,6 +319,7 @@ impl AppPath {
         if nearest <= self.near_m {
             self.last_near_ms = t_ms;
         }
+        self.tracks_pending = report.pending > 0;
         let horizon = self.horizon_row;
         self.horizon_row = report.pose.and_then(|p| p.horizon_row);
         if let Some(detector) = &mut self.detector {

@@ -11,6 +11,7 @@ use crate::methods::disnet::DisNet;
 use crate::methods::Estimate;
 use crate::pose::{angle_below_horizontal, Pose};
 use crate::priors::SizePrior;
+use crate::track::{Motion, MIN_DISTANCE_M};
 
 /// Most detections held at once.
 pub const MAX_DETECTIONS: usize = 64;
@@ -18,9 +19,16 @@ pub const MAX_DETECTIONS: usize = 64;
 /// than the camera, and one detector frame runs only some tiles of its plan
 /// ([`crate::detect::ssd::TilePlan::keep_turn`]): a tile's detections reach the engine a
 /// detector frame late and must still serve the frames until that tile runs again, a round of
-/// the plan later. Within this time the tracker, and the distance and overlap checks of every
-/// merge, keep an old box from naming what has moved.
-pub const DETECTIONS_STALE_MS: f64 = 1200.0;
+/// the plan later. While nothing is near or new, the page runs each tile only as often as its
+/// answers stay in use (`web/js/pace.js`): this time is the detector's budget then, and most of
+/// the app's CPU. At 2.4 s a level phone's six tiles run about every 1.8 s on the test machine
+/// (1.6–1.7 detector frames a second; 0.43–0.47 cores for the whole walk against 0.74–0.94 at
+/// 1.2 s, interleaved in one session), and something new still makes the detector run at its
+/// fastest until it is confirmed ([`crate::engine::FrameReport::pending`]). Within this time the tracker, and the distance and
+/// overlap checks of every merge, keep an old box from naming what has moved, and an old box's
+/// size distance is brought to the frame by its track's motion, less certain the older it is
+/// ([`Detections::measure`]).
+pub const DETECTIONS_STALE_MS: f64 = 2400.0;
 /// How a detected box is read: its height against the class's, its edges with an SD of 2 pixels
 /// of the working frame.
 const READING: BoxReading = BoxReading {
@@ -134,10 +142,17 @@ impl Detections {
 
     /// Step 1 for one frame at `t_ms`: measures each detection held that is not stale as an
     /// obstacle, `disnet`, where given, joining the fusion of each. A measured size distance
-    /// is made less certain by how far the walker may have moved since the detection's frame
-    /// ([`WALKER_SPEED_MPS`]). Call before the ground detector, which is told
+    /// is brought from the detection's frame to this one by the `motion` of the tracked
+    /// obstacle its box is of, if any: moved by its closing speed, less certain by that speed's
+    /// SD times its age (with no track, by [`WALKER_SPEED_MPS`] times its age). Call before the ground detector, which is told
     /// [`Detections::believed_boxes`], and before [`super::merge_detections`].
-    pub fn measure(&mut self, t_ms: f64, ctx: &FrameContext<'_>, mut disnet: Option<&mut DisNet>) {
+    pub fn measure(
+        &mut self,
+        t_ms: f64,
+        ctx: &FrameContext<'_>,
+        mut disnet: Option<&mut DisNet>,
+        motion: impl Fn(&BoxPx) -> Option<Motion>,
+    ) {
         let Self {
             items, measured, ..
         } = self;
@@ -149,7 +164,7 @@ impl Detections {
             let age_s = ((t_ms - h.t_ms) / 1000.0).max(0.0);
             if let Some(mut m) = obstacle_of_detection(&h.detection, ctx, disnet.as_deref_mut()) {
                 if let Some(p) = m.pinhole.as_mut() {
-                    p.sigma_m = p.sigma_m.hypot(WALKER_SPEED_MPS * age_s);
+                    aged(p, age_s, motion(&h.detection.box_px));
                 }
                 m.fresh = h.fresh;
                 measured.push(m);
@@ -357,5 +372,23 @@ pub const WORN_CLASSES: [Class; 3] = [Class::Footwear, Class::Boot, Class::HighH
 pub const NAMING_MIN_SCORE: f32 = 0.4;
 
 /// The fastest a walker closes on an obstacle (m/s): how much less certain a detection's
-/// distance grows each second after its frame.
+/// distance grows each second after its frame when nothing tracked tells how it moves.
 pub const WALKER_SPEED_MPS: f64 = 1.5;
+
+/// A size distance measured `age_s` seconds ago, brought to now: moved by the closing speed of
+/// the tracked obstacle it is of (the tracker's prediction), and less certain by that speed's
+/// SD times its age; with no track, not moved and less certain by [`WALKER_SPEED_MPS`] times
+/// its age. A held detection thus keeps its weight while the tracker sees the object still, and
+/// follows it while the walker closes on it. While something is near the detector runs as fast
+/// as it can, so its answers are young and a wrong speed moves them little.
+pub(super) fn aged(p: &mut Estimate, age_s: f64, motion: Option<Motion>) {
+    let Motion {
+        closing_mps,
+        sigma_mps,
+    } = motion.unwrap_or(Motion {
+        closing_mps: 0.0,
+        sigma_mps: WALKER_SPEED_MPS,
+    });
+    p.distance_m = (p.distance_m - closing_mps * age_s).max(MIN_DISTANCE_M);
+    p.sigma_m = p.sigma_m.hypot(sigma_mps * age_s);
+}

@@ -21,7 +21,7 @@ fn measure_and_merge(
     setup: &FrameContext<'_>,
     disnet: Option<&mut DisNet>,
 ) -> bool {
-    detections.measure(t_ms, setup, disnet);
+    detections.measure(t_ms, setup, disnet, |_| None);
     merge_detections(observations, detections, setup);
     let looked = !detections.looked.is_empty();
     detections.used();
@@ -327,14 +327,14 @@ fn a_box_filling_the_view_is_not_named_by_a_class_too_small_for_it() {
     assert_eq!(seen[0].label, None, "{seen:?}");
     // Nor does it keep the floor from being learnt under it; a person whose size fits does.
     let mut wall = laptop_at(b);
-    wall.measure(0.0, &setup, None);
+    wall.measure(0.0, &setup, None, |_| None);
     assert_eq!(wall.believed_boxes().count(), 0);
     let person = person_box(&cam, 5.0);
     let mut d = detections(person, 0.0);
-    d.measure(0.0, &setup, None);
+    d.measure(0.0, &setup, None, |_| None);
     assert_eq!(d.believed_boxes().collect::<Vec<_>>(), [person]);
     // Stale detections are measured as none.
-    d.measure(DETECTIONS_STALE_MS + 1.0, &setup, None);
+    d.measure(DETECTIONS_STALE_MS + 1.0, &setup, None, |_| None);
     assert_eq!(d.believed_boxes().count(), 0);
 }
 
@@ -602,4 +602,45 @@ fn a_part_cut_by_its_tile_yields_to_the_whole_object_from_another_frame() {
     d.set(100.0, &whole_frame(), &[whole], 320.0, 240.0);
     assert_eq!(d.items.len(), 1);
     assert_eq!(d.items[0].detection.box_px, car);
+}
+
+#[test]
+fn a_held_size_distance_follows_its_track_and_without_one_grows_uncertain_by_a_walkers_speed() {
+    use crate::methods::{estimate, Method};
+    use crate::track::Motion;
+    let fresh = estimate(8.0, 0.5, Method::Pinhole).unwrap();
+    let after = |motion| {
+        let mut p = fresh;
+        detections::aged(&mut p, 2.0, motion);
+        (p.distance_m, p.sigma_m)
+    };
+    // Seen still (closing 0 ± 0.3 m/s): it keeps its distance and most of its weight.
+    let (d, s) = after(Some(Motion {
+        closing_mps: 0.0,
+        sigma_mps: 0.3,
+    }));
+    assert_eq!(d, 8.0);
+    assert!((s - 0.5f64.hypot(0.6)).abs() < 1e-12);
+    // Closed on at 1.4 m/s: 2.8 m nearer now.
+    let (d, _) = after(Some(Motion {
+        closing_mps: 1.4,
+        sigma_mps: 0.3,
+    }));
+    assert!((d - 5.2).abs() < 1e-12);
+    // No track: where it was, uncertain by a walker's 1.5 m/s over 2 s.
+    let (d, s) = after(None);
+    assert_eq!(d, 8.0);
+    assert!((s - 0.5f64.hypot(2.0 * WALKER_SPEED_MPS)).abs() < 1e-12);
+    // Receding at 1 m/s: 2 m farther.
+    let (d, _) = after(Some(Motion {
+        closing_mps: -1.0,
+        sigma_mps: 0.3,
+    }));
+    assert!((d - 10.0).abs() < 1e-12);
+    // Never through the camera.
+    let (d, _) = after(Some(Motion {
+        closing_mps: 10.0,
+        sigma_mps: 0.3,
+    }));
+    assert_eq!(d, crate::track::MIN_DISTANCE_M);
 }

@@ -15,6 +15,7 @@
  * @property {'ok'|'no_pose'} status `no_pose`: no orientation, nothing could be measured
  * @property {TrackedObstacle[]} obstacles confirmed obstacles, the most urgent first (in the
  *   walker's path, then the soonest contact, then the nearest), the rest by distance
+ * @property {number} pending tracks begun and not yet confirmed
  * @property {{phrase: string, band_phrase: string, distance_m: number, bearing_deg: number, urgency: 'warning'|'close',
  *   interrupt: boolean, repeat: boolean}|null} warning what to say now, if anything (`repeat`: the
  *   words of the warning before it, said again after the repeat interval; no news)

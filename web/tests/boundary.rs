@@ -257,6 +257,7 @@ fn a_valid_frame_returns_a_report_of_the_documented_shape() {
             "camera_calibrated",
             "observed",
             "obstacles",
+            "pending",
             "pose",
             "status",
             "t_ms",

@@ -46,15 +46,20 @@ test('frame pacing: slow with nothing near, fast at once when something is, slow
   assert.ok(SLOW_FRAME_MS < 1000 / 2, 'even slow, reports come well inside the 1 s watchdog');
 });
 
-test('detector budget: while nothing is near, its answers never lapse and no more; near, as fast as it runs', () => {
+test('detector budget: while nothing is near or pending, its answers never lapse and no more; else as fast as it runs', () => {
   const pacer = new FramePacer({ warnM: 2.5 });
   assert.equal(pacer.detectorPeriodMs(0, 0), DETECTIONS_STALE_MS);
   assert.equal(pacer.detectorPeriodMs(0, 200), DETECTIONS_STALE_MS - 400, 'the next answer is in before the last lapses');
-  assert.equal(pacer.detectorPeriodMs(0, 900), 0, 'a slow detector runs back to back');
+  assert.equal(pacer.detectorPeriodMs(0, DETECTIONS_STALE_MS / 2), 0, 'a slow detector runs back to back');
   assert.equal(pacer.detectorPeriodMs(0, 100, 3), (DETECTIONS_STALE_MS - 600) / 3, 'a round of 3 frames as one frame of the whole plan');
   pacer.observe(ok({ distance_m: 3, bearing_deg: 0 }), 100);
   assert.equal(pacer.detectorPeriodMs(100, 200), 0, 'something within 1.5 × the warning distance');
   assert.equal(pacer.detectorPeriodMs(100 + SLOW_DOWN_AFTER_MS, 200), DETECTIONS_STALE_MS - 400, 'calm again');
+  pacer.observe({ ...ok({ distance_m: 12, bearing_deg: 0 }), pending: 1 }, 5000);
+  assert.equal(pacer.detectorPeriodMs(5000, 200), 0, 'a track pending confirmation: as fast as it runs');
+  assert.equal(pacer.periodMs(5000), SLOW_FRAME_MS, 'the camera stays slow for it');
+  pacer.observe({ ...ok({ distance_m: 12, bearing_deg: 0 }), pending: 0 }, 5200);
+  assert.equal(pacer.detectorPeriodMs(5200, 200), DETECTIONS_STALE_MS - 400, 'confirmed: calm at once');
 });
 
 test('the detector link takes a frame only when idle and the budget allows', async () => {
