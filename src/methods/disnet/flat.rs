@@ -23,7 +23,7 @@ pub const FLAT_VERSION: f64 = 1.0;
 /// Most layers a flat model may declare (keeps a malformed list from allocating without bound).
 pub const MAX_LAYERS: usize = 16;
 
-/// The names of the activations in the order of their codes.
+/// The activations in the order of their codes in the flat layout.
 const ACTIVATIONS: [Activation; 3] = [Activation::Tanh, Activation::Relu, Activation::Linear];
 
 impl DisNetModel {
