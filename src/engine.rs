@@ -361,7 +361,8 @@ impl Engine {
 
     /// Gives the learned detector's latest detections, found in `tiles` of the frame taken at
     /// `t_ms`, all in pixels of the working frame; each is used for frames up to
-    /// [`crate::observe::DETECTIONS_STALE_MS`] away, until those tiles are looked at again
+    /// [`crate::observe::DETECTIONS_STALE_MS`] away ([`crate::observe::ZOOMED_STALE_MS`] when
+    /// `tiles` are all zoomed ones), until those tiles are looked at again
     /// ([`Detections::set`]). Boxes that are not finite or lie outside the frame are dropped.
     pub fn push_detections(&mut self, t_ms: f64, tiles: &[Tile], detections: &[Detection]) {
         let (w, h) = (

@@ -53,8 +53,9 @@ pub struct TrackParams {
     pub min_closing_mps: f64,
     /// Longest time a track lives unseen (ms), whoever looked: bounds how long a track of a
     /// detector that stopped looking is kept. At least as long as a learned detection is held
-    /// ([`crate::observe::DETECTIONS_STALE_MS`]): an object only the learned detector sees is
-    /// seen again only when its tile runs again.
+    /// (a zoomed tile's, [`crate::observe::ZOOMED_STALE_MS`]): an object only the learned
+    /// detector sees is seen again only when its tile runs again. A track whose detectors
+    /// looked and did not find it is dropped by its misses first.
     pub max_coast_ms: f64,
 }
 
@@ -67,7 +68,7 @@ impl Default for TrackParams {
             min_gate_m: 0.3,
             max_bearing_gap_deg: 8.0,
             min_closing_mps: 0.1,
-            max_coast_ms: crate::observe::DETECTIONS_STALE_MS,
+            max_coast_ms: crate::observe::ZOOMED_STALE_MS,
         }
     }
 }
@@ -80,6 +81,10 @@ pub struct Motion {
     /// SD of that speed (m/s).
     pub sigma_mps: f64,
 }
+
+/// Overlap (intersection over union) above which an observation's box counts as on a track's
+/// last box ([`Track::cost`]).
+const OVERLAP_IOU: f64 = 0.1;
 
 /// Least overlap (intersection over union) of a box with a track's last box for the box to be
 /// taken as that track's object ([`Tracker::motion_at`]).
@@ -249,14 +254,26 @@ impl Track {
         }
     }
 
-    /// Step 2's cost of matching `o` at `t_ms`, or `None` outside the gate.
+    /// Step 2's cost of matching `o` at `t_ms`, or `None` outside the gate. The gate is three
+    /// combined SDs of the distance (and [`TrackParams::min_gate_m`]), for an observation whose
+    /// box overlaps the track's or lies within [`TrackParams::max_bearing_gap_deg`] of it. Only
+    /// an overlapping box may use how far the track could have moved since it was last seen (its
+    /// predicted SD): one beside it has nothing but its distance to say it is the same object,
+    /// and a track unseen for a second would otherwise take whatever stands near its bearing
+    /// within metres (KITTI 000046: a far car's track, 1 s after the calm detector's last answer,
+    /// took a ground obstacle 4 m nearer beside it, and kept it).
     fn cost(&self, o: &Obstacle, t_ms: f64, params: &TrackParams) -> Option<f64> {
         let (d, cov) = self.predicted(t_ms, params.accel_sigma_mps2.powi(2));
-        let sigma = (cov[0][0] + o.estimate.sigma_m.powi(2)).sqrt();
-        let gap = (o.estimate.distance_m - d).abs();
         let overlap = self.box_px.iou(&o.box_px);
+        let track_var = if overlap > OVERLAP_IOU {
+            cov[0][0]
+        } else {
+            self.sigma_m.powi(2)
+        };
+        let sigma = (track_var + o.estimate.sigma_m.powi(2)).sqrt();
+        let gap = (o.estimate.distance_m - d).abs();
         let bearing_gap = (o.bearing_deg - self.bearing_deg).abs();
-        let near = overlap > 0.1 || bearing_gap <= params.max_bearing_gap_deg;
+        let near = overlap > OVERLAP_IOU || bearing_gap <= params.max_bearing_gap_deg;
         (gap <= 3.0 * sigma + params.min_gate_m && near)
             .then(|| gap / (sigma + params.min_gate_m) + (1.0 - overlap))
     }
@@ -389,12 +406,14 @@ mod tests {
             y0: 0.0,
             side: 240.0,
             inner_edges: [false, false, true, false],
+            zoomed: false,
         },
         Tile {
             x0: 80.0,
             y0: 0.0,
             side: 240.0,
             inner_edges: [true, false, false, false],
+            zoomed: false,
         },
     ];
 
@@ -447,6 +466,44 @@ mod tests {
             track.closing_speed_mps
         );
         assert!((track.time_to_contact_s.unwrap() - 2.1).abs() < 0.4);
+    }
+
+    #[test]
+    fn an_unseen_track_is_not_taken_over_by_an_observation_beside_it_that_only_its_motion_allows() {
+        // A still car 15 m ahead, seen five times, then not for 1 s (the calm detector's gap
+        // between answers): the motion model's prediction has grown by then. An observation
+        // beside its box (no overlap, 2° off) 3.5 m nearer is another object: the track's own
+        // SD does not reach it, and it starts its own track. One on the car's box does take it.
+        let far = |x: f64| Obstacle {
+            box_px: BoxPx::new(x, 100.0, x + 40.0, 130.0),
+            ..obs(15.0, 0.0, x)
+        };
+        let mut t = Tracker::new(TrackParams::default(), 8);
+        for i in 0..5 {
+            t.update(f64::from(i) * 200.0, &[far(100.0)], GROUND);
+        }
+        let track = t.confirmed().next().copied().unwrap();
+        let beside = Obstacle {
+            bearing_deg: 2.0,
+            box_px: BoxPx::new(150.0, 120.0, 170.0, 160.0),
+            ..obs(11.5, 2.0, 150.0)
+        };
+        let mut apart = t.clone();
+        apart.update(1800.0, &[beside], GROUND);
+        let kept = apart.tracks().iter().find(|k| k.id == track.id).unwrap();
+        assert!(
+            (kept.distance_m - track.distance_m).abs() < 1e-9,
+            "{kept:?}"
+        );
+        assert_eq!(apart.tracks().len(), 2, "a track of its own");
+        let on_it = Obstacle {
+            box_px: BoxPx::new(105.0, 105.0, 145.0, 135.0),
+            ..beside
+        };
+        t.update(1800.0, &[on_it], GROUND);
+        let moved = t.tracks().iter().find(|k| k.id == track.id).unwrap();
+        assert!(moved.distance_m < track.distance_m - 1.0, "{moved:?}");
+        assert_eq!(t.tracks().len(), 1);
     }
 
     #[test]
@@ -587,6 +644,7 @@ mod tests {
             y0: 60.0,
             side: 120.0,
             inner_edges: [true; 4],
+            zoomed: true,
         }];
         let mut t = Tracker::new(TrackParams::default(), 8);
         for i in 0..12 {

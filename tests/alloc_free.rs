@@ -32,8 +32,12 @@ fn process_frame_allocates_nothing_after_warm_up() {
     };
     let camera = CameraModel::new(&config.camera, 160, 120).unwrap();
     let pose = Pose::from_pitch_roll(20f64.to_radians(), 0.0);
-    // An approach: the box comes closer, so obstacles, warnings and interrupts all happen.
-    let frames: Vec<Vec<u8>> = [5.0, 4.0, 3.0, 2.5, 2.0, 1.5, 1.2]
+    // An approach and a retreat, over and over: the box comes closer and goes again, so
+    // obstacles, warnings and interrupts all happen. (Not a jump from 1.2 m back to 5 m, as
+    // before: from the third round on, the ground detector no longer saw the box, and the
+    // warnings counted came from tracks left behind that took an observation beside their box,
+    // which `Track::cost` no longer allows.)
+    let frames: Vec<Vec<u8>> = [5.0, 4.0, 3.0, 2.5, 2.0, 1.5, 1.2, 1.5, 2.0, 2.5, 3.0, 4.0]
         .iter()
         .map(|&d| {
             let scene = Scene {

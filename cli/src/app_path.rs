@@ -9,8 +9,8 @@
 //!    distance, every [`SLOW_FRAME_MS`] otherwise.
 //! 3. After each frame, the learned detector, when idle and within its budget (while nothing was
 //!    near and the latest report had no track pending confirmation, no sooner than
-//!    [`DETECTIONS_STALE_MS`] less twice the time a round of its tiles takes, shared over the
-//!    round's frames, after its last frame, `pace.js`), takes the
+//!    [`DETECTIONS_STALE_MS`] less twice the time a round of its full-frame tiles takes, shared
+//!    over the round's frames, after its last frame, `pace.js`), takes the
 //!    same camera frame scaled to the detector size (long side [`DETECTOR_LONG_SIDE`],
 //!    `detector-link.js`), with the horizon row of the latest report, and runs this frame's
 //!    turn of its tile plan ([`TilePlan::keep_turn`], `sightline-web-ssd`); its detections
@@ -24,7 +24,7 @@
 
 use image::imageops::{self, FilterType};
 use image::RgbaImage;
-use sightline::detect::ssd::{Detection, Tile, TilePlan};
+use sightline::detect::ssd::{Detection, Pace, Tile, TilePlan};
 use sightline::engine::{Engine, EngineConfig, FrameReport};
 use sightline::methods::disnet::DisNet;
 use sightline::observe::DETECTIONS_STALE_MS;
@@ -148,8 +148,9 @@ impl PageDetector {
         let (w, h) = self.size;
         let horizon = horizon_row.map(|r| r * f64::from(h) / f64::from(working.1));
         let mut plan = TilePlan::new(w as usize, h as usize, horizon, horizon.is_some());
-        self.last_round = plan.turns_per_round();
-        plan.keep_turn(self.turn);
+        let pace = if calm { Pace::Calm } else { Pace::Busy };
+        self.last_round = plan.turns_per_round(pace);
+        plan.keep_turn(self.turn, pace);
         self.turn = self.turn.wrapping_add(1);
         let detections = self.detect(frame, horizon.map(f64::to_bits), &plan)?;
         self.last_frame_ms = self.cadence.inference_ms * plan.tiles.len() as f64;

@@ -3,7 +3,7 @@
 
 use crate::box_px::BoxPx;
 use crate::context::FrameContext;
-use crate::detect::ssd::{continues, tiles_see, Class, Detection, Tile, TilePlan};
+use crate::detect::ssd::{continues, tiles_see, Class, Detection, Tile, TilePlan, ZOOMED_ROUNDS};
 use crate::detect::{Obstacle, Sources};
 use crate::estimate::{estimate_box, BoxReading, SizeAxis};
 use crate::heapsort::sort_by;
@@ -19,16 +19,22 @@ pub const MAX_DETECTIONS: usize = 64;
 /// than the camera, and one detector frame runs only some tiles of its plan
 /// ([`crate::detect::ssd::TilePlan::keep_turn`]): a tile's detections reach the engine a
 /// detector frame late and must still serve the frames until that tile runs again, a round of
-/// the plan later. While nothing is near or new, the page runs each tile only as often as its
-/// answers stay in use (`web/js/pace.js`): this time is the detector's budget then, and most of
-/// the app's CPU. At 2.4 s a level phone's six tiles run about every 1.8 s on the test machine
-/// (1.6–1.7 detector frames a second; 0.43–0.47 cores for the whole walk against 0.74–0.94 at
-/// 1.2 s, interleaved in one session), and something new still makes the detector run at its
-/// fastest until it is confirmed ([`crate::engine::FrameReport::pending`]). Within this time the tracker, and the distance and
-/// overlap checks of every merge, keep an old box from naming what has moved, and an old box's
-/// size distance is brought to the frame by its track's motion, less certain the older it is
-/// ([`Detections::measure`]).
+/// the plan later. While nothing is near or new, the page runs each full-frame tile only as
+/// often as its answers stay in use (`web/js/pace.js`), and each zoomed tile half as often
+/// ([`ZOOMED_STALE_MS`]): this time is the detector's budget then, and most of the app's CPU.
+/// At 2.4 s a level phone's full-frame tiles run every 2 s and its horizon tiles every 4 s on
+/// the test machine (1.0 detector frames a second; 0.35–0.38 cores for the whole walk, against
+/// 0.42–0.49 with every tile every 1.8 s, interleaved in one session), and something new
+/// still makes the detector run at its fastest, every tile in turn, until it is confirmed
+/// ([`crate::engine::FrameReport::pending`]). Within this time the tracker, and the distance
+/// and overlap checks of every merge, keep an old box from naming what has moved, and an old
+/// box's size distance is brought to the frame by its track's motion, less certain the older
+/// it is ([`Detections::measure`]).
 pub const DETECTIONS_STALE_MS: f64 = 2400.0;
+/// How long the answers of a detector frame that ran only zoomed tiles are used (ms): those
+/// tiles run once in [`ZOOMED_ROUNDS`] rounds of the full-frame ones
+/// ([`crate::detect::ssd::TilePlan::keep_turn`]), so [`DETECTIONS_STALE_MS`] that many times.
+pub const ZOOMED_STALE_MS: f64 = DETECTIONS_STALE_MS * ZOOMED_ROUNDS as f64;
 /// How a detected box is read: its height against the class's, its edges with an SD of 2 pixels
 /// of the working frame.
 const READING: BoxReading = BoxReading {
@@ -43,6 +49,9 @@ pub struct Held {
     pub detection: Detection,
     /// Time of the frame it was found in (ms).
     pub t_ms: f64,
+    /// How long after `t_ms` it is used (ms): [`ZOOMED_STALE_MS`] when its frame ran zoomed
+    /// tiles only, else [`DETECTIONS_STALE_MS`].
+    pub stale_ms: f64,
     /// True until a frame has used it: it is evidence once.
     pub fresh: bool,
 }
@@ -106,9 +115,14 @@ impl Detections {
         self.looked
             .extend(tiles.iter().take(TilePlan::MAX_TILES).copied());
         let new = || detections.iter().filter(|d| valid(d, width, height));
+        let stale_ms = if !tiles.is_empty() && tiles.iter().all(|t| t.zoomed) {
+            ZOOMED_STALE_MS
+        } else {
+            DETECTIONS_STALE_MS
+        };
         self.items.retain(|h| {
             let d = &h.detection;
-            (t_ms - h.t_ms).abs() <= DETECTIONS_STALE_MS
+            (t_ms - h.t_ms).abs() <= h.stale_ms
                 && !tiles_see(tiles, &d.box_px)
                 && !new().any(|n| n.class == d.class && continues(d, &n.box_px))
         });
@@ -134,6 +148,7 @@ impl Detections {
                 self.items.push(Held {
                     detection: d,
                     t_ms,
+                    stale_ms,
                     fresh: true,
                 });
             }
@@ -158,7 +173,7 @@ impl Detections {
         } = self;
         measured.clear();
         for h in items.iter() {
-            if (t_ms - h.t_ms).abs() > DETECTIONS_STALE_MS {
+            if (t_ms - h.t_ms).abs() > h.stale_ms {
                 continue;
             }
             let age_s = ((t_ms - h.t_ms) / 1000.0).max(0.0);

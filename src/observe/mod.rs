@@ -40,7 +40,7 @@ mod tests;
 
 pub use detections::{
     Detections, Held, DETECTIONS_STALE_MS, MAX_DETECTIONS, NAMING_MIN_SCORE, WALKER_SPEED_MPS,
-    WORN_CLASSES,
+    WORN_CLASSES, ZOOMED_STALE_MS,
 };
 pub use focus::{merge_focus, Focus, FOCUS_STALE_MS};
 pub use ground::GroundMeasure;

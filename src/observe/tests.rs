@@ -576,8 +576,11 @@ fn a_tiles_detections_are_held_until_that_tile_looks_again() {
     let moved = BoxPx::new(b.left + 1.0, b.top, b.right + 1.0, b.bottom);
     d.set(100.0, &elsewhere, &[person(moved)], 320.0, 240.0);
     assert_eq!(d.items.len(), 2);
-    // Once stale it goes, whoever looks.
+    // Found by horizon tiles, which run once in two rounds of the full-frame ones, they are
+    // held twice as long as a full-frame tile's; once stale they go, whoever looks.
     d.set(DETECTIONS_STALE_MS + 101.0, &[], &[], 320.0, 240.0);
+    assert_eq!(d.items.len(), 2);
+    d.set(ZOOMED_STALE_MS + 101.0, &[], &[], 320.0, 240.0);
     assert!(d.items.is_empty());
 }
 

@@ -60,7 +60,9 @@ for (let run = 1; run <= RUNS; run++) {
   });
   test(`run ${run}: an approach from 6 m is warned of within 1 s of the first report that holds it`, async () => {
     const sceneAt = (t_ms) => ({ camera: CAMERA, box: boxAt(Math.max(1.5, 6 - t_ms / 1500), 0), wall_y_m: 12 });
-    const latency = await firstWarning(`latency-approach-${run}`, sceneAt, 8000);
+    // 4 s of it (the camera then loops): the warning is due within 5 m, reached after 1.5 s.
+    // Each frame differs, so each is rendered: 8 s took CI's concurrent e2e run 130 s.
+    const latency = await firstWarning(`latency-approach-${run}`, sceneAt, 4000);
     latencies.push({ scene: 'approach from 6 m', latency });
     assert.ok(latency <= FIRST_WARNING_MS, `${Math.round(latency)} ms`);
   });

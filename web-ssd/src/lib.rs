@@ -23,7 +23,7 @@
 use std::sync::Once;
 
 use sightline::detect::ssd::{
-    input_from_rgba, non_max_suppression, Detection, InputLayout, SsdDecoder, Tile, TilePlan,
+    input_from_rgba, non_max_suppression, Detection, InputLayout, Pace, SsdDecoder, Tile, TilePlan,
     INPUT_LEN, NMS_IOU, NUM_ANCHORS, NUM_CLASSES,
 };
 use sightline_web_edge::{copy_rgba, core_error, named_error};
@@ -110,18 +110,23 @@ impl Detector {
 
     /// Starts a frame: of the plan's square tiles over it, plus tiles of half the side along
     /// the horizon when `horizon_row` (pixels) is given and in the frame, this frame's turn
-    /// ([`TilePlan::keep_turn`]: two, the next in the plan's order). Returns the number of tiles
-    /// to run; [`Detector::round`] says in how many frames every tile runs once.
-    pub fn plan(&mut self, horizon_row: Option<f64>) -> u32 {
+    /// ([`TilePlan::keep_turn`]: `calm`, the full-frame tiles every other frame and half the
+    /// horizon tiles in the others; else every tile in turn, two a frame). Returns the number of
+    /// tiles to run; [`Detector::round`] says in how many frames every full-frame tile runs
+    /// once.
+    pub fn plan(&mut self, horizon_row: Option<f64>, calm: bool) -> u32 {
+        let pace = if calm { Pace::Calm } else { Pace::Busy };
         self.plan = TilePlan::new(self.width, self.height, horizon_row, horizon_row.is_some());
-        self.round = self.plan.turns_per_round() as u32;
-        self.plan.keep_turn(self.turn);
+        self.round = self.plan.turns_per_round(pace) as u32;
+        self.plan.keep_turn(self.turn, pace);
         self.turn = self.turn.wrapping_add(1);
         self.found.clear();
         self.plan.tiles.len() as u32
     }
 
-    /// In how many detector frames every tile of the last plan runs once (1 when it runs whole).
+    /// In how many detector frames every full-frame tile of the last plan runs once (1 when it
+    /// runs whole; each horizon tile runs once in [`sightline::detect::ssd::ZOOMED_ROUNDS`]
+    /// rounds).
     #[must_use]
     pub fn round(&self) -> u32 {
         self.round

@@ -66,7 +66,7 @@ fn the_input_is_the_frame_in_minus_one_to_one_channels_last() {
         }
     }
     assert!(
-        detector.plan(Some(240.0)) >= 2,
+        detector.plan(Some(240.0), false) >= 2,
         "a square and horizon tiles"
     );
     detector.tile_input(0).expect("tile 0");
@@ -87,7 +87,7 @@ fn the_input_is_the_frame_in_minus_one_to_one_channels_last() {
 #[wasm_bindgen_test]
 fn one_confident_anchor_becomes_one_detection_in_frame_pixels() {
     let mut detector = Detector::new(640, 480).expect("valid");
-    let tiles = detector.plan(None);
+    let tiles = detector.plan(None, false);
     assert!(tiles >= 1);
     for tile in 0..tiles {
         // Tile 0 holds a Person (class 1) at logit 5; the other tiles hold nothing.
@@ -106,7 +106,7 @@ fn one_confident_anchor_becomes_one_detection_in_frame_pixels() {
     assert!(x1 < x2 && y1 < y2, "{flat:?}");
     assert!(x2 > 0.0 && y2 > 0.0 && x1 < 640.0 && y1 < 480.0, "{flat:?}");
     // Below the score threshold, nothing.
-    detector.plan(None);
+    detector.plan(None, false);
     write_outputs(&mut detector, Some((1000, 1, -1.0)));
     detector.decode_tile(0, 0.4).expect("decoded");
     assert!(detector.finish().is_empty());
@@ -115,7 +115,7 @@ fn one_confident_anchor_becomes_one_detection_in_frame_pixels() {
 #[wasm_bindgen_test]
 fn a_tile_the_plan_does_not_have_is_an_invalid_config() {
     let mut detector = Detector::new(320, 240).expect("valid");
-    let tiles = detector.plan(None);
+    let tiles = detector.plan(None, false);
     for err in [
         detector.tile_input(tiles).expect_err("rejected"),
         detector.decode_tile(tiles, 0.4).expect_err("rejected"),
@@ -129,7 +129,7 @@ fn a_level_frames_tiles_run_two_a_frame_in_turn() {
     let mut detector = Detector::new(640, 480).expect("valid");
     let mut seen: Vec<Vec<f64>> = vec![];
     for _ in 0..4 {
-        assert_eq!(detector.plan(Some(240.0)), 2, "two tiles a frame");
+        assert_eq!(detector.plan(Some(240.0), false), 2, "two tiles a frame");
         assert_eq!(detector.round(), 3, "6 tiles in 3 frames");
         let looked = detector.looked();
         assert_eq!(looked.len(), 2 * 3, "{looked:?}");
@@ -142,6 +142,25 @@ fn a_level_frames_tiles_run_two_a_frame_in_turn() {
     }
     assert_eq!(seen[3], seen[0]);
     // Pitched down (no horizon in view): its two tiles every frame.
-    assert_eq!(detector.plan(None), 2);
+    assert_eq!(detector.plan(None, false), 2);
     assert_eq!(detector.round(), 1);
+}
+
+#[wasm_bindgen_test]
+fn calm_a_level_frames_full_frame_tiles_run_every_other_frame() {
+    let mut detector = Detector::new(640, 480).expect("valid");
+    let mut seen: Vec<Vec<f64>> = vec![];
+    for _ in 0..5 {
+        assert_eq!(detector.plan(Some(240.0), true), 2, "two tiles a frame");
+        assert_eq!(detector.round(), 2, "the full-frame tiles every 2 frames");
+        seen.push(detector.looked());
+    }
+    // Full-frame, horizon (first half), full-frame, horizon (second half), full-frame.
+    assert!(seen[0] == seen[2] && seen[2] == seen[4], "{seen:?}");
+    assert!(seen[0].chunks(3).all(|t| t[2] == 480.0), "{seen:?}");
+    assert!(seen[1]
+        .chunks(3)
+        .chain(seen[3].chunks(3))
+        .all(|t| t[2] == 240.0));
+    assert_ne!(seen[1], seen[3]);
 }

@@ -24,7 +24,7 @@ async fn a_frame_of_its_size_is_copied_in_and_another_size_refused() {
     let copied = detector.copy_frame(&frame_of(80, 60)).expect("its size");
     JsFuture::from(copied).await.expect("copyTo resolves");
     assert_eq!(
-        detector.plan(None),
+        detector.plan(None, false),
         2,
         "two overlapping 60-px squares over the 80 × 60 frame"
     );

@@ -141,12 +141,14 @@ export class DetectorLink {
   /**
    * Offers a frame taken at `t_ms`: when idle and at least `periodMs` after the last frame it
    * took (the battery budget, `pace.js`), `grab(width, height)` is called for an `ImageBitmap`
-   * of the detector's size, which is transferred to the worker.
+   * of the detector's size, which is transferred to the worker; `calm` (nothing near, nothing
+   * pending) chooses the calm turns of its tiles.
    * @param {(width: number, height: number) => Promise<ImageBitmap>} grab
    * @param {number} t_ms
    * @param {number} [periodMs]
+   * @param {boolean} [calm]
    */
-  async offer(grab, t_ms, periodMs = 0) {
+  async offer(grab, t_ms, periodMs = 0, calm = false) {
     if (!this.idle || t_ms - this.lastTakenMs < periodMs) return;
     this.busy = true;
     this.lastTakenMs = t_ms;
@@ -154,7 +156,7 @@ export class DetectorLink {
     try {
       const bitmap = await grab(this.size.width, this.size.height);
       if (!this.worker) return bitmap.close();
-      this.worker.postMessage({ type: 'frame', t_ms, bitmap, horizonRow: this.horizonRow }, [bitmap]);
+      this.worker.postMessage({ type: 'frame', t_ms, bitmap, horizonRow: this.horizonRow, calm }, [bitmap]);
     } catch {
       this.busy = false;
     }

@@ -11,12 +11,13 @@
  *
  * Messages in:
  * - `{type: 'init', width, height, minScore}` → `{type: 'ready', loadMs, build}`
- * - `{type: 'frame', t_ms, bitmap, horizonRow}` (an `ImageBitmap` of `width × height`,
- *   transferred; `horizonRow` in its pixels or null) → `{type: 'detections', t_ms, flat,
+ * - `{type: 'frame', t_ms, bitmap, horizonRow, calm}` (an `ImageBitmap` of `width × height`,
+ *   transferred; `horizonRow` in its pixels or null; `calm`: the calm turns of the tiles) → `{type: 'detections', t_ms, flat,
  *   looked, ms, networkMs, tiles, round}` with `flat` = `[class, score, x1, y1, x2, y2, cut]`
  *   per detection (`cut`: the sides its tile cut, bits 1 left, 2 top, 4 right, 8 bottom) and `looked` = `[x0, y0, side]` per tile it ran, in its pixels; `ms` the whole
  *   frame's time, `networkMs` LiteRT's share of it, both in ms; `tiles` how many it ran (this
- *   frame's turn of the plan) and `round` in how many frames every tile of the plan runs once;
+ *   frame's turn of the plan) and `round` in how many frames every full-frame tile of the plan
+ *   runs once (the horizon tiles run once in two rounds);
  *   `input` how the frame went in (`copied` by `VideoFrame.copyTo`, or `drawn`).
  *
  * Any error → `{type: 'error', name, message}`; the page then goes on without it.
@@ -127,10 +128,10 @@ function input(bitmap) {
 }
 
 /** Runs the detector on one frame. */
-async function detect({ t_ms, bitmap, horizonRow }) {
+async function detect({ t_ms, bitmap, horizonRow, calm }) {
   const how = await input(bitmap);
   const started = performance.now();
-  const tiles = detector.plan(horizonRow ?? undefined);
+  const tiles = detector.plan(horizonRow ?? undefined, calm === true);
   let networkMs = 0;
   for (let i = 0; i < tiles; i++) networkMs += await runTile(i);
   const flat = detector.finish();

@@ -4,9 +4,11 @@
  * within `NEAR_FACTOR` × the warning distance it looks 15 times a second, and it stays fast
  * for `SLOW_DOWN_AFTER_MS` after the last near report. The learned detector follows the same
  * state (`detector-link.js`): while nothing is near and no track waits to be confirmed, it runs
- * each tile of its plan as seldom as the tile's answers stay in use (`DETECTIONS_STALE_MS`, less
- * twice the time a round of the plan's tiles takes, so that the tile's next answer arrives
- * before its last goes stale), a frame taking only its turn of the tiles; while something is
+ * each full-frame tile of its plan as seldom as the tile's answers stay in use
+ * (`DETECTIONS_STALE_MS`, less twice the time a round of those tiles takes, so that the tile's
+ * next answer arrives before its last goes stale), a frame taking only its turn of the tiles
+ * (the horizon tiles, whose answers are used twice as long, take theirs in the frames between,
+ * and so run half as often: src/detect/ssd/tiles.rs `ZOOMED_ROUNDS`); while something is
  * near, or a report has tracks pending (something new, to confirm or drop and to name), it runs
  * as often as it can. Pure: it is told the time.
  */
@@ -53,6 +55,16 @@ export class FramePacer {
   }
 
   /**
+   * True at `nowMs` while nothing is near and no track is pending: the learned detector keeps to
+   * its budget, and takes its tiles in calm turns (the horizon tiles half as often as the
+   * full-frame ones, src/detect/ssd/tiles.rs `Pace`).
+   * @param {number} nowMs
+   */
+  calm(nowMs) {
+    return !this.near(nowMs) && !this.pending;
+  }
+
+  /**
    * The interval to the next frame at `nowMs` (ms).
    * @param {number} nowMs
    */
@@ -62,7 +74,7 @@ export class FramePacer {
 
   /**
    * The shortest interval between two learned-detector frames at `nowMs` (ms), when its last
-   * frame took `lastFrameMs` and its plan's tiles run once in `round` frames: 0 while
+   * frame took `lastFrameMs` and its plan's full-frame tiles run once in `round` frames: 0 while
    * something is near or tracks are pending. Each tile runs as often as when a frame ran the
    * whole plan (one round's time, `round × lastFrameMs`, in the place of that frame's), its
    * budget shared over the round's frames.
@@ -71,7 +83,7 @@ export class FramePacer {
    * @param {number} [round]
    */
   detectorPeriodMs(nowMs, lastFrameMs, round = 1) {
-    if (this.near(nowMs) || this.pending) return 0;
+    if (!this.calm(nowMs)) return 0;
     const frames = Math.max(1, round);
     return Math.max(0, DETECTIONS_STALE_MS - 2 * lastFrameMs * frames) / frames;
   }

@@ -169,7 +169,8 @@ export class Session {
     showPreview(this.page.ui.preview, bitmap);
     if (focus) this.engine.focus(t_ms, focus);
     this.engine.frame(bitmap, t_ms, this.page.ui.preview);
-    this.detector.offer(regrab, t_ms, this.pacer.detectorPeriodMs(t_ms, this.detector.lastFrameMs, this.detector.lastRound));
+    const { pacer, detector } = this;
+    detector.offer(regrab, t_ms, pacer.detectorPeriodMs(t_ms, detector.lastFrameMs, detector.lastRound), pacer.calm(t_ms));
   };
 
   /**

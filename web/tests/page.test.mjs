@@ -52,14 +52,18 @@ test('detector budget: while nothing is near or pending, its answers never lapse
   assert.equal(pacer.detectorPeriodMs(0, 200), DETECTIONS_STALE_MS - 400, 'the next answer is in before the last lapses');
   assert.equal(pacer.detectorPeriodMs(0, DETECTIONS_STALE_MS / 2), 0, 'a slow detector runs back to back');
   assert.equal(pacer.detectorPeriodMs(0, 100, 3), (DETECTIONS_STALE_MS - 600) / 3, 'a round of 3 frames as one frame of the whole plan');
+  assert.ok(pacer.calm(0), 'calm turns of the tiles');
   pacer.observe(ok({ distance_m: 3, bearing_deg: 0 }), 100);
   assert.equal(pacer.detectorPeriodMs(100, 200), 0, 'something within 1.5 × the warning distance');
+  assert.ok(!pacer.calm(100), 'every tile in turn');
   assert.equal(pacer.detectorPeriodMs(100 + SLOW_DOWN_AFTER_MS, 200), DETECTIONS_STALE_MS - 400, 'calm again');
   pacer.observe({ ...ok({ distance_m: 12, bearing_deg: 0 }), pending: 1 }, 5000);
   assert.equal(pacer.detectorPeriodMs(5000, 200), 0, 'a track pending confirmation: as fast as it runs');
+  assert.ok(!pacer.calm(5000));
   assert.equal(pacer.periodMs(5000), SLOW_FRAME_MS, 'the camera stays slow for it');
   pacer.observe({ ...ok({ distance_m: 12, bearing_deg: 0 }), pending: 0 }, 5200);
   assert.equal(pacer.detectorPeriodMs(5200, 200), DETECTIONS_STALE_MS - 400, 'confirmed: calm at once');
+  assert.ok(pacer.calm(5200));
 });
 
 test('the detector link takes a frame only when idle and the budget allows', async () => {
@@ -71,10 +75,12 @@ test('the detector link takes a frame only when idle and the budget allows', asy
     return { close() {} };
   };
   link.state = 'ready';
-  link.worker = { postMessage() {} };
+  const posted = [];
+  link.worker = { postMessage: (message) => posted.push(message) };
   const period = 800;
-  await link.offer(grab, 0, period);
+  await link.offer(grab, 0, period, true);
   assert.equal(grabbed, 1, 'the first frame');
+  assert.equal(posted[0].calm, true, 'the calm turns of the tiles');
   await link.offer(grab, 10, 0);
   assert.equal(grabbed, 1, 'busy: not taken');
   link.busy = false;
@@ -82,6 +88,7 @@ test('the detector link takes a frame only when idle and the budget allows', asy
   assert.equal(grabbed, 1, 'calm: too soon after the last');
   await link.offer(grab, period - 1, 0);
   assert.equal(grabbed, 2, 'something near: at once');
+  assert.equal(posted[1].calm, false, 'every tile in turn');
 });
 
 test('the detector link tells "slow" once, after answers in a row too late to be used; one in time resets the count', () => {

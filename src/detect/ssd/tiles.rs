@@ -19,7 +19,25 @@ pub struct Tile {
     /// them may continue beyond the tile.
     #[serde(skip)]
     pub inner_edges: [bool; 4],
+    /// True for a tile of the horizon row ([`TilePlan::new`]'s half-side tiles): it runs once in
+    /// [`ZOOMED_ROUNDS`] rounds of the full-frame tiles, and its answers are held as many times
+    /// longer.
+    #[serde(skip)]
+    pub zoomed: bool,
 }
+
+/// A tile narrower than this share of the frame's short side is a zoomed one (the horizon
+/// row's are half of it).
+const ZOOMED_BELOW: f64 = 0.75;
+
+/// Rounds of the full-frame tiles in which each zoomed tile runs once while the detector is calm
+/// ([`Pace::Calm`]). The zoomed tiles look for what is far (a pedestrian 15–30 m ahead, under the
+/// full-frame tiles' smallest anchor), which a walker at 1.5 m/s takes 7 s or more to reach, and
+/// whose distance the tracker's motion carries between runs; the full-frame tiles see what may
+/// soon be near. So, calm, the full-frame tiles take every other detector frame and the horizon
+/// row, half of it at a time, the others: of a level phone's six tiles, two inferences a frame,
+/// the full-frame tiles run every 2 frames and each zoomed tile every 4 (every 3, both, before).
+pub const ZOOMED_ROUNDS: u64 = 2;
 
 /// How close to a tile's edge a box must come to count as reaching it (fraction of the side).
 const EDGE_MARGIN: f64 = 0.03;
@@ -42,6 +60,7 @@ impl Tile {
                 inside(x0 + side, width),
                 inside(y0 + side, height),
             ],
+            zoomed: side < ZOOMED_BELOW * width.min(height),
         }
     }
 
@@ -136,10 +155,11 @@ fn covered(tiles: &[Tile], b: &BoxPx, longer_px: f64) -> bool {
     b.coverage_by_union(&squares[..n]) >= WHOLE_COVERAGE
 }
 
-/// Most tiles one detector frame runs; the plan's others wait for their turn. Each inference
-/// costs as much as the next (one 300×300 input), so a detector frame's time is this many
-/// inferences plus the core's input and decoding: two keeps it within issue 14's 3× one
-/// inference, where a level phone's whole plan of 5–6 tiles took 5–6.4×.
+/// Most tiles a busy detector frame runs, and the most a plan may have to run whole every frame
+/// ([`TilePlan::keep_turn`]). Each inference costs as much as the next (one 300×300 input), so
+/// a detector frame's time is its tiles' inferences plus the core's input and decoding: two
+/// keeps it within issue 14's 3× one inference, where a level phone's whole plan of 5–6 tiles
+/// took 5–6.4×.
 pub const TILES_PER_TURN: usize = 2;
 
 /// The crops fed to the network for one frame size.
@@ -175,25 +195,71 @@ impl TilePlan {
         Self { tiles }
     }
 
-    /// Keeps only the tiles of detector frame number `turn`: [`TILES_PER_TURN`] tiles, taken in
-    /// the plan's order round the plan, so that every tile runs once in
-    /// [`TilePlan::turns_per_round`] frames (the full-frame tiles first). A plan of at most
-    /// [`TILES_PER_TURN`] tiles runs whole every frame. In place: no allocation.
-    pub fn keep_turn(&mut self, turn: u64) {
+    /// Keeps only the tiles of detector frame number `turn` at `pace`, in place (no
+    /// allocation). A plan of at most [`TILES_PER_TURN`] tiles runs whole every frame.
+    /// - [`Pace::Busy`]: [`TILES_PER_TURN`] tiles a frame, taken in the plan's order round the
+    ///   plan (the full-frame tiles first), so that every tile runs once in
+    ///   [`TilePlan::turns_per_round`] frames.
+    /// - [`Pace::Calm`], with zoomed tiles in the plan: even turns run the full-frame tiles, odd
+    ///   turns a [`ZOOMED_ROUNDS`]th of the zoomed ones, each share in turn. A level 640×480
+    ///   frame's two full-frame and four zoomed tiles go two a frame either way.
+    pub fn keep_turn(&mut self, turn: u64, pace: Pace) {
         let n = self.tiles.len();
         if n <= TILES_PER_TURN {
             return;
         }
-        let first = (turn % n as u64) as usize * TILES_PER_TURN % n;
-        self.tiles.rotate_left(first);
-        self.tiles.truncate(TILES_PER_TURN);
+        if !self.calm_turns(pace) {
+            let first = (turn % n as u64) as usize * TILES_PER_TURN % n;
+            self.tiles.rotate_left(first);
+            self.tiles.truncate(TILES_PER_TURN);
+            return;
+        }
+        if turn % 2 == 0 {
+            self.tiles.retain(|t| !t.zoomed);
+            return;
+        }
+        let zoomed_tiles = self.tiles.iter().filter(|t| t.zoomed).count();
+        let share = zoomed_tiles.div_ceil(ZOOMED_ROUNDS as usize);
+        let first = (turn / 2 % ZOOMED_ROUNDS) as usize * share;
+        let mut zoomed = 0;
+        self.tiles.retain(|t| {
+            let keep = t.zoomed && (first..first + share).contains(&zoomed);
+            zoomed += usize::from(t.zoomed);
+            keep
+        });
     }
 
-    /// How many detector frames it takes for every tile of the plan to run once.
-    #[must_use]
-    pub fn turns_per_round(&self) -> usize {
-        self.tiles.len().div_ceil(TILES_PER_TURN).max(1)
+    /// True when turns at `pace` take the full-frame and the zoomed tiles apart.
+    fn calm_turns(&self, pace: Pace) -> bool {
+        pace == Pace::Calm && self.tiles.iter().any(|t| t.zoomed)
     }
+
+    /// How many detector frames at `pace` it takes for every full-frame tile of the plan to run
+    /// once: at [`Pace::Calm`] with zoomed tiles, 2 (and each zoomed tile runs once in
+    /// [`ZOOMED_ROUNDS`] of them); else, for every tile, the plan's tiles over
+    /// [`TILES_PER_TURN`].
+    #[must_use]
+    pub fn turns_per_round(&self, pace: Pace) -> usize {
+        if self.tiles.len() > TILES_PER_TURN && self.calm_turns(pace) {
+            2
+        } else {
+            self.tiles.len().div_ceil(TILES_PER_TURN).max(1)
+        }
+    }
+}
+
+/// How often the learned detector runs, which decides how a frame's turn of the plan is chosen
+/// ([`TilePlan::keep_turn`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Pace {
+    /// Something is near, or a track waits to be confirmed: the detector runs as often as it
+    /// can, and every tile in turn, so that something new, near or far, is confirmed or dropped
+    /// within three rounds.
+    Busy,
+    /// Nothing near, nothing pending: the detector runs within its CPU budget (`web/js/pace.js`),
+    /// and the full-frame tiles, which see what may soon be near, run twice as often as the
+    /// zoomed ones ([`ZOOMED_ROUNDS`]).
+    Calm,
 }
 
 /// Adds a horizontal row of square tiles of `side` at `y0`, overlapping by at least `overlap`
@@ -257,30 +323,60 @@ mod tests {
     }
 
     #[test]
-    fn turns_take_every_tile_in_order_two_at_a_time() {
+    fn busy_turns_take_every_tile_in_order_two_at_a_time() {
         // A level 640×480 frame: 2 full-frame tiles and 4 along the horizon, 3 turns a round.
         let plan = TilePlan::new(640, 480, Some(240.0), true);
-        assert_eq!((plan.tiles.len(), plan.turns_per_round()), (6, 3));
-        let turn = |k| {
-            let mut p = plan.clone();
-            p.keep_turn(k);
+        assert_eq!((plan.tiles.len(), plan.turns_per_round(Pace::Busy)), (6, 3));
+        let turn = |p: &TilePlan, k| {
+            let mut p = p.clone();
+            p.keep_turn(k, Pace::Busy);
             p.tiles
         };
-        assert_eq!(turn(0), plan.tiles[0..2]);
-        assert_eq!(turn(1), plan.tiles[2..4]);
-        assert_eq!(turn(2), plan.tiles[4..6]);
-        assert_eq!(turn(3), turn(0));
+        assert_eq!(turn(&plan, 0), plan.tiles[0..2]);
+        assert_eq!(turn(&plan, 1), plan.tiles[2..4]);
+        assert_eq!(turn(&plan, 2), plan.tiles[4..6]);
+        assert_eq!(turn(&plan, 3), turn(&plan, 0));
         // A portrait frame's 5 tiles: every tile within 3 turns, round the end.
         let tall = TilePlan::new(480, 640, Some(320.0), true);
-        assert_eq!((tall.tiles.len(), tall.turns_per_round()), (5, 3));
-        let mut p = tall.clone();
-        p.keep_turn(2);
-        assert_eq!(p.tiles, [tall.tiles[4], tall.tiles[0]]);
+        assert_eq!((tall.tiles.len(), tall.turns_per_round(Pace::Busy)), (5, 3));
+        assert_eq!(turn(&tall, 2), [tall.tiles[4], tall.tiles[0]]);
         // A plan of two runs whole every turn.
         let pitched = TilePlan::new(640, 480, None, false);
-        let mut p = pitched.clone();
-        p.keep_turn(7);
-        assert_eq!(p, pitched);
+        assert_eq!(turn(&pitched, 7), pitched.tiles);
+    }
+
+    #[test]
+    fn calm_full_frame_tiles_take_every_other_turn_and_the_horizon_row_the_others_in_shares() {
+        // A level 640×480 frame: 2 full-frame tiles and 4 along the horizon. The full-frame
+        // tiles run every 2 turns, each horizon tile every 4.
+        let plan = TilePlan::new(640, 480, Some(240.0), true);
+        assert_eq!((plan.tiles.len(), plan.turns_per_round(Pace::Calm)), (6, 2));
+        assert_eq!(plan.tiles.iter().filter(|t| t.zoomed).count(), 4);
+        let turn = |p: &TilePlan, k| {
+            let mut p = p.clone();
+            p.keep_turn(k, Pace::Calm);
+            p.tiles
+        };
+        assert_eq!(turn(&plan, 0), plan.tiles[0..2]);
+        assert_eq!(turn(&plan, 1), plan.tiles[2..4]);
+        assert_eq!(turn(&plan, 2), plan.tiles[0..2]);
+        assert_eq!(turn(&plan, 3), plan.tiles[4..6]);
+        assert_eq!(turn(&plan, 4), turn(&plan, 0));
+        assert_eq!(turn(&plan, 5), turn(&plan, 1));
+        // A portrait frame's 2 full-frame and 3 horizon tiles: the horizon row as 2, then 1.
+        let tall = TilePlan::new(480, 640, Some(320.0), true);
+        assert_eq!((tall.tiles.len(), tall.turns_per_round(Pace::Calm)), (5, 2));
+        assert_eq!(turn(&tall, 2), tall.tiles[0..2]);
+        assert_eq!(turn(&tall, 1), tall.tiles[2..4]);
+        assert_eq!(turn(&tall, 3), [tall.tiles[4]]);
+        // A plan of two runs whole every turn; one of full-frame tiles only goes round as when
+        // busy.
+        let pitched = TilePlan::new(640, 480, None, false);
+        assert_eq!(pitched.turns_per_round(Pace::Calm), 1);
+        assert_eq!(turn(&pitched, 7), pitched.tiles);
+        let wide = TilePlan::new(1242, 375, None, false);
+        assert_eq!((wide.tiles.len(), wide.turns_per_round(Pace::Calm)), (4, 2));
+        assert_eq!(turn(&wide, 1), wide.tiles[2..4]);
     }
 
     #[test]
