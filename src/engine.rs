@@ -9,7 +9,7 @@ use crate::box_px::BoxPx;
 use crate::camera::{CameraIntrinsics, CameraModel, StatedFocal};
 use crate::context::FrameContext;
 use crate::detect::ground::{FootRun, GroundParams, GroundPlaneDetector};
-use crate::detect::ssd::{Detection, Tile};
+use crate::detect::ssd::{full_frame_min_side_px, Detection, Tile};
 use crate::detect::{Looked, Obstacle, MAX_OBSTACLES};
 use crate::error::{check_range, SightlineError};
 use crate::heapsort::sort_by_key_f64;
@@ -307,7 +307,13 @@ impl Engine {
             known_boxes: Vec::with_capacity(crate::observe::MAX_DETECTIONS),
             disnet,
             focus: None,
-            tracker: Tracker::new(TrackParams::default(), MAX_OBSTACLES),
+            tracker: Tracker::new(
+                TrackParams {
+                    far_side_px: full_frame_min_side_px(w as f64, h as f64),
+                    ..TrackParams::default()
+                },
+                MAX_OBSTACLES,
+            ),
             policy: WarnPolicy::new(config.warn, config.locale()?)?,
             wording: config.warn.wording(config.locale()?),
             report: FrameReport {

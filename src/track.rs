@@ -52,11 +52,19 @@ pub struct TrackParams {
     /// Closing speeds below this (m/s) give no time to contact.
     pub min_closing_mps: f64,
     /// Longest time a track lives unseen (ms), whoever looked: bounds how long a track of a
-    /// detector that stopped looking is kept. At least as long as a learned detection is held
-    /// (a zoomed tile's, [`crate::observe::ZOOMED_STALE_MS`]): an object only the learned
-    /// detector sees is seen again only when its tile runs again. A track whose detectors
-    /// looked and did not find it is dropped by its misses first.
+    /// detector that stopped looking is kept, and how long an object gone from view is still
+    /// reported while the learned detector's looks count its misses. At least as long as a
+    /// full-frame tile's detection is held ([`crate::observe::DETECTIONS_STALE_MS`]): an object
+    /// only the learned detector sees is seen again only when its tile runs again.
     pub max_coast_ms: f64,
+    /// The same for a track whose box only the zoomed tiles can see (its longer side under
+    /// [`TrackParams::far_side_px`]): as long as such a tile's detection is held
+    /// ([`crate::observe::ZOOMED_STALE_MS`]), since, calm, those tiles run half as often.
+    pub far_coast_ms: f64,
+    /// Longer box side (pixels) under which only the zoomed tiles see an object (the
+    /// full-frame tiles' smallest anchor, [`crate::detect::ssd::full_frame_min_side_px`]); 0:
+    /// no track coasts longer.
+    pub far_side_px: f64,
 }
 
 impl Default for TrackParams {
@@ -68,7 +76,9 @@ impl Default for TrackParams {
             min_gate_m: 0.3,
             max_bearing_gap_deg: 8.0,
             min_closing_mps: 0.1,
-            max_coast_ms: crate::observe::ZOOMED_STALE_MS,
+            max_coast_ms: crate::observe::DETECTIONS_STALE_MS,
+            far_coast_ms: crate::observe::ZOOMED_STALE_MS,
+            far_side_px: 0.0,
         }
     }
 }
@@ -374,7 +384,7 @@ impl Tracker {
     /// Step 4: counts a miss for every track not updated whose detectors all looked where it
     /// is, dropping the spent ones and those unseen for too long.
     fn age_unmatched(&mut self, t_ms: f64, looked: Looked<'_>) {
-        let (max_misses, max_coast_ms) = (self.params.max_misses, self.params.max_coast_ms);
+        let params = self.params;
         let mut i = 0;
         self.tracks.retain_mut(|t| {
             let updated = self.updated.get(i).copied().unwrap_or(true);
@@ -382,8 +392,14 @@ impl Tracker {
             if !updated && looked.all_saw(t.sources, &t.box_px) {
                 t.misses += 1;
             }
-            let limit = if t.confirmed { max_misses } else { 1 };
-            t.misses <= limit && t_ms - t.t_ms <= max_coast_ms
+            let limit = if t.confirmed { params.max_misses } else { 1 };
+            let far = t.box_px.width().max(t.box_px.height()) < params.far_side_px;
+            let coast_ms = if far {
+                params.far_coast_ms
+            } else {
+                params.max_coast_ms
+            };
+            t.misses <= limit && t_ms - t.t_ms <= coast_ms
         });
     }
 }
@@ -698,6 +714,28 @@ mod tests {
         let last_seen = 1200.0;
         let mut now = last_seen;
         while now - last_seen <= TrackParams::default().max_coast_ms {
+            assert_eq!(t.tracks().len(), 1, "at {now} ms");
+            now += 200.0;
+            t.update(now, &[], GROUND);
+        }
+        assert!(t.tracks().is_empty());
+    }
+
+    #[test]
+    fn a_track_only_the_zoomed_tiles_see_coasts_as_long_as_their_answers_are_held() {
+        // The same object, its box's 100 px under the full-frame tiles' smallest anchor: only
+        // the zoomed tiles see it, which run half as often while the detector is calm, and it
+        // lives unseen twice as long; no longer.
+        let params = TrackParams {
+            far_side_px: 101.0,
+            ..TrackParams::default()
+        };
+        assert!(params.far_coast_ms > params.max_coast_ms);
+        let mut t = Tracker::new(params, 8);
+        learned_every_third(&mut t, 7, &FULL, |_| true);
+        let last_seen = 1200.0;
+        let mut now = last_seen;
+        while now - last_seen <= params.far_coast_ms {
             assert_eq!(t.tracks().len(), 1, "at {now} ms");
             now += 200.0;
             t.update(now, &[], GROUND);

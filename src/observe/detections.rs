@@ -23,8 +23,8 @@ pub const MAX_DETECTIONS: usize = 64;
 /// often as its answers stay in use (`web/js/pace.js`), and each zoomed tile half as often
 /// ([`ZOOMED_STALE_MS`]): this time is the detector's budget then, and most of the app's CPU.
 /// At 2.4 s a level phone's full-frame tiles run every 2 s and its horizon tiles every 4 s on
-/// the test machine (1.0 detector frames a second; 0.35–0.38 cores for the whole walk, against
-/// 0.42–0.49 with every tile every 1.8 s, interleaved in one session), and something new
+/// the test machine (1.0 detector frames a second; 0.33–0.34 cores for the whole walk, against
+/// 0.39–0.50 with every tile every 1.8 s, interleaved in one session), and something new
 /// still makes the detector run at its fastest, every tile in turn, until it is confirmed
 /// ([`crate::engine::FrameReport::pending`]). Within this time the tracker, and the distance
 /// and overlap checks of every merge, keep an old box from naming what has moved, and an old

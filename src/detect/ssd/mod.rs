@@ -28,7 +28,10 @@ mod tiles;
 pub use decode::SsdDecoder;
 pub use input::{input_from_rgba, InputLayout};
 pub use nms::{continues, non_max_suppression, DUPLICATE_IOU, NMS_IOU};
-pub use tiles::{tiles_cover, tiles_see, Pace, Tile, TilePlan, TILES_PER_TURN, ZOOMED_ROUNDS};
+pub use tiles::{
+    full_frame_min_side_px, tiles_cover, tiles_see, Pace, Tile, TilePlan, TILES_PER_TURN,
+    ZOOMED_ROUNDS,
+};
 
 use serde::Serialize;
 

@@ -133,6 +133,14 @@ pub fn tiles_see(tiles: &[Tile], b: &BoxPx) -> bool {
     covered(tiles, b, b.width().max(b.height()))
 }
 
+/// The shortest longer side (pixels) a box of a `width × height` frame must have for the plan's
+/// full-frame tiles (of the frame's short side) to see it ([`tiles_see`]): their smallest
+/// anchor. Smaller objects only the zoomed tiles see.
+#[must_use]
+pub fn full_frame_min_side_px(width: f64, height: f64) -> f64 {
+    f64::from(SMALLEST_ANCHOR_SCALE) * width.min(height)
+}
+
 /// True when box `b` (pixels) lies (almost) wholly inside `tiles`, whatever its size: the
 /// network looked at that place, at some scale.
 #[must_use]
