@@ -21,7 +21,8 @@
  * to the first report naming a Person at its bearing (`null`: not within its 6 s), unless the
  * last report before it already had one there (a name kept from its last time in view, on
  * what the track matched meanwhile: counted as `carried`, not timed); and how long after it
- * went out of view a Person was still reported at its bearing (`kept_ms`).
+ * went out of view a Person was still reported at its bearing (`kept_ms`: any Person sharing
+ * any of its columns; the empty street has none).
  *
  * Run after `cargo xtask build`: `node scripts/slow-detector.mjs [--factor 4] [--seconds 60]`
  * (`--factor 1`: no slowing, for comparison). Prints one JSON line. A measurement, not a test.
@@ -129,8 +130,14 @@ async function clip(browser) {
   return { path, box, hfov, firstPedestrianFrame: count(EMPTY.ms) };
 }
 
-/** True when report `r` has a Person at the bearing of `box`. */
-const personAt = (r, box) => r.obstacles.some((o) => o.label === 'Person' && columnOverlap(o.box, box) >= 0.5);
+/**
+ * True when report `r` has a Person at the bearing of `box`: at least `share` of the narrower
+ * box's columns shared (half, for a name given to the pedestrian; any, for a name kept after
+ * it has gone, when no Person is there to be named).
+ */
+const personAt = (r, box, share = 0.5) => r.obstacles.some((o) => o.label === 'Person' && columnOverlap(o.box, box) >= share);
+/** Least column share for a name kept after the pedestrian has gone: any. */
+const ANY_COLUMN = Number.MIN_VALUE;
 
 /**
  * Each time the pedestrian came into view after `readyMs`: the time from the first grab of its
@@ -151,7 +158,7 @@ function timings(grabbed, all, readyMs, { box, firstPedestrianFrame }) {
   });
   const kept = switches(false).map((exit) => {
     const back = next(exit, false);
-    const last = all.filter((r) => r.t_ms >= exit.at_ms && r.t_ms < back && personAt(r, box)).at(-1);
+    const last = all.filter((r) => r.t_ms >= exit.at_ms && r.t_ms < back && personAt(r, box, ANY_COLUMN)).at(-1);
     return last ? Math.round(last.arrived_ms - exit.at_ms) : 0;
   });
   return { firstName, kept };
